@@ -1,0 +1,121 @@
+//! `spinwing simulate`: one model, one robot → trace.csv + metrics.json + a printed table.
+
+use super::common::{progress_bar, RobotArgs};
+use crate::output::{ensure_dir, write_atomic};
+use crate::params::Robot;
+use crate::trace::{Metrics, ModelKind, Trace};
+use std::path::PathBuf;
+
+/// Arguments of `simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Which model.
+    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
+    pub model: ModelKind,
+    /// Simulated time, seconds (default: the robot file's simulation.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "renders/simulate")]
+    pub out: PathBuf,
+}
+
+/// Runs a model on a robot with a progress bar.
+pub fn simulate_model(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> {
+    let pb = progress_bar(1000, &format!("{model}"));
+    let trace = match model {
+        ModelKind::Reduced => {
+            let set = crate::reduced::ReducedSettings::from_robot(robot);
+            crate::reduced::simulate_with(robot, &set, &mut |f| {
+                pb.set_position((f * 1000.0) as u64)
+            })?
+        }
+        ModelKind::Rigid => anyhow::bail!(super::BadInput(
+            "the rigid-body model is not built yet".into()
+        )),
+    };
+    pb.finish_and_clear();
+    Ok(trace)
+}
+
+/// The metrics of a trace with the robot's window settings.
+#[must_use]
+pub fn metrics_of(robot: &Robot, trace: &Trace) -> Metrics {
+    trace.metrics(
+        robot.file.simulation.steady_cycles,
+        robot.file.structure.max_coil_angle_deg,
+    )
+}
+
+/// Formats the metrics as an aligned text table.
+#[must_use]
+pub fn metrics_table(m: &Metrics) -> String {
+    let mut rows: Vec<(&str, String)> = vec![
+        ("steady window", format!("{:.3}–{:.3} s ({} coil cycles)", m.window_start_s, m.window_end_s, m.window_cycles)),
+        ("coil frequency", format!("{:.3} Hz (drive/2 = {:.3} Hz, phase {:.1}° ± {:.2}°, {})", m.coil_frequency_hz, m.drive_coil_frequency_hz, m.coil_phase_deg, m.coil_phase_spread_deg, if m.phase_locked { "locked" } else { "NOT locked" })),
+        ("f_wing", format!("{:.3} rev/s (min {:.3}, max {:.3}, ripple ±{:.2} %)", m.f_wing_rev_s, m.f_wing_min_rev_s, m.f_wing_max_rev_s, m.ripple_pct)),
+        ("engaged", format!("{:.3} of a cycle ({:.3} ms per cycle)", m.engaged_fraction, m.engaged_ms_per_cycle)),
+        ("θ_coil", format!("max {:.2}°, min {:.2}° (|min| − max = {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg, m.theta_coil_asymmetry_deg)),
+        ("θ_con max", format!("{:.2}°", m.theta_con_max_deg)),
+        ("powers", format!("P_mech {:.3} mW, P_heat {:.3} mW, P_net {:.3} mW, P_aero {:.3} mW, P_loss {:.3} mW", m.p_mech_mw, m.p_heat_mw, m.p_net_mw, m.p_aero_mw, m.p_loss_mw)),
+        ("lift", format!("{:.4} mN = {:.1} mg, {:.3} g/W", m.lift_mn, m.lift_mg, m.lift_to_power_g_per_w)),
+        ("spin-up t95", m.t95_s.map_or("never (the wings do not spin up)".into(), |t| format!("{t:.3} s"))),
+        ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
+    ];
+    if m.coil_hits_stop {
+        rows.push((
+            "WARNING",
+            "the coil swings past the 30° stop of §II-F: the real arm would hit the support base"
+                .into(),
+        ));
+    }
+    let w = rows
+        .iter()
+        .map(|(k, _)| k.chars().count())
+        .max()
+        .unwrap_or(0);
+    rows.iter()
+        .map(|(k, v)| format!("  {k:<w$}  {v}\n"))
+        .collect()
+}
+
+/// Writes trace.csv and metrics.json into `out`.
+pub fn write_run(out: &std::path::Path, trace: &Trace, m: &Metrics) -> anyhow::Result<()> {
+    ensure_dir(out)?;
+    write_atomic(&out.join("trace.csv"), |w| Ok(trace.write_csv(w)?))?;
+    write_atomic(&out.join("metrics.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, m)?;
+        Ok(writeln!(w)?)
+    })?;
+    Ok(())
+}
+
+/// Runs `simulate`.
+pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
+    let mut extra = Vec::new();
+    if let Some(d) = a.duration {
+        extra.push(format!("simulation.duration_s={d}"));
+    }
+    let robot = a.robot.load(&extra)?;
+    // Check the output folder before the work, so a bad --out fails fast.
+    ensure_dir(&a.out)?;
+    let trace = simulate_model(&robot, a.model)?;
+    let m = metrics_of(&robot, &trace);
+    write_run(&a.out, &trace, &m)?;
+    println!(
+        "{} model, robot `{}` ({}), {:.3} s:",
+        a.model,
+        robot.file.name,
+        robot.origin,
+        trace.end_time() / 1000.0
+    );
+    print!("{}", metrics_table(&m));
+    println!(
+        "wrote {} and {}",
+        a.out.join("trace.csv").display(),
+        a.out.join("metrics.json").display()
+    );
+    Ok(())
+}

@@ -1,0 +1,113 @@
+//! The electromagnetic actuator, paper §II-B Eq. (5)–(9).
+
+use super::field::CouplingTable;
+use std::sync::Arc;
+
+/// The coil on its arm in the magnet's field, driven by a square-wave voltage.
+///
+/// With y = r·θ_coil (mm) and ẏ = r·ω_coil (mm/ms = m/s): back-emf `V_emf = κ(y)·ẏ` (V, Eq. 7),
+/// current `I = (V_s − V_emf)/R_coil` (mA, Eq. 8), force `F = κ(y)·I` (mN, Eq. 5), torque on the
+/// coil rotor `r·F` (µN·m), and the powers of Eq. (9) in mW.
+#[derive(Debug, Clone)]
+pub struct Actuator {
+    /// κ(y) = B(y)·l·n, N/A, calibrated.
+    pub coupling: Arc<CouplingTable>,
+    /// Coil resistance, Ω.
+    pub resistance: f64,
+    /// Arm radius r, mm.
+    pub arm_radius: f64,
+    /// Square-wave amplitude V_max, V.
+    pub voltage: f64,
+    /// Square-wave frequency (2·f_coil), per ms.
+    pub drive_frequency: f64,
+}
+
+/// The electrical state of the coil at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CoilElectrical {
+    /// Supply voltage V_s, V.
+    pub v_s: f64,
+    /// Back-emf V_emf, V.
+    pub v_emf: f64,
+    /// Coil current I, mA.
+    pub current: f64,
+    /// Lorentz force on the coil along its path, mN.
+    pub force: f64,
+    /// Torque on the coil rotor r·F, µN·m.
+    pub torque: f64,
+    /// Mechanical power V_emf·I, mW.
+    pub p_mech: f64,
+    /// Joule heat I²R, mW.
+    pub p_heat: f64,
+    /// Electrical power drawn V_s·I, mW.
+    pub p_net: f64,
+}
+
+impl Actuator {
+    /// The half-period of the square wave, ms: its edges fall at whole multiples of this.
+    #[must_use]
+    pub fn half_period(&self) -> f64 {
+        0.5 / self.drive_frequency
+    }
+
+    /// Index of the square-wave half-period that contains time `t` (ms): even → +V, odd → −V.
+    #[must_use]
+    pub fn half_period_index(&self, t: f64) -> u64 {
+        (t / self.half_period()).floor().max(0.0) as u64
+    }
+
+    /// The supply level ±V_max during half-period `k` (Eq. 6: `V_max·square(2 f_coil t)`).
+    #[inline]
+    #[must_use]
+    pub fn supply_in_half_period(&self, k: u64) -> f64 {
+        if k % 2 == 0 {
+            self.voltage
+        } else {
+            -self.voltage
+        }
+    }
+
+    /// Computes the supply voltage V_s(t), V, at time `t` (ms).
+    #[must_use]
+    pub fn supply(&self, t: f64) -> f64 {
+        self.supply_in_half_period(self.half_period_index(t))
+    }
+
+    /// Computes the electrical state for coil angle `theta` (rad), speed `omega` (rad/ms) and
+    /// supply `v_s` (V).
+    #[inline]
+    #[must_use]
+    pub fn electrical(&self, theta: f64, omega: f64, v_s: f64) -> CoilElectrical {
+        let kappa = self.coupling.eval(self.arm_radius * theta);
+        self.electrical_with_coupling(kappa, omega, v_s)
+    }
+
+    /// As [`Self::electrical`], with κ already evaluated.
+    #[inline]
+    #[must_use]
+    pub fn electrical_with_coupling(&self, kappa: f64, omega: f64, v_s: f64) -> CoilElectrical {
+        let v_emf = kappa * self.arm_radius * omega;
+        // V/Ω = A; ×1000 for mA.
+        let current = 1000.0 * (v_s - v_emf) / self.resistance;
+        let force = kappa * current;
+        CoilElectrical {
+            v_s,
+            v_emf,
+            current,
+            force,
+            torque: self.arm_radius * force,
+            p_mech: v_emf * current,
+            p_heat: current * current * self.resistance * 1e-3,
+            p_net: v_s * current,
+        }
+    }
+
+    /// The torque on the coil rotor, µN·m (the hot path of both models).
+    #[inline]
+    #[must_use]
+    pub fn torque(&self, theta: f64, omega: f64, v_s: f64) -> f64 {
+        let kappa = self.coupling.eval(self.arm_radius * theta);
+        let current = 1000.0 * (v_s - kappa * self.arm_radius * omega) / self.resistance;
+        self.arm_radius * kappa * current
+    }
+}

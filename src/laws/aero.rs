@@ -1,0 +1,81 @@
+//! Wing aerodynamics, paper §II-A Eq. (1)–(4) and the drag factor b of Eq. (12).
+
+use crate::params::AeroParams;
+
+/// Lift and drag of the wings as functions of the wing speed ω (rad/ms).
+///
+/// All wings act at the centre of pressure p̂R with speed ω·p̂R, so
+/// `F_L = n·½ρA(ωp̂R)²C_L` (mN), `F_D = n·½ρA(ωp̂R)²C_D` (mN), the drag torque
+/// `τ = p̂R·F_D = b·ω²` (µN·m) with `b = n·½ρA·C_D·(p̂R)³` (Eq. 12), and `P_aero = τ·ω` (mW, Eq. 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aero {
+    /// Lift factor: F_L = lift_factor·ω², mN·ms².
+    pub lift_factor: f64,
+    /// Drag force factor: F_D = drag_force_factor·ω², mN·ms².
+    pub drag_force_factor: f64,
+    /// Drag torque factor b of Eq. (12): τ = b·ω², µN·m·ms².
+    pub b: f64,
+    /// Radius of the centre of pressure p̂R, mm.
+    pub pressure_radius: f64,
+    /// Lift coefficient C_L (Eq. 2).
+    pub c_l: f64,
+    /// Drag coefficient C_D (Eq. 2).
+    pub c_d: f64,
+    /// Area of one wing A = R·R/A_r, mm².
+    pub wing_area: f64,
+}
+
+impl Aero {
+    /// Builds the aero law from the robot file's `[aero]` table.
+    #[must_use]
+    pub fn new(p: &AeroParams) -> Self {
+        let alpha = p.angle_of_attack_deg.to_radians();
+        let c_l = p.lift_coefficient_amplitude * (2.0 * alpha).sin();
+        let c_d = p.drag_coefficient_offset - p.drag_coefficient_amplitude * (2.0 * alpha).cos();
+        let wing_area = p.wing_length_mm * p.wing_length_mm / p.aspect_ratio;
+        let pressure_radius = p.center_of_pressure * p.wing_length_mm;
+        let q = f64::from(p.wing_count)
+            * 0.5
+            * p.air_density_mg_per_mm3
+            * wing_area
+            * pressure_radius
+            * pressure_radius;
+        Self {
+            lift_factor: q * c_l,
+            drag_force_factor: q * c_d,
+            b: q * c_d * pressure_radius,
+            pressure_radius,
+            c_l,
+            c_d,
+            wing_area,
+        }
+    }
+
+    /// Computes the total lift F_L of the wings, mN, at wing speed `omega` (rad/ms).
+    #[inline]
+    #[must_use]
+    pub fn lift(&self, omega: f64) -> f64 {
+        self.lift_factor * omega * omega
+    }
+
+    /// Computes the total drag force F_D at the centre of pressure, mN.
+    #[inline]
+    #[must_use]
+    pub fn drag_force(&self, omega: f64) -> f64 {
+        self.drag_force_factor * omega * omega
+    }
+
+    /// Computes the drag torque about the spin axis, µN·m, opposing the motion: `b·ω·|ω|`.
+    #[inline]
+    #[must_use]
+    pub fn drag_torque(&self, omega: f64) -> f64 {
+        self.b * omega * omega.abs()
+    }
+
+    /// Computes the aerodynamic power P_aero = F_D·ω·p̂R (Eq. 4), mW.
+    #[inline]
+    #[must_use]
+    pub fn power(&self, omega: f64) -> f64 {
+        self.b * (omega * omega * omega).abs()
+    }
+}

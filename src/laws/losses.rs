@@ -1,0 +1,46 @@
+//! Other mechanical losses: a constant friction torque τ_losses with a stick rule, §II-B, §II-F.
+
+/// Coulomb friction on the flywheel: `τ_losses` opposes any motion; at rest the wheel sticks
+/// until the driving torque exceeds `τ_losses` (else a constant torque would spin it backwards).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Losses {
+    /// The friction torque τ_losses, µN·m (= P_losses / ω_ref, Eq. 11 and §II-F).
+    pub torque: f64,
+}
+
+impl Losses {
+    /// Builds the loss torque that drains `power_mw` at wing speed `omega_ref` (rad/ms).
+    #[must_use]
+    pub fn from_power(power_mw: f64, omega_ref: f64) -> Self {
+        Self {
+            torque: power_mw / omega_ref,
+        }
+    }
+
+    /// Computes the friction torque on a wheel moving at `omega` (rad/ms): −τ·sign(ω), 0 at rest.
+    #[inline]
+    #[must_use]
+    pub fn moving_torque(&self, omega: f64) -> f64 {
+        if omega > 0.0 {
+            -self.torque
+        } else if omega < 0.0 {
+            self.torque
+        } else {
+            0.0
+        }
+    }
+
+    /// Whether a wheel at rest with `applied` torque (µN·m) stays stuck.
+    #[inline]
+    #[must_use]
+    pub fn sticks(&self, applied: f64) -> bool {
+        applied.abs() <= self.torque
+    }
+
+    /// Computes the power drained at speed `omega`, mW.
+    #[inline]
+    #[must_use]
+    pub fn power(&self, omega: f64) -> f64 {
+        self.torque * omega.abs()
+    }
+}

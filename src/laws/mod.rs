@@ -1,0 +1,181 @@
+//! The physical laws, written once and shared by the reduced and the rigid-body model.
+//!
+//! [`Laws`] bundles the aero law (Eq. 1–4, 12), the actuator (Eq. 5–9) with its B(y) coupling
+//! table, the loss torque, the two spring constants and the inertias of the reduced model.
+
+mod actuator;
+mod aero;
+pub mod field;
+mod losses;
+mod ratchet;
+
+pub use self::actuator::{Actuator, CoilElectrical};
+pub use self::aero::Aero;
+pub use self::field::{CouplingTable, WindingGeometry};
+pub use self::losses::Losses;
+pub use self::ratchet::RatchetState;
+
+use crate::params::{BScale, ParamError, RobotFile};
+use crate::units::{per_ms_from_hz, rad_per_ms_from_rev_per_s};
+use std::sync::Arc;
+
+/// Mean powers of the coil under prescribed sinusoidal kinematics (§II-B), mW.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PrescribedPowers {
+    /// Mean mechanical power V_emf·I.
+    pub p_mech: f64,
+    /// Mean Joule heat I²R.
+    pub p_heat: f64,
+    /// Mean electrical power V_s·I.
+    pub p_net: f64,
+}
+
+/// Every law with its constants, derived once from a validated robot file.
+#[derive(Debug, Clone)]
+pub struct Laws {
+    /// Wing aerodynamics.
+    pub aero: Aero,
+    /// Coil, field and drive.
+    pub actuator: Actuator,
+    /// Friction torque on the flywheel.
+    pub losses: Losses,
+    /// Titanium spring k_coil, µN·m/rad.
+    pub k_coil: f64,
+    /// Steel spring k_con, µN·m/rad.
+    pub k_con: f64,
+    /// Coil rotor inertia of the reduced model I_coil = 2·m_coil·r² (§II-C), mg·mm².
+    pub i_coil: f64,
+    /// Flywheel inertia I_wing (§II-D), mg·mm².
+    pub i_wing: f64,
+    /// The geometric (unscaled) coupling peak (y mm, κ N/A), for reports.
+    pub geometric_peak: (f64, f64),
+    /// The powers of the prescribed kinematics of §II-B with the calibrated B(y).
+    pub prescribed: PrescribedPowers,
+}
+
+impl Laws {
+    /// Builds the laws from a validated file, fitting the B(y) scale if `field_fit.b_scale = "fit"`.
+    pub fn new(f: &RobotFile) -> Result<Self, ParamError> {
+        let geometry = WindingGeometry {
+            magnet_radius: 0.5 * f.magnet.diameter_mm,
+            magnet_height: f.magnet.height_mm,
+            remanence: f.magnet.remanence_t,
+            inner_radius: 0.5 * f.coil.inner_diameter_mm,
+            outer_radius: 0.5 * f.coil.outer_diameter_mm,
+            height: f.coil.height_mm,
+            turns: f64::from(f.coil.turns_axial) * f64::from(f.coil.turns_radial),
+            half_range: f.field_fit.table_half_range_mm,
+            points: f.field_fit.table_points as usize,
+        };
+        let geometric = CouplingTable::geometric(&geometry);
+        let geometric_peak = geometric.peak();
+        let r = f.coil.arm_radius_mm;
+        let resistance = f.coil.resistance_ohm;
+        let fit = &f.field_fit;
+        let (a, b) = prescribed_terms(
+            &geometric,
+            fit.y_max_mm,
+            fit.coil_frequency_hz,
+            fit.voltage_v,
+            resistance,
+        );
+        let scale = match f.field_fit.b_scale {
+            BScale::Value(v) => v,
+            BScale::Keyword(_) => {
+                // P_mech(c) = c·A − c²·B: take the smaller root (the weak-coupling branch the
+                // paper's numbers lie on: heat ≫ mechanical power).
+                let disc = a * a - 4.0 * b * fit.p_mech_mw;
+                if disc < 0.0 || b <= 0.0 {
+                    return Err(ParamError::Fit(format!(
+                        "no B(y) scale gives P_mech = {} mW under the prescribed kinematics \
+                         (the most any scale gives is {:.3} mW)",
+                        fit.p_mech_mw,
+                        a * a / (4.0 * b)
+                    )));
+                }
+                (a - disc.sqrt()) / (2.0 * b)
+            }
+        };
+        let coupling = Arc::new(geometric.scaled(scale));
+        let actuator = Actuator {
+            coupling,
+            resistance,
+            arm_radius: r,
+            voltage: f.drive.voltage_v,
+            drive_frequency: per_ms_from_hz(f.drive.frequency_hz),
+        };
+        let prescribed = prescribed_powers(
+            &actuator,
+            fit.y_max_mm,
+            fit.coil_frequency_hz,
+            fit.voltage_v,
+        );
+        Ok(Self {
+            aero: Aero::new(&f.aero),
+            actuator,
+            losses: Losses::from_power(
+                f.losses.power_mw,
+                rad_per_ms_from_rev_per_s(f.losses.reference_speed_rev_s),
+            ),
+            k_coil: f.titanium_spring.stiffness,
+            k_con: f.steel_spring.stiffness,
+            i_coil: 2.0 * f.coil.mass_mg * r * r,
+            i_wing: f.flywheel.inertia_mg_mm2,
+            geometric_peak,
+            prescribed,
+        })
+    }
+}
+
+/// Quadrature over one period of y = y_max·sin(2πft) with V_s = V·square(2ft): returns
+/// (A, B) with P_mech(c) = c·A − c²·B for a coupling c·κ(y), mW.
+fn prescribed_terms(
+    kappa: &CouplingTable,
+    y_max: f64,
+    f_hz: f64,
+    v: f64,
+    r_ohm: f64,
+) -> (f64, f64) {
+    let (mut a, mut b) = (0.0, 0.0);
+    prescribed_quadrature(y_max, f_hz, |y, ydot, sign, w| {
+        let emf = kappa.eval(y) * ydot;
+        a += w * sign * v * emf;
+        b += w * emf * emf;
+    });
+    (1000.0 * a / r_ohm, 1000.0 * b / r_ohm)
+}
+
+/// Computes the mean powers of the prescribed kinematics of §II-B for this actuator.
+#[must_use]
+pub fn prescribed_powers(act: &Actuator, y_max: f64, f_hz: f64, v: f64) -> PrescribedPowers {
+    let mut p = PrescribedPowers {
+        p_mech: 0.0,
+        p_heat: 0.0,
+        p_net: 0.0,
+    };
+    prescribed_quadrature(y_max, f_hz, |y, ydot, sign, w| {
+        let e = act.electrical_with_coupling(act.coupling.eval(y), ydot / act.arm_radius, sign * v);
+        p.p_mech += w * e.p_mech;
+        p.p_heat += w * e.p_heat;
+        p.p_net += w * e.p_net;
+    });
+    p
+}
+
+/// Visits Gauss–Legendre points of one coil period as (y mm, ẏ mm/ms, supply sign, weight), the
+/// weights summing to 1. The period is split into its four quarters because the square wave
+/// `square(2ft)` switches at each (+ in the 1st and 3rd quarter, − in the 2nd and 4th).
+fn prescribed_quadrature(y_max: f64, f_hz: f64, mut visit: impl FnMut(f64, f64, f64, f64)) {
+    let nodes = field::gauss_legendre(64);
+    let w_coil = 2.0 * std::f64::consts::PI * per_ms_from_hz(f_hz);
+    let quarter = 0.25 / per_ms_from_hz(f_hz);
+    for q in 0..4 {
+        let sign = if q % 2 == 0 { 1.0 } else { -1.0 };
+        for &(x, w) in &nodes {
+            let t = quarter * (q as f64 + 0.5 * (x + 1.0));
+            let (s, c) = (w_coil * t).sin_cos();
+            // Each quarter's weights sum to 2; four quarters → divide by 8.
+            visit(y_max * s, y_max * w_coil * c, sign, w / 8.0);
+        }
+    }
+}

@@ -1,0 +1,315 @@
+//! The robot file as written: serde structs mirroring `assets/*.toml`, unknown keys rejected.
+//!
+//! Every field is in the house units of DESIGN.md §1 unless its name carries a unit. These structs are
+//! only *read*; [`crate::params::Robot`] is what the models use, after [`RobotFile::validate`].
+
+use serde::{Deserialize, Serialize};
+
+/// The whole robot file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct RobotFile {
+    /// Free-text name of this robot, printed in reports.
+    pub name: String,
+    pub aero: AeroParams,
+    pub coil: CoilParams,
+    pub magnet: MagnetParams,
+    pub drive: DriveParams,
+    pub field_fit: FieldFitParams,
+    pub titanium_spring: TitaniumSpringParams,
+    pub flywheel: FlywheelParams,
+    pub ratchet: RatchetParams,
+    pub steel_spring: SteelSpringParams,
+    pub losses: LossParams,
+    pub structure: StructureParams,
+    pub simulation: SimulationParams,
+    /// Rigid-body model settings (issue 3); absent means the defaults.
+    #[serde(default)]
+    pub rigid: RigidParams,
+    /// Dimensions used only for drawing (issue 4); absent means the defaults.
+    #[serde(default)]
+    pub geometry: GeometryParams,
+}
+
+/// Wing aerodynamics, paper §II-A Eq. (1)–(4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroParams {
+    /// Air density ρ_air, mg/mm³ (§II-A: 1.22 kg/m³ = 1.22e-3 mg/mm³).
+    pub air_density_mg_per_mm3: f64,
+    /// Length R of one wing from the spin axis, mm (§II-A: 20).
+    pub wing_length_mm: f64,
+    /// Aspect ratio A_r, so the wing chord is R/A_r (§II-A: 4).
+    pub aspect_ratio: f64,
+    /// Angle of attack α, degrees (§II-A: 30).
+    pub angle_of_attack_deg: f64,
+    /// Centre of pressure p̂ as a fraction of R (§II-A: 0.46).
+    pub center_of_pressure: f64,
+    /// Amplitude of C_L = a·sin 2α (§II-A Eq. 2: 1.8).
+    pub lift_coefficient_amplitude: f64,
+    /// Offset of C_D = c − d·cos 2α (§II-A Eq. 2: 1.9).
+    pub drag_coefficient_offset: f64,
+    /// Amplitude d of C_D = c − d·cos 2α (§II-A Eq. 2: 1.5).
+    pub drag_coefficient_amplitude: f64,
+    /// Number of wings (§II-A Eq. 1: 2).
+    pub wing_count: u32,
+}
+
+/// The moving coil and its arm, §II-B, §II-C, Table III.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilParams {
+    /// Winding layers along the coil axis (§II-B: 48 of the 48 × 8).
+    pub turns_axial: u32,
+    /// Winding layers across the winding (§II-B: 8 of the 48 × 8).
+    pub turns_radial: u32,
+    /// Copper wire diameter, mm (§II-B: 0.025).
+    pub wire_diameter_mm: f64,
+    /// Winding inner diameter, mm (§II-B: 1.9).
+    pub inner_diameter_mm: f64,
+    /// Winding outer diameter, mm (§II-B: 2.45).
+    pub outer_diameter_mm: f64,
+    /// Winding height along the coil axis, mm (§II-B: 1.6).
+    pub height_mm: f64,
+    /// Coil resistance R_coil, Ω (§II-B: 108).
+    pub resistance_ohm: f64,
+    /// The paper's r_coil,avg in l_coil = 2π r_coil,avg, mm (§II-B: 2.2). Reported only.
+    pub paper_average_radius_mm: f64,
+    /// Radius r of the coil's arc about the spin axis, mm (§II-B: 4).
+    pub arm_radius_mm: f64,
+    /// Coil mass, mg (Table III: 13).
+    pub mass_mg: f64,
+    /// Dead (balancing) coil mass, mg (Table III: 13).
+    pub dead_coil_mass_mg: f64,
+}
+
+/// The fixed NdFeB magnet, §II-B, Table III.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MagnetParams {
+    /// Grade, for reports (§II-B: N52).
+    pub grade: String,
+    /// Diameter, mm (§II-B: 1.6).
+    pub diameter_mm: f64,
+    /// Height along the magnetisation, mm (§II-B: 1.6).
+    pub height_mm: f64,
+    /// Remanence B_r, tesla (chosen: 1.45, N52 spans 1.42–1.48).
+    pub remanence_t: f64,
+    /// Magnet mass, mg (Table III: 24).
+    pub mass_mg: f64,
+}
+
+/// The square-wave voltage drive, §II-B Eq. (6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveParams {
+    /// Square-wave amplitude V_max, volts (§II-B: 2.75).
+    pub voltage_v: f64,
+    /// Square-wave frequency 2·f_coil, Hz (§II-B: 500; §III measured resonance 505).
+    pub frequency_hz: f64,
+}
+
+/// How the B(y) scale factor is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum BScale {
+    /// A fixed factor multiplying the geometric field.
+    Value(f64),
+    /// The word `"fit"`: fit the factor to `field_fit.p_mech_mw` under the prescribed kinematics.
+    Keyword(FitKeyword),
+}
+
+/// The only keyword `b_scale` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FitKeyword {
+    /// Fit the factor.
+    Fit,
+}
+
+/// Calibration of B(y) against the prescribed kinematics of §II-B.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldFitParams {
+    /// `"fit"`, or a number that multiplies the geometric B(y).
+    pub b_scale: BScale,
+    /// Prescribed coil amplitude y_max, mm (§II-B: 1.8).
+    pub y_max_mm: f64,
+    /// Prescribed coil frequency f_coil, Hz (§II-B: 250).
+    pub coil_frequency_hz: f64,
+    /// Square-wave amplitude during the prescribed motion, volts (§II-B: 2.75).
+    pub voltage_v: f64,
+    /// Target mean mechanical power, mW (§II-B: 8.8).
+    pub p_mech_mw: f64,
+    /// The coupling table spans |y| ≤ this, mm (chosen: 4).
+    pub table_half_range_mm: f64,
+    /// Number of points in the coupling table (chosen: 801).
+    pub table_points: u32,
+}
+
+/// Titanium torsion spring between the support base and the coil rotor, §II-C, Table I.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TitaniumSpringParams {
+    /// Torsional stiffness k_coil, µN·m/rad (§II-C, Table I: 1100).
+    pub stiffness: f64,
+    /// Rotation before failure, degrees (Table I: 36).
+    pub max_rotation_deg: f64,
+    /// Parallel beam segments N (Table I: 8).
+    pub beams: u32,
+    /// Beam length, mm (Table I: 1.83).
+    pub beam_length_mm: f64,
+    /// Beam width, mm (Table I: 0.4).
+    pub beam_width_mm: f64,
+    /// Beam thickness, mm (Table I: 0.1).
+    pub beam_thickness_mm: f64,
+    /// Young's modulus of Ti6Al4V, GPa (§II-C: 114).
+    pub youngs_modulus_gpa: f64,
+    /// Fatigue strain limit (§II-C: 0.0043).
+    pub fatigue_strain: f64,
+    /// Density, mg/mm³ (§II-C: 4.5e-3).
+    pub density_mg_per_mm3: f64,
+    /// Spring mass, mg (Table III: 8).
+    pub mass_mg: f64,
+}
+
+/// The wings as a flywheel, §II-D.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlywheelParams {
+    /// Rotational inertia I_wing of the wing assembly, mg·mm² (§II-D: 5333).
+    pub inertia_mg_mm2: f64,
+    /// Mass of one wing, mg (§II-D: 20).
+    pub wing_mass_mg: f64,
+    /// Aluminium sheet thickness, mm (§II-D: 0.05).
+    pub sheet_thickness_mm: f64,
+    /// Mass of the whole wing assembly, mg (Table III: 47).
+    pub assembly_mass_mg: f64,
+}
+
+/// Which ratchet law couples ring and shaft.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RatchetKind {
+    /// Engages at any relative angle (the reduced model's Eq. 13).
+    Ideal,
+    /// Engages only at tooth positions: backlash up to one tooth pitch.
+    Toothed,
+}
+
+/// The one-way ratchet between the coil's ring and the inner shaft, §II-E.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RatchetParams {
+    /// `ideal` or `toothed`.
+    pub kind: RatchetKind,
+    /// Engagement positions per turn for the toothed variant (§II-E: 10 elastic beams).
+    pub teeth: u32,
+    /// Inner shaft diameter, mm (§II-E: 2.8).
+    pub shaft_diameter_mm: f64,
+    /// Kapton beam thickness, mm (§II-E: 0.013).
+    pub beam_thickness_mm: f64,
+    /// Inner shaft mass, mg (Table III: 7).
+    pub shaft_mass_mg: f64,
+    /// Ring mass, mg (Table III: 1).
+    pub ring_mass_mg: f64,
+}
+
+/// Steel torsion spring between the ratchet's shaft and the flywheel, §II-F, Table II.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteelSpringParams {
+    /// Torsional stiffness k_con in use, µN·m/rad (§II-F: 150 after gluing).
+    pub stiffness: f64,
+    /// Stiffness as designed, µN·m/rad (Table II: 75). Reported only.
+    pub designed_stiffness: f64,
+    /// Rotation before failure, degrees (Table II: 48).
+    pub max_rotation_deg: f64,
+    /// Parallel beam segments N (Table II: 4).
+    pub beams: u32,
+    /// Beams glued (grounded) after fabrication (§II-F: 2).
+    pub glued_beams: u32,
+    /// Beam length, mm (Table II: 2.13).
+    pub beam_length_mm: f64,
+    /// Beam width, mm (Table II: 0.29).
+    pub beam_width_mm: f64,
+    /// Beam thickness, mm (Table II: 0.0508).
+    pub beam_thickness_mm: f64,
+    /// Spring mass, mg (Table III: 7).
+    pub mass_mg: f64,
+}
+
+/// Other mechanical losses, a constant torque τ_losses, §II-B and §II-F.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LossParams {
+    /// Power the loss torque drains at the reference speed, mW (§II-B: 6).
+    pub power_mw: f64,
+    /// Wing speed at which `power_mw` is drained, rev/s (§II-A: 47).
+    pub reference_speed_rev_s: f64,
+}
+
+/// Structural numbers that are not part of a moving body, Table III, §II-F.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StructureParams {
+    /// Support base mass, mg (Table III: 13).
+    pub support_base_mass_mg: f64,
+    /// Total robot mass, mg (Table III: 133).
+    pub total_mass_mg: f64,
+    /// Coil angle at which the arm hits the support base, degrees (§II-F: 30).
+    pub max_coil_angle_deg: f64,
+}
+
+/// Simulation settings (none of these are in the paper).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationParams {
+    /// Simulated time, seconds (chosen: 2).
+    pub duration_s: f64,
+    /// Initial coil deflection θ_coil(0), degrees (chosen: 0.1; from exact rest nothing moves).
+    pub initial_coil_angle_deg: f64,
+    /// Relative tolerance of the reduced model's adaptive integrator (chosen: 1e-9).
+    pub rtol: f64,
+    /// Rate at which the trace is sampled, Hz (chosen: 20000).
+    pub output_rate_hz: f64,
+    /// Metrics are taken over the last this many whole coil cycles (chosen: 100).
+    pub steady_cycles: u32,
+    /// Time step of the rigid-body model, µs (chosen: 10).
+    pub rigid_step_us: f64,
+}
+
+/// Settings of the rigid-body model that the reduced model does not need (issue 3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RigidParams {
+    /// Inertia of the ratchet's inner shaft about the spin axis, mg·mm², or negative for "from the
+    /// shaft's shape and Table III mass" (chosen default: 1.0, small, to match the reduced model's
+    /// massless shaft, §II-F).
+    pub shaft_inertia_mg_mm2: f64,
+}
+
+impl Default for RigidParams {
+    fn default() -> Self {
+        Self {
+            shaft_inertia_mg_mm2: 1.0,
+        }
+    }
+}
+
+/// Dimensions used only for drawing the robot (issue 4). None are in the paper unless noted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GeometryParams {
+    /// Ratchet ring outer diameter, mm (not in the paper: chosen to clear the 2.8 mm shaft).
+    pub ring_outer_diameter_mm: f64,
+}
+
+impl Default for GeometryParams {
+    fn default() -> Self {
+        Self {
+            ring_outer_diameter_mm: 4.0,
+        }
+    }
+}

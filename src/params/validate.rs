@@ -1,0 +1,261 @@
+//! Range checks for every field of a [`RobotFile`], each error naming the key path.
+
+use super::file::{BScale, RatchetKind, RobotFile};
+use super::ParamError;
+
+/// Collects the first out-of-range value, with its dotted key path.
+struct Checker {
+    error: Option<ParamError>,
+}
+
+impl Checker {
+    fn fail(&mut self, key: &str, value: String, expected: &str) {
+        if self.error.is_none() {
+            self.error = Some(ParamError::OutOfRange {
+                key: key.to_string(),
+                value,
+                expected: expected.to_string(),
+            });
+        }
+    }
+
+    /// Requires a finite value strictly above zero.
+    fn positive(&mut self, key: &str, v: f64) {
+        if !(v.is_finite() && v > 0.0) {
+            self.fail(key, v.to_string(), "a finite number > 0");
+        }
+    }
+
+    /// Requires a finite value at or above zero.
+    fn non_negative(&mut self, key: &str, v: f64) {
+        if !(v.is_finite() && v >= 0.0) {
+            self.fail(key, v.to_string(), "a finite number ≥ 0");
+        }
+    }
+
+    /// Requires a finite value in the open interval (lo, hi).
+    fn between(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
+        if !(v.is_finite() && v > lo && v < hi) {
+            self.fail(
+                key,
+                v.to_string(),
+                &format!("a number strictly between {lo} and {hi}"),
+            );
+        }
+    }
+
+    /// Requires an integer at or above `lo`.
+    fn at_least(&mut self, key: &str, v: u32, lo: u32) {
+        if v < lo {
+            self.fail(key, v.to_string(), &format!("an integer ≥ {lo}"));
+        }
+    }
+}
+
+/// Checks every field of `f`; the first failure is returned with its key path.
+pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
+    let mut c = Checker { error: None };
+    let a = &f.aero;
+    c.positive("aero.air_density_mg_per_mm3", a.air_density_mg_per_mm3);
+    c.positive("aero.wing_length_mm", a.wing_length_mm);
+    c.positive("aero.aspect_ratio", a.aspect_ratio);
+    c.between("aero.angle_of_attack_deg", a.angle_of_attack_deg, 0.0, 90.0);
+    c.between("aero.center_of_pressure", a.center_of_pressure, 0.0, 1.0);
+    c.non_negative(
+        "aero.lift_coefficient_amplitude",
+        a.lift_coefficient_amplitude,
+    );
+    c.non_negative("aero.drag_coefficient_offset", a.drag_coefficient_offset);
+    c.non_negative(
+        "aero.drag_coefficient_amplitude",
+        a.drag_coefficient_amplitude,
+    );
+    c.at_least("aero.wing_count", a.wing_count, 1);
+    let cd = a.drag_coefficient_offset
+        - a.drag_coefficient_amplitude * (2.0 * a.angle_of_attack_deg.to_radians()).cos();
+    if cd <= 0.0 && c.error.is_none() {
+        c.fail(
+            "aero.drag_coefficient_offset",
+            a.drag_coefficient_offset.to_string(),
+            "C_D = offset − amplitude·cos 2α > 0",
+        );
+    }
+
+    let k = &f.coil;
+    c.at_least("coil.turns_axial", k.turns_axial, 1);
+    c.at_least("coil.turns_radial", k.turns_radial, 1);
+    c.positive("coil.wire_diameter_mm", k.wire_diameter_mm);
+    c.positive("coil.inner_diameter_mm", k.inner_diameter_mm);
+    c.positive("coil.outer_diameter_mm", k.outer_diameter_mm);
+    if k.outer_diameter_mm <= k.inner_diameter_mm {
+        c.fail(
+            "coil.outer_diameter_mm",
+            k.outer_diameter_mm.to_string(),
+            "larger than coil.inner_diameter_mm",
+        );
+    }
+    c.positive("coil.height_mm", k.height_mm);
+    c.positive("coil.resistance_ohm", k.resistance_ohm);
+    c.positive("coil.paper_average_radius_mm", k.paper_average_radius_mm);
+    c.positive("coil.arm_radius_mm", k.arm_radius_mm);
+    c.positive("coil.mass_mg", k.mass_mg);
+    c.non_negative("coil.dead_coil_mass_mg", k.dead_coil_mass_mg);
+
+    let m = &f.magnet;
+    c.positive("magnet.diameter_mm", m.diameter_mm);
+    c.positive("magnet.height_mm", m.height_mm);
+    c.positive("magnet.remanence_t", m.remanence_t);
+    c.positive("magnet.mass_mg", m.mass_mg);
+    if m.diameter_mm >= k.inner_diameter_mm {
+        c.fail(
+            "magnet.diameter_mm",
+            m.diameter_mm.to_string(),
+            "smaller than coil.inner_diameter_mm (the magnet sits in the coil's bore)",
+        );
+    }
+
+    c.non_negative("drive.voltage_v", f.drive.voltage_v);
+    c.positive("drive.frequency_hz", f.drive.frequency_hz);
+
+    let ff = &f.field_fit;
+    if let BScale::Value(v) = ff.b_scale {
+        c.positive("field_fit.b_scale", v);
+    }
+    c.positive("field_fit.y_max_mm", ff.y_max_mm);
+    c.positive("field_fit.coil_frequency_hz", ff.coil_frequency_hz);
+    c.positive("field_fit.voltage_v", ff.voltage_v);
+    c.positive("field_fit.p_mech_mw", ff.p_mech_mw);
+    c.positive("field_fit.table_half_range_mm", ff.table_half_range_mm);
+    c.at_least("field_fit.table_points", ff.table_points, 16);
+    if ff.y_max_mm >= ff.table_half_range_mm {
+        c.fail(
+            "field_fit.y_max_mm",
+            ff.y_max_mm.to_string(),
+            "smaller than field_fit.table_half_range_mm",
+        );
+    }
+
+    let ti = &f.titanium_spring;
+    c.positive("titanium_spring.stiffness", ti.stiffness);
+    c.between(
+        "titanium_spring.max_rotation_deg",
+        ti.max_rotation_deg,
+        0.0,
+        180.0,
+    );
+    c.at_least("titanium_spring.beams", ti.beams, 1);
+    c.positive("titanium_spring.beam_length_mm", ti.beam_length_mm);
+    c.positive("titanium_spring.beam_width_mm", ti.beam_width_mm);
+    c.positive("titanium_spring.beam_thickness_mm", ti.beam_thickness_mm);
+    c.positive("titanium_spring.youngs_modulus_gpa", ti.youngs_modulus_gpa);
+    c.between(
+        "titanium_spring.fatigue_strain",
+        ti.fatigue_strain,
+        0.0,
+        1.0,
+    );
+    c.positive("titanium_spring.density_mg_per_mm3", ti.density_mg_per_mm3);
+    c.positive("titanium_spring.mass_mg", ti.mass_mg);
+
+    let fw = &f.flywheel;
+    c.positive("flywheel.inertia_mg_mm2", fw.inertia_mg_mm2);
+    c.positive("flywheel.wing_mass_mg", fw.wing_mass_mg);
+    c.positive("flywheel.sheet_thickness_mm", fw.sheet_thickness_mm);
+    c.positive("flywheel.assembly_mass_mg", fw.assembly_mass_mg);
+
+    let r = &f.ratchet;
+    c.at_least("ratchet.teeth", r.teeth, 1);
+    if r.kind == RatchetKind::Toothed && r.teeth < 1 {
+        c.fail(
+            "ratchet.teeth",
+            r.teeth.to_string(),
+            "≥ 1 for a toothed ratchet",
+        );
+    }
+    c.positive("ratchet.shaft_diameter_mm", r.shaft_diameter_mm);
+    c.positive("ratchet.beam_thickness_mm", r.beam_thickness_mm);
+    c.positive("ratchet.shaft_mass_mg", r.shaft_mass_mg);
+    c.positive("ratchet.ring_mass_mg", r.ring_mass_mg);
+
+    let st = &f.steel_spring;
+    c.positive("steel_spring.stiffness", st.stiffness);
+    c.positive("steel_spring.designed_stiffness", st.designed_stiffness);
+    c.between(
+        "steel_spring.max_rotation_deg",
+        st.max_rotation_deg,
+        0.0,
+        180.0,
+    );
+    c.at_least("steel_spring.beams", st.beams, 1);
+    if st.glued_beams >= st.beams {
+        c.fail(
+            "steel_spring.glued_beams",
+            st.glued_beams.to_string(),
+            "fewer than steel_spring.beams",
+        );
+    }
+    c.positive("steel_spring.beam_length_mm", st.beam_length_mm);
+    c.positive("steel_spring.beam_width_mm", st.beam_width_mm);
+    c.positive("steel_spring.beam_thickness_mm", st.beam_thickness_mm);
+    c.positive("steel_spring.mass_mg", st.mass_mg);
+
+    c.non_negative("losses.power_mw", f.losses.power_mw);
+    c.positive(
+        "losses.reference_speed_rev_s",
+        f.losses.reference_speed_rev_s,
+    );
+
+    let s = &f.structure;
+    c.positive("structure.support_base_mass_mg", s.support_base_mass_mg);
+    c.positive("structure.total_mass_mg", s.total_mass_mg);
+    c.between(
+        "structure.max_coil_angle_deg",
+        s.max_coil_angle_deg,
+        0.0,
+        90.0,
+    );
+
+    let sim = &f.simulation;
+    c.positive("simulation.duration_s", sim.duration_s);
+    if sim.duration_s.is_finite() && sim.duration_s > 600.0 {
+        c.fail(
+            "simulation.duration_s",
+            sim.duration_s.to_string(),
+            "at most 600 s",
+        );
+    }
+    c.between(
+        "simulation.initial_coil_angle_deg",
+        sim.initial_coil_angle_deg,
+        -30.0,
+        30.0,
+    );
+    c.between("simulation.rtol", sim.rtol, 1e-14, 1e-2);
+    c.positive("simulation.output_rate_hz", sim.output_rate_hz);
+    if sim.output_rate_hz.is_finite() && sim.output_rate_hz > 1.0e6 {
+        c.fail(
+            "simulation.output_rate_hz",
+            sim.output_rate_hz.to_string(),
+            "at most 1e6 Hz",
+        );
+    }
+    c.at_least("simulation.steady_cycles", sim.steady_cycles, 1);
+    c.positive("simulation.rigid_step_us", sim.rigid_step_us);
+
+    if !f.rigid.shaft_inertia_mg_mm2.is_finite() || f.rigid.shaft_inertia_mg_mm2 == 0.0 {
+        c.fail(
+            "rigid.shaft_inertia_mg_mm2",
+            f.rigid.shaft_inertia_mg_mm2.to_string(),
+            "a finite number > 0, or < 0 for the shaft's own shape",
+        );
+    }
+    c.positive(
+        "geometry.ring_outer_diameter_mm",
+        f.geometry.ring_outer_diameter_mm,
+    );
+
+    match c.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,1 @@
+//! Plots of traces (PNG and SVG) with a bundled font.

@@ -1,0 +1,429 @@
+//! The paper's reduced model, Eq. (10)–(13), as a hybrid system integrated event by event.
+//!
+//! State `(θ_coil, ω_coil, θ_con, θ_wing, ω_wing)` plus energy quadratures, and two discrete modes:
+//! the ratchet (engaged / free, Eq. 13) and the flywheel's stick rule (moving / stuck). Within a
+//! mode the ODE is smooth; the integrator never steps across a square-wave edge (steps end on
+//! them) and locates mode switches as roots of event functions by re-taking the step to the root:
+//!
+//! | mode            | event function            | switch                              |
+//! |-----------------|---------------------------|-------------------------------------|
+//! | free            | ω_coil − ω_wing ↑ 0       | engage (the ring catches the shaft) |
+//! | engaged         | θ_con ↓ 0                 | release (θ_con never negative)      |
+//! | wing moving     | ω_wing ↓ 0                | stick                               |
+//! | stuck, engaged  | k_con·θ_con − τ_losses ↑ 0 | the spring breaks the wheel free    |
+
+use super::dopri;
+use crate::laws::{Laws, RatchetState};
+use crate::params::Robot;
+use crate::trace::{ModelKind, Sample, Trace};
+
+const TC: usize = 0;
+const WC: usize = 1;
+const TCON: usize = 2;
+const TW: usize = 3;
+const WW: usize = 4;
+const EIN: usize = 5;
+const EHEAT: usize = 6;
+const EAERO: usize = 7;
+const ELOSS: usize = 8;
+const N: usize = 9;
+
+/// Error-control scales of the mechanical states (rad, rad/ms): the error allowed on component i
+/// is rtol·(scale_i + |y_i|). Energy quadratures follow the mechanics and are not controlled.
+const SCALE: [f64; 5] = [1.0, 1.0, 1.0, 1.0, 1.0];
+
+/// Why a simulation stopped without a trace.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The coil swung past the end of the B(y) table: no physical robot gets there.
+    #[error(
+        "the coil swung to {angle_deg:.1}° at t = {t_ms:.3} ms, past the ±{limit_deg:.1}° that \
+         field_fit.table_half_range_mm covers (the titanium spring fails at \
+         titanium_spring.max_rotation_deg); lower drive.voltage_v or check the springs"
+    )]
+    CoilOutOfRange {
+        /// When.
+        t_ms: f64,
+        /// The angle reached.
+        angle_deg: f64,
+        /// The table's limit.
+        limit_deg: f64,
+    },
+    /// The integrator could not keep the error in bounds.
+    #[error("the integrator's step fell below {h_ms:e} ms at t = {t_ms:.6} ms (a stiff or non-finite state); loosen simulation.rtol or check the parameters")]
+    StepUnderflow {
+        /// When.
+        t_ms: f64,
+        /// The step.
+        h_ms: f64,
+    },
+    /// A parameter makes the model unusable (rigid model settings and the like).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// The discrete state of the hybrid system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Mode {
+    ratchet: RatchetState,
+    stuck: bool,
+}
+
+/// Settings of one run (defaults from the robot file's `[simulation]`).
+#[derive(Debug, Clone, Copy)]
+pub struct ReducedSettings {
+    /// Simulated time, ms.
+    pub duration_ms: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Interval between trace samples, ms.
+    pub sample_interval_ms: f64,
+    /// Initial coil angle, rad.
+    pub initial_coil_angle: f64,
+}
+
+impl ReducedSettings {
+    /// The settings the robot file asks for.
+    #[must_use]
+    pub fn from_robot(robot: &Robot) -> Self {
+        let s = &robot.file.simulation;
+        Self {
+            duration_ms: s.duration_s * 1000.0,
+            rtol: s.rtol,
+            sample_interval_ms: 1000.0 / s.output_rate_hz,
+            initial_coil_angle: s.initial_coil_angle_deg.to_radians(),
+        }
+    }
+}
+
+/// Computes the state derivative in a mode with supply `v_s`.
+#[inline(always)]
+fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
+    let act = &l.actuator;
+    let kappa = act.coupling.eval(act.arm_radius * y[TC]);
+    let e = act.electrical_with_coupling(kappa, y[WC], v_s);
+    let engaged = mode.ratchet == RatchetState::Engaged;
+    let tau_con = if engaged { l.k_con * y[TCON] } else { 0.0 };
+    let ww = if mode.stuck { 0.0 } else { y[WW] };
+    let mut d = [0.0; N];
+    d[TC] = y[WC];
+    // Eq. (10): I_coil θ̈_coil = −k_coil θ_coil − k_con θ_con + r·F_coil.
+    d[WC] = (-l.k_coil * y[TC] - tau_con + e.torque) / l.i_coil;
+    // Eq. (13).
+    d[TCON] = mode.ratchet.theta_con_rate(y[WC], ww);
+    d[TW] = ww;
+    // Eq. (11): I_wing θ̈_wing = k_con θ_con − b θ̇² − τ_losses (zero while stuck).
+    d[WW] = if mode.stuck {
+        0.0
+    } else {
+        (tau_con - l.aero.drag_torque(ww) + l.losses.moving_torque(ww)) / l.i_wing
+    };
+    d[EIN] = e.p_net;
+    d[EHEAT] = e.p_heat;
+    d[EAERO] = l.aero.power(ww);
+    d[ELOSS] = if mode.stuck { 0.0 } else { l.losses.power(ww) };
+    d
+}
+
+/// The event functions active in a mode: (which, value). A switch fires when the value crosses
+/// from ≤ 0 to > 0 (each function is written so that its trigger is an upward crossing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Event {
+    Engage,
+    Release,
+    Stick,
+    Unstick,
+}
+
+#[inline]
+fn event_value(l: &Laws, mode: Mode, ev: Event, y: &[f64; N]) -> f64 {
+    match ev {
+        Event::Engage => y[WC] - if mode.stuck { 0.0 } else { y[WW] },
+        Event::Release => -y[TCON],
+        Event::Stick => -y[WW],
+        Event::Unstick => l.k_con * y[TCON] - l.losses.torque,
+    }
+}
+
+fn active_events(mode: Mode) -> ([Event; 2], usize) {
+    let mut ev = [Event::Engage; 2];
+    let mut n = 0;
+    match mode.ratchet {
+        RatchetState::Free => {
+            ev[n] = Event::Engage;
+            n += 1;
+        }
+        RatchetState::Engaged => {
+            ev[n] = Event::Release;
+            n += 1;
+        }
+    }
+    if mode.stuck {
+        if mode.ratchet == RatchetState::Engaged {
+            ev[n] = Event::Unstick;
+            n += 1;
+        }
+    } else {
+        ev[n] = Event::Stick;
+        n += 1;
+    }
+    (ev, n)
+}
+
+/// Builds the trace sample for state `y` at time `t`.
+fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) -> Sample {
+    let e = l.actuator.electrical(y[TC], y[WC], v_s);
+    let engaged = mode.ratchet == RatchetState::Engaged;
+    let ww = if mode.stuck { 0.0 } else { y[WW] };
+    let theta_con = if engaged { y[TCON].max(0.0) } else { 0.0 };
+    Sample {
+        t,
+        theta_coil: y[TC],
+        omega_coil: y[WC],
+        theta_con,
+        theta_shaft: y[TW] + theta_con,
+        theta_wing: y[TW],
+        omega_wing: ww,
+        engaged: mode.ratchet.as_f64(),
+        v_s,
+        v_emf: e.v_emf,
+        current: e.current,
+        p_mech: e.p_mech,
+        p_heat: e.p_heat,
+        p_net: e.p_net,
+        lift: l.aero.lift(ww),
+        drag_torque: l.aero.drag_torque(ww),
+        ratchet_torque: if engaged { l.k_con * theta_con } else { 0.0 },
+        e_in: y[EIN],
+        e_heat: y[EHEAT],
+        e_aero: y[EAERO],
+        e_loss: y[ELOSS],
+        e_kinetic: 0.5 * l.i_coil * y[WC] * y[WC] + 0.5 * l.i_wing * ww * ww,
+        e_spring: 0.5 * l.k_coil * y[TC] * y[TC] + 0.5 * l.k_con * theta_con * theta_con,
+        t_engaged,
+    }
+}
+
+/// Simulates the robot with the settings of its file.
+pub fn simulate(robot: &Robot) -> Result<Trace, SimError> {
+    simulate_with(robot, &ReducedSettings::from_robot(robot), &mut |_| {})
+}
+
+/// Simulates with explicit settings, calling `progress` with the fraction done now and then.
+pub fn simulate_with(
+    robot: &Robot,
+    set: &ReducedSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trace, SimError> {
+    let l: &Laws = &robot.laws;
+    let act = &l.actuator;
+    let half = act.half_period();
+    let t_end = set.duration_ms;
+    let limit = act.coupling.half_range() / act.arm_radius;
+    // Long enough to let the tolerance choose the step, short enough that no event function can
+    // cross zero twice within one step (16 steps per coil cycle at least).
+    let h_max = (2.0 * half / 16.0).min(half);
+    let dt_out = set.sample_interval_ms;
+
+    let mut y = [0.0; N];
+    y[TC] = set.initial_coil_angle;
+    let mut mode = Mode {
+        ratchet: RatchetState::Free,
+        stuck: true,
+    };
+    let mut k_half: u64 = 0;
+    let mut v_s = act.supply_in_half_period(k_half);
+    let mut t = 0.0;
+    let mut h = 1e-3_f64.min(h_max);
+    let n_samples = (t_end / dt_out).floor() as usize + 1;
+    let mut samples = Vec::with_capacity(n_samples);
+    samples.push(sample(l, mode, v_s, 0.0, &y, 0.0));
+    // Engaged time accumulates exactly, step by step (mode switches end steps).
+    let mut t_engaged = 0.0;
+    let mut next_sample = 1usize;
+    let mut f = rhs(l, mode, v_s, &y);
+    let mut steps = 0u64;
+
+    while t < t_end {
+        let t_edge = (k_half + 1) as f64 * half;
+        let t_stop = t_edge.min(t_end);
+        let to_stop = t_stop - t;
+        let hits_stop = h >= to_stop;
+        let h_try = if hits_stop { to_stop } else { h };
+        let sys = |_t: f64, z: &[f64; N]| rhs(l, mode, v_s, z);
+        let st = dopri::step(&sys, t, &y, &f, h_try);
+        let mut err = 0.0_f64;
+        for i in 0..5 {
+            let tol = set.rtol * (SCALE[i] + y[i].abs().max(st.y[i].abs()));
+            err = err.max(st.err[i].abs() / tol);
+        }
+        if !err.is_finite() || err > 1.0 {
+            h = h_try
+                * if err.is_finite() {
+                    (0.9 * err.powf(-0.2)).max(0.2)
+                } else {
+                    0.1
+                };
+            if h < 1e-12 {
+                return Err(SimError::StepUnderflow { t_ms: t, h_ms: h });
+            }
+            continue;
+        }
+        // Earliest event inside the accepted step.
+        let (events, n_ev) = active_events(mode);
+        let mut first: Option<(f64, Event)> = None;
+        for &ev in &events[..n_ev] {
+            let g0 = event_value(l, mode, ev, &y);
+            let g1 = event_value(l, mode, ev, &st.y);
+            if g0 <= 0.0 && g1 > 0.0 {
+                // Locate the crossing on the step's Hermite interpolant (cheap: every event
+                // function is linear in the state), then on the true step from there.
+                let dense = |s: f64| {
+                    let u = s / h_try;
+                    let mut z = [0.0; N];
+                    for i in 0..5 {
+                        z[i] = dopri::hermite(y[i], f[i], st.y[i], st.f[i], h_try, u);
+                    }
+                    event_value(l, mode, ev, &z)
+                };
+                let guess = locate(&dense, 0.0, g0, h_try, g1);
+                let exact = |s: f64| event_value(l, mode, ev, &dopri::step(&sys, t, &y, &f, s).y);
+                // The interpolant's root is within O(h⁵) of the true one: accept it if the true
+                // step there is past the crossing, else bracket the rest of the step.
+                let g_guess = exact(guess);
+                let s = if g_guess > 0.0 {
+                    guess
+                } else {
+                    locate(&exact, guess, g_guess, h_try, g1)
+                };
+                if first.is_none_or(|(fs, _)| s < fs) {
+                    first = Some((s, ev));
+                }
+            }
+        }
+        let (h_taken, y1, f1, event) = match first {
+            Some((s, ev)) if s < h_try => {
+                let st2 = dopri::step(&sys, t, &y, &f, s);
+                (s, st2.y, st2.f, Some(ev))
+            }
+            Some((_, ev)) => (h_try, st.y, st.f, Some(ev)),
+            None => (h_try, st.y, st.f, None),
+        };
+        // Samples inside (t, t + h_taken], in this step's mode.
+        let t1 = if event.is_none() && hits_stop {
+            t_stop
+        } else {
+            t + h_taken
+        };
+        while next_sample < n_samples {
+            let ts = next_sample as f64 * dt_out;
+            if ts > t1 + 1e-12 {
+                break;
+            }
+            let u = ((ts - t) / h_taken).clamp(0.0, 1.0);
+            let mut z = [0.0; N];
+            for i in 0..N {
+                z[i] = dopri::hermite(y[i], f[i], y1[i], f1[i], h_taken, u);
+            }
+            let eng = if mode.ratchet == RatchetState::Engaged {
+                ts - t
+            } else {
+                0.0
+            };
+            samples.push(sample(l, mode, v_s, ts, &z, t_engaged + eng));
+            next_sample += 1;
+        }
+        if mode.ratchet == RatchetState::Engaged {
+            t_engaged += t1 - t;
+        }
+        t = t1;
+        y = y1;
+        let mut changed = false;
+        if let Some(ev) = event {
+            changed = true;
+            match ev {
+                Event::Engage => {
+                    mode.ratchet = RatchetState::Engaged;
+                    y[TCON] = 0.0;
+                }
+                Event::Release => {
+                    mode.ratchet = RatchetState::Free;
+                    y[TCON] = 0.0;
+                }
+                Event::Stick => {
+                    mode.stuck = true;
+                    y[WW] = 0.0;
+                }
+                Event::Unstick => mode.stuck = false,
+            }
+        }
+        if event.is_none() && hits_stop && t_stop == t_edge {
+            k_half += 1;
+            v_s = act.supply_in_half_period(k_half);
+            changed = true;
+        }
+        if y[TC].abs() > limit {
+            return Err(SimError::CoilOutOfRange {
+                t_ms: t,
+                angle_deg: y[TC].to_degrees(),
+                limit_deg: limit.to_degrees(),
+            });
+        }
+        f = if changed { rhs(l, mode, v_s, &y) } else { f1 };
+        let grow = if err > 0.0 {
+            (0.9 * err.powf(-0.2)).min(5.0)
+        } else {
+            5.0
+        };
+        h = (h_try.max(h) * grow).min(h_max);
+        steps += 1;
+        if steps % 4096 == 0 {
+            progress(t / t_end);
+        }
+    }
+    progress(1.0);
+    Ok(Trace {
+        model: ModelKind::Reduced,
+        robot: robot.file.name.clone(),
+        drive_frequency_hz: act.drive_frequency * 1000.0,
+        samples,
+    })
+}
+
+/// Finds where `g` crosses zero upward in the bracket [a, b] (g(a) ≤ 0 < g(b)) by the Illinois
+/// variant of regula falsi; returns the bracket's upper end (where g > 0), so the switch happens
+/// on the far side of the crossing.
+fn locate(g: &impl Fn(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+    let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
+    let tol = 1e-13 * (1.0 + b);
+    let mut side = 0;
+    for _ in 0..100 {
+        if b - a <= tol {
+            break;
+        }
+        let c = if fb != fa {
+            b - fb * (b - a) / (fb - fa)
+        } else {
+            0.5 * (a + b)
+        };
+        let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
+        let fc = g(c);
+        if fc > 0.0 {
+            b = c;
+            fb = fc;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = c;
+            fa = fc;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    b
+}

@@ -1,0 +1,279 @@
+//! Steady-state metrics of a trace over a window of whole coil cycles, and the energy ledger.
+
+use super::{Sample, Trace};
+use crate::units::{grams_per_watt, milligrams_force_from_mn, rev_per_s_from_rad_per_ms};
+use serde::Serialize;
+
+/// Electrical energy in = heat + aero + losses + Δkinetic + Δspring, over the steady window, µJ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Ledger {
+    /// Electrical energy drawn ∫V_s·I dt.
+    pub e_in_uj: f64,
+    /// Joule heat.
+    pub e_heat_uj: f64,
+    /// Aerodynamic work on the wings.
+    pub e_aero_uj: f64,
+    /// Work of the loss torque.
+    pub e_loss_uj: f64,
+    /// Change of kinetic energy.
+    pub d_kinetic_uj: f64,
+    /// Change of spring energy.
+    pub d_spring_uj: f64,
+    /// in − (heat + aero + losses + Δkinetic + Δspring).
+    pub residual_uj: f64,
+    /// |residual| / in.
+    pub residual_relative: f64,
+}
+
+/// Steady-state metrics (over `window_*`) and spin-up, in report units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Start of the steady window, s.
+    pub window_start_s: f64,
+    /// End of the steady window, s.
+    pub window_end_s: f64,
+    /// Whole coil cycles in the window.
+    pub window_cycles: u32,
+    /// Coil oscillation frequency from its zero crossings, Hz (NaN-free: 0 if it does not move).
+    pub coil_frequency_hz: f64,
+    /// Expected coil frequency, half the drive frequency, Hz.
+    pub drive_coil_frequency_hz: f64,
+    /// Mean phase of the coil's upward zero crossing within the drive's coil period, degrees.
+    pub coil_phase_deg: f64,
+    /// Circular spread of that phase over the window, degrees (small when phase-locked).
+    pub coil_phase_spread_deg: f64,
+    /// Coil at the drive frequency within 0.05 Hz with a phase spread under 2°.
+    pub phase_locked: bool,
+    /// Mean wing speed, rev/s (from the wing angle advanced over the window).
+    pub f_wing_rev_s: f64,
+    /// Lowest wing speed in the window, rev/s.
+    pub f_wing_min_rev_s: f64,
+    /// Highest wing speed in the window, rev/s.
+    pub f_wing_max_rev_s: f64,
+    /// Ripple ±(max − min)/(2·mean), percent.
+    pub ripple_pct: f64,
+    /// Fraction of the window with the ratchet engaged.
+    pub engaged_fraction: f64,
+    /// Engaged time per coil cycle, ms.
+    pub engaged_ms_per_cycle: f64,
+    /// Largest coil angle, degrees.
+    pub theta_coil_max_deg: f64,
+    /// Smallest (most negative) coil angle, degrees.
+    pub theta_coil_min_deg: f64,
+    /// |θ_min| − θ_max, degrees (the paper: ≈ 2°).
+    pub theta_coil_asymmetry_deg: f64,
+    /// Largest steel spring deflection, degrees.
+    pub theta_con_max_deg: f64,
+    /// Mean mechanical power, mW.
+    pub p_mech_mw: f64,
+    /// Mean Joule heat, mW.
+    pub p_heat_mw: f64,
+    /// Mean electrical power, mW.
+    pub p_net_mw: f64,
+    /// Mean aerodynamic power, mW.
+    pub p_aero_mw: f64,
+    /// Mean power of the loss torque, mW.
+    pub p_loss_mw: f64,
+    /// Mean lift, mN.
+    pub lift_mn: f64,
+    /// Mean lift, mg-force.
+    pub lift_mg: f64,
+    /// Lift-to-power ratio lift / P_net, g/W.
+    pub lift_to_power_g_per_w: f64,
+    /// Whether the wings spin up (mean speed above 1 rev/s).
+    pub spun_up: bool,
+    /// Time at which the cycle-mean wing speed first reaches 95 % of the steady mean, s.
+    pub t95_s: Option<f64>,
+    /// The coil passes the mechanical stop (structure.max_coil_angle_deg, §II-F).
+    pub coil_hits_stop: bool,
+    /// Energy ledger over the window.
+    pub ledger: Ledger,
+}
+
+/// Refines an extremum found at sample `i` by a parabola through its neighbours.
+fn parabolic_peak(s: &[Sample], i: usize, f: impl Fn(&Sample) -> f64) -> f64 {
+    if i == 0 || i + 1 >= s.len() {
+        return f(&s[i]);
+    }
+    let (a, b, c) = (f(&s[i - 1]), f(&s[i]), f(&s[i + 1]));
+    let denom = a - 2.0 * b + c;
+    if denom.abs() < 1e-300 {
+        return b;
+    }
+    let d = 0.5 * (a - c) / denom;
+    if d.abs() > 1.0 {
+        return b;
+    }
+    b - 0.25 * (a - c) * d
+}
+
+/// Largest value of `f` over `s`, refined by a parabola around the best sample.
+fn refined_max(s: &[Sample], f: impl Fn(&Sample) -> f64 + Copy) -> f64 {
+    let (i, _) = s
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |(bi, bv), (i, x)| {
+            let v = f(x);
+            if v > bv {
+                (i, v)
+            } else {
+                (bi, bv)
+            }
+        });
+    parabolic_peak(s, i, f)
+}
+
+pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64) -> Metrics {
+    let s = &trace.samples;
+    let period = trace.coil_period_ms();
+    let t_end = trace.end_time();
+    let possible = (0.5 * t_end / period).floor().max(1.0) as u32;
+    let cycles = steady_cycles.min(possible).max(1);
+    let t_start = (t_end - f64::from(cycles) * period).max(0.0);
+    let i0 = s.partition_point(|x| x.t < t_start - 1e-9);
+    let win = &s[i0.min(s.len().saturating_sub(1))..];
+    let first = trace.at(t_start);
+    let last = s[s.len() - 1];
+    let dt = (last.t - first.t).max(1e-12);
+    let deg = 180.0_f64 / std::f64::consts::PI;
+
+    // Coil zero crossings (upward) → frequency and phase relative to the drive.
+    let mut crossings = Vec::new();
+    for w in win.windows(2) {
+        if w[0].theta_coil < 0.0 && w[1].theta_coil >= 0.0 {
+            let u = w[0].theta_coil / (w[0].theta_coil - w[1].theta_coil);
+            crossings.push(w[0].t + u * (w[1].t - w[0].t));
+        }
+    }
+    let coil_frequency_hz = if crossings.len() >= 2 {
+        1000.0 * (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0])
+    } else {
+        0.0
+    };
+    let (mut cx, mut cy) = (0.0, 0.0);
+    for &t in &crossings {
+        let ph = 2.0 * std::f64::consts::PI * (t / period).fract();
+        cx += ph.cos();
+        cy += ph.sin();
+    }
+    let n = crossings.len().max(1) as f64;
+    let r = ((cx / n).powi(2) + (cy / n).powi(2)).sqrt().min(1.0);
+    let coil_phase_deg = cy.atan2(cx).rem_euclid(2.0 * std::f64::consts::PI) * deg;
+    let coil_phase_spread_deg = if crossings.is_empty() {
+        180.0
+    } else {
+        (-2.0 * r.max(1e-300).ln()).max(0.0).sqrt() * deg
+    };
+    let drive_coil_frequency_hz = 0.5 * trace.drive_frequency_hz;
+
+    let omega_mean = (last.theta_wing - first.theta_wing) / dt;
+    let f_wing = rev_per_s_from_rad_per_ms(omega_mean);
+    let f_max = rev_per_s_from_rad_per_ms(refined_max(win, |x| x.omega_wing));
+    let f_min = rev_per_s_from_rad_per_ms(-refined_max(win, |x| -x.omega_wing));
+    let ripple_pct = if f_wing > 0.0 {
+        100.0 * (f_max - f_min) / (2.0 * f_wing)
+    } else {
+        0.0
+    };
+
+    let mean = |f: fn(&Sample) -> f64| -> f64 { (f(&last) - f(&first)) / dt };
+    let p_in = mean(|x| x.e_in);
+    let p_heat = mean(|x| x.e_heat);
+    let p_aero = mean(|x| x.e_aero);
+    let p_loss = mean(|x| x.e_loss);
+    let engaged_fraction = mean(|x| x.t_engaged);
+
+    // Lift is ∝ ω²: average it over the window's samples (trapezoidal).
+    let mut lift_int = 0.0;
+    for w in win.windows(2) {
+        lift_int += 0.5 * (w[0].lift + w[1].lift) * (w[1].t - w[0].t);
+    }
+    let span = (win[win.len() - 1].t - win[0].t).max(1e-12);
+    let lift = lift_int / span;
+
+    // Spin-up: cycle means of the wing speed from the start.
+    let mut t95 = None;
+    if f_wing > 0.0 {
+        let target = 0.95 * omega_mean;
+        let mut prev: Option<(f64, f64)> = None;
+        let mut k = 0.0;
+        while (k + 1.0) * period <= t_end + 1e-9 {
+            let (a, b) = (trace.at(k * period), trace.at((k + 1.0) * period));
+            let w = (b.theta_wing - a.theta_wing) / period;
+            let mid = (k + 0.5) * period;
+            if w >= target {
+                t95 = Some(
+                    match prev {
+                        Some((pt, pw)) if w > pw => pt + (target - pw) / (w - pw) * (mid - pt),
+                        _ => mid,
+                    } / 1000.0,
+                );
+                break;
+            }
+            prev = Some((mid, w));
+            k += 1.0;
+        }
+    }
+
+    let e_in = last.e_in - first.e_in;
+    let e_heat = last.e_heat - first.e_heat;
+    let e_aero = last.e_aero - first.e_aero;
+    let e_loss = last.e_loss - first.e_loss;
+    let d_kin = last.e_kinetic - first.e_kinetic;
+    let d_spring = last.e_spring - first.e_spring;
+    let residual = e_in - (e_heat + e_aero + e_loss + d_kin + d_spring);
+
+    let theta_max = refined_max(win, |x| x.theta_coil) * deg;
+    let theta_min = -refined_max(win, |x| -x.theta_coil) * deg;
+    let lift_to_power = if p_in > 0.0 {
+        grams_per_watt(lift, p_in)
+    } else {
+        0.0
+    };
+    Metrics {
+        window_start_s: first.t / 1000.0,
+        window_end_s: last.t / 1000.0,
+        window_cycles: cycles,
+        coil_frequency_hz,
+        drive_coil_frequency_hz,
+        coil_phase_deg,
+        coil_phase_spread_deg,
+        phase_locked: (coil_frequency_hz - drive_coil_frequency_hz).abs() < 0.05
+            && coil_phase_spread_deg < 2.0,
+        f_wing_rev_s: f_wing,
+        f_wing_min_rev_s: f_min,
+        f_wing_max_rev_s: f_max,
+        ripple_pct,
+        engaged_fraction,
+        engaged_ms_per_cycle: engaged_fraction * period,
+        theta_coil_max_deg: theta_max,
+        theta_coil_min_deg: theta_min,
+        theta_coil_asymmetry_deg: theta_min.abs() - theta_max,
+        theta_con_max_deg: refined_max(win, |x| x.theta_con) * deg,
+        p_mech_mw: p_in - p_heat,
+        p_heat_mw: p_heat,
+        p_net_mw: p_in,
+        p_aero_mw: p_aero,
+        p_loss_mw: p_loss,
+        lift_mn: lift,
+        lift_mg: milligrams_force_from_mn(lift),
+        lift_to_power_g_per_w: lift_to_power,
+        spun_up: f_wing > 1.0,
+        t95_s: t95,
+        coil_hits_stop: theta_max.max(theta_min.abs()) > max_coil_angle_deg,
+        ledger: Ledger {
+            e_in_uj: e_in,
+            e_heat_uj: e_heat,
+            e_aero_uj: e_aero,
+            e_loss_uj: e_loss,
+            d_kinetic_uj: d_kin,
+            d_spring_uj: d_spring,
+            residual_uj: residual,
+            residual_relative: if e_in.abs() > 0.0 {
+                residual.abs() / e_in.abs()
+            } else {
+                0.0
+            },
+        },
+    }
+}

@@ -1,0 +1,129 @@
+//! Time series of a simulation: the [`Trace`] both models produce, and its [`Metrics`].
+
+mod metrics;
+mod sample;
+
+pub use self::metrics::{Ledger, Metrics};
+pub use self::sample::{Column, Sample, COLUMNS};
+
+use std::io::Write;
+
+/// Which model produced a trace.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    /// The paper's reduced ODE model, Eq. (10)–(13).
+    Reduced,
+    /// The rigid-body model in rapier3d.
+    Rigid,
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Reduced => "reduced",
+            Self::Rigid => "rigid",
+        })
+    }
+}
+
+/// A simulation's time series: samples at a fixed rate, plus what is needed to read them.
+#[derive(Debug, Clone)]
+pub struct Trace {
+    /// The model that produced it.
+    pub model: ModelKind,
+    /// Name of the robot simulated.
+    pub robot: String,
+    /// Square-wave drive frequency, Hz (the coil is expected at half of it).
+    pub drive_frequency_hz: f64,
+    /// Samples, time increasing, starting at t = 0.
+    pub samples: Vec<Sample>,
+}
+
+impl Trace {
+    /// The coil period expected from the drive (2 / f_drive), ms.
+    #[must_use]
+    pub fn coil_period_ms(&self) -> f64 {
+        2000.0 / self.drive_frequency_hz
+    }
+
+    /// The last sample's time, ms.
+    #[must_use]
+    pub fn end_time(&self) -> f64 {
+        self.samples.last().map_or(0.0, |s| s.t)
+    }
+
+    /// Samples the trace at time `t` (ms), interpolating continuous channels linearly between the
+    /// two neighbouring samples; the ratchet state is taken from the earlier one, so a pose is
+    /// never blended across an engage or release. `t` is clamped to the trace.
+    #[must_use]
+    pub fn at(&self, t: f64) -> Sample {
+        let s = &self.samples;
+        if s.is_empty() {
+            return Sample::default();
+        }
+        if t <= s[0].t {
+            return s[0];
+        }
+        if t >= s[s.len() - 1].t {
+            return s[s.len() - 1];
+        }
+        let i = s.partition_point(|x| x.t <= t) - 1;
+        let (a, b) = (&s[i], &s[i + 1]);
+        let u = (t - a.t) / (b.t - a.t);
+        let l = |x: f64, y: f64| x + (y - x) * u;
+        Sample {
+            t,
+            theta_coil: l(a.theta_coil, b.theta_coil),
+            omega_coil: l(a.omega_coil, b.omega_coil),
+            theta_con: l(a.theta_con, b.theta_con),
+            theta_shaft: l(a.theta_shaft, b.theta_shaft),
+            theta_wing: l(a.theta_wing, b.theta_wing),
+            omega_wing: l(a.omega_wing, b.omega_wing),
+            engaged: a.engaged,
+            v_s: a.v_s,
+            v_emf: l(a.v_emf, b.v_emf),
+            current: l(a.current, b.current),
+            p_mech: l(a.p_mech, b.p_mech),
+            p_heat: l(a.p_heat, b.p_heat),
+            p_net: l(a.p_net, b.p_net),
+            lift: l(a.lift, b.lift),
+            drag_torque: l(a.drag_torque, b.drag_torque),
+            ratchet_torque: l(a.ratchet_torque, b.ratchet_torque),
+            e_in: l(a.e_in, b.e_in),
+            e_heat: l(a.e_heat, b.e_heat),
+            e_aero: l(a.e_aero, b.e_aero),
+            e_loss: l(a.e_loss, b.e_loss),
+            e_kinetic: l(a.e_kinetic, b.e_kinetic),
+            e_spring: l(a.e_spring, b.e_spring),
+            t_engaged: l(a.t_engaged, b.t_engaged),
+        }
+    }
+
+    /// Writes the trace as CSV (header of `name_unit` columns; values as the shortest text of
+    /// their f32 rounding, so files are compact and byte-identical for identical traces).
+    pub fn write_csv(&self, mut w: impl Write) -> std::io::Result<()> {
+        let header: Vec<&str> = COLUMNS.iter().map(|c| c.header).collect();
+        writeln!(w, "{}", header.join(","))?;
+        let mut line = String::with_capacity(256);
+        for s in &self.samples {
+            line.clear();
+            for (i, c) in COLUMNS.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                use std::fmt::Write as _;
+                let _ = write!(line, "{}", (c.get)(s) as f32);
+            }
+            line.push('\n');
+            w.write_all(line.as_bytes())?;
+        }
+        Ok(())
+    }
+
+    /// Computes the steady-state metrics over the last `steady_cycles` coil cycles.
+    #[must_use]
+    pub fn metrics(&self, steady_cycles: u32, max_coil_angle_deg: f64) -> Metrics {
+        metrics::compute(self, steady_cycles, max_coil_angle_deg)
+    }
+}
