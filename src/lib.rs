@@ -27,6 +27,7 @@
 pub mod cli;
 pub mod laws;
 pub mod output;
+pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod reduced;

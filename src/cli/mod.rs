@@ -4,6 +4,7 @@
 //! adapter), 1 anything else.
 
 mod common;
+mod plot;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,10 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one robot with one model: writes DIR/trace.csv and DIR/metrics.json.
     Simulate(simulate::SimulateArgs),
+    /// Plot the paper's Fig. 5 (dynamics) and Fig. 3 (back-emf, current) as PNG and SVG.
+    Plot(plot::PlotArgs),
+    /// Print every number in the paper's text beside what spinwing computes.
+    Paper(plot::PaperArgs),
 }
 
 /// Parses the command line and runs the command.
@@ -38,8 +43,10 @@ pub fn run() -> anyhow::Result<ExitCode> {
         }
     };
     match cli.command {
-        Command::Simulate(a) => simulate::run(&a),
-    }?;
+        Command::Simulate(a) => simulate::run(&a)?,
+        Command::Plot(a) => drop(plot::run_plot(&a)?),
+        Command::Paper(a) => drop(plot::run_paper(&a)?),
+    };
     Ok(ExitCode::SUCCESS)
 }
 

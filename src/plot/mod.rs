@@ -1,1 +1,276 @@
-//! Plots of traces (PNG and SVG) with a bundled font.
+//! Plots of traces (PNG and SVG) with the bundled DejaVu Sans font: the paper's Fig. 5 and Fig. 3,
+//! and a small multi-panel line-chart [`Figure`] other commands reuse.
+
+mod paper_figures;
+
+pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
+
+use anyhow::{anyhow, Context};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+/// The bundled font (no system font lookup).
+pub static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Registers the bundled font as plotters' `sans-serif` (once per process).
+pub fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        for style in [
+            FontStyle::Normal,
+            FontStyle::Bold,
+            FontStyle::Italic,
+            FontStyle::Oblique,
+        ] {
+            // The font is embedded at compile time and known good: failure is a build defect.
+            plotters::style::register_font("sans-serif", style, FONT)
+                .unwrap_or_else(|_| panic!("bundled font assets/fonts/DejaVuSans.ttf is invalid"));
+        }
+    });
+}
+
+/// One line of a panel.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Line colour.
+    pub color: RGBColor,
+    /// (x, y) points, x increasing.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One chart of a figure.
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    /// Title above the chart.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// Fixed x range, else from the data.
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed y range, else from the data (with a margin).
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// A grid of panels.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Title across the top.
+    pub title: String,
+    /// Panel rows.
+    pub rows: usize,
+    /// Panel columns.
+    pub cols: usize,
+    /// Panels, row-major.
+    pub panels: Vec<Panel>,
+    /// Image width, px.
+    pub width: u32,
+    /// Image height, px.
+    pub height: u32,
+}
+
+/// Colours used across the plots.
+pub mod colors {
+    use plotters::style::RGBColor;
+    /// Blue.
+    pub const BLUE: RGBColor = RGBColor(31, 119, 180);
+    /// Orange.
+    pub const ORANGE: RGBColor = RGBColor(255, 127, 14);
+    /// Green.
+    pub const GREEN: RGBColor = RGBColor(44, 160, 44);
+    /// Red.
+    pub const RED: RGBColor = RGBColor(214, 39, 40);
+    /// Purple.
+    pub const PURPLE: RGBColor = RGBColor(148, 103, 189);
+    /// Grey.
+    pub const GREY: RGBColor = RGBColor(110, 110, 110);
+}
+
+/// Reduces a dense series to at most `2·buckets` points keeping each bucket's min and max, so
+/// ripple envelopes survive decimation.
+#[must_use]
+pub fn envelope(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)> {
+    if points.len() <= 2 * buckets || buckets == 0 {
+        return points.to_vec();
+    }
+    let per = points.len().div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets);
+    for chunk in points.chunks(per) {
+        let (mut lo, mut hi) = (chunk[0], chunk[0]);
+        for &p in chunk {
+            if p.1 < lo.1 {
+                lo = p;
+            }
+            if p.1 > hi.1 {
+                hi = p;
+            }
+        }
+        if lo.0 <= hi.0 {
+            out.push(lo);
+            out.push(hi);
+        } else {
+            out.push(hi);
+            out.push(lo);
+        }
+    }
+    out
+}
+
+fn range_of(panel: &Panel) -> ((f64, f64), (f64, f64)) {
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for s in &panel.series {
+        for &(x, y) in &s.points {
+            if !(x.is_finite() && y.is_finite()) {
+                continue;
+            }
+            if let Some((a, b)) = panel.x_range {
+                if x < a || x > b {
+                    continue;
+                }
+            }
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if !x0.is_finite() {
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+    }
+    let xr = panel
+        .x_range
+        .unwrap_or((x0, if x1 > x0 { x1 } else { x0 + 1.0 }));
+    let yr = panel.y_range.unwrap_or_else(|| {
+        let pad = if y1 > y0 {
+            0.06 * (y1 - y0)
+        } else {
+            y0.abs().max(1.0) * 0.1
+        };
+        (y0 - pad, y1 + pad)
+    });
+    (xr, yr)
+}
+
+fn draw<DB: DrawingBackend>(
+    fig: &Figure,
+    root: DrawingArea<DB, plotters::coord::Shift>,
+) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing plot: {e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(&fig.title, ("sans-serif", 22).into_font())
+        .map_err(err)?;
+    let areas = root.split_evenly((fig.rows, fig.cols));
+    for (panel, area) in fig.panels.iter().zip(areas) {
+        let ((x0, x1), (y0, y1)) = range_of(panel);
+        let mut chart = ChartBuilder::on(&area)
+            .caption(&panel.title, ("sans-serif", 16).into_font())
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(62)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(&panel.x_label)
+            .y_desc(&panel.y_label)
+            .label_style(("sans-serif", 12).into_font())
+            .axis_desc_style(("sans-serif", 13).into_font())
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(err)?;
+        for s in &panel.series {
+            let color = s.color;
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|&(x, y)| x >= x0 && x <= x1 && y.is_finite())
+                .collect();
+            // Thick polylines through dense zig-zags (ripple envelopes) grow miter spikes: draw
+            // dense series one pixel wide.
+            let width = if pts.len() > 1500 { 1 } else { 2 };
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(width)))
+                .map_err(err)?
+                .label(&s.label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+        }
+        if panel.series.iter().any(|s| !s.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(180, 180, 180))
+                .label_font(("sans-serif", 12).into_font())
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(err)?;
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+impl Figure {
+    /// Renders the figure to PNG bytes.
+    pub fn to_png(&self) -> anyhow::Result<Vec<u8>> {
+        register_font();
+        let mut buf = vec![0u8; (self.width * self.height * 3) as usize];
+        {
+            let root =
+                BitMapBackend::with_buffer(&mut buf, (self.width, self.height)).into_drawing_area();
+            draw(self, root)?;
+        }
+        let img = image::RgbImage::from_raw(self.width, self.height, buf)
+            .ok_or_else(|| anyhow!("plot buffer size mismatch"))?;
+        let mut out = Vec::new();
+        image::codecs::png::PngEncoder::new(&mut out)
+            .write_image(
+                &img,
+                self.width,
+                self.height,
+                image::ExtendedColorType::Rgb8,
+            )
+            .context("encoding plot PNG")?;
+        Ok(out)
+    }
+
+    /// Renders the figure to SVG text.
+    pub fn to_svg(&self) -> anyhow::Result<String> {
+        register_font();
+        let mut s = String::new();
+        {
+            let root =
+                SVGBackend::with_string(&mut s, (self.width, self.height)).into_drawing_area();
+            draw(self, root)?;
+        }
+        Ok(s)
+    }
+
+    /// Writes `stem.png` and `stem.svg` atomically; returns the paths written.
+    pub fn write(&self, stem: &Path) -> anyhow::Result<Vec<PathBuf>> {
+        let png = stem.with_extension("png");
+        let svg = stem.with_extension("svg");
+        crate::output::write_bytes(&png, &self.to_png()?)?;
+        crate::output::write_bytes(&svg, self.to_svg()?.as_bytes())?;
+        Ok(vec![png, svg])
+    }
+}
+
+use image::ImageEncoder as _;

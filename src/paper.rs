@@ -1,0 +1,435 @@
+//! Every number in the paper's text beside what spinwing computes, with a verdict and notes
+//! wherever the paper is internally inconsistent (`spinwing paper`).
+
+use crate::params::Robot;
+use crate::trace::Metrics;
+use crate::units::{grams_per_watt, rad_per_ms_from_rev_per_s};
+
+/// How a computed number relates to the paper's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Equal within the paper's rounding (or 2 %).
+    Match,
+    /// Within 10 %.
+    Close,
+    /// More than 10 % apart.
+    Differs,
+    /// The model was fitted to this number.
+    Fitted,
+    /// The paper's own numbers disagree with each other here.
+    PaperInconsistent,
+}
+
+impl Verdict {
+    fn text(self) -> &'static str {
+        match self {
+            Self::Match => "match",
+            Self::Close => "close",
+            Self::Differs => "DIFFERS",
+            Self::Fitted => "fitted",
+            Self::PaperInconsistent => "paper inconsistent",
+        }
+    }
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Row {
+    /// What is compared.
+    pub quantity: String,
+    /// Where in the paper.
+    pub section: String,
+    /// The paper's number as printed.
+    pub paper: String,
+    /// spinwing's number.
+    pub spinwing: String,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Why, when it is not a plain match.
+    pub note: String,
+}
+
+fn judge(paper: f64, ours: f64, rounding: f64) -> Verdict {
+    let d = (ours - paper).abs();
+    if d <= rounding.max(0.02 * paper.abs()) {
+        Verdict::Match
+    } else if d <= 0.10 * paper.abs() {
+        Verdict::Close
+    } else {
+        Verdict::Differs
+    }
+}
+
+/// Builds the table from the calibrated robot, its steady metrics, and the printed robot's.
+#[must_use]
+pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
+    let l = &cal.laws;
+    let f = &cal.file;
+    let w47 = rad_per_ms_from_rev_per_s(47.0);
+    let mut rows = Vec::new();
+    let mut row = |q: &str, sec: &str, paper: String, ours: String, v: Verdict, note: &str| {
+        rows.push(Row {
+            quantity: q.into(),
+            section: sec.into(),
+            paper,
+            spinwing: ours,
+            verdict: v,
+            note: note.into(),
+        });
+    };
+    let fl = l.aero.lift(w47);
+    row(
+        "lift F_L at 47 rev/s",
+        "§II-A",
+        "1.4 mN".into(),
+        format!("{fl:.3} mN"),
+        judge(1.4, fl, 0.05),
+        "Eq. (1)–(3)",
+    );
+    let fd = l.aero.drag_force(w47);
+    row(
+        "drag F_D at 47 rev/s",
+        "§II-A",
+        "1.0 mN".into(),
+        format!("{fd:.3} mN"),
+        judge(1.0, fd, 0.05),
+        "Eq. (1)–(3); the paper rounds 1.04 to 1.0",
+    );
+    let pa = l.aero.power(w47);
+    row(
+        "P_aero at 47 rev/s",
+        "§II-A",
+        "2.8 mW".into(),
+        format!("{pa:.3} mW"),
+        judge(2.8, pa, 0.05),
+        "Eq. (4)",
+    );
+    row(
+        "drag factor b",
+        "§II-F Eq. 12",
+        "(not printed)".into(),
+        format!("{:.2} µN·m·ms² = {:.4e} N·m·s²", l.aero.b, l.aero.b * 1e-12),
+        Verdict::Match,
+        "b·ω² = p̂R·F_D",
+    );
+    let ti = l.i_coil;
+    row(
+        "I_coil = 2·m_coil·r²",
+        "§II-C",
+        "2·13 mg·(4 mm)²".into(),
+        format!("{ti:.0} mg·mm²"),
+        Verdict::Match,
+        "",
+    );
+    let k250 = ti * (2.0 * std::f64::consts::PI * 0.25).powi(2);
+    row(
+        "k_coil = I_coil(2π·250 Hz)²",
+        "§II-C, Table I",
+        "≈ 1100 µN·m".into(),
+        format!("{k250:.0} µN·m/rad"),
+        Verdict::PaperInconsistent,
+        "the paper's own formula gives 1026, not 1100; the calibrated robot uses 955 (see README)",
+    );
+    let iw = f.flywheel.wing_mass_mg * 2.0 * (2.0 * f.aero.wing_length_mm).powi(2) / 12.0;
+    row(
+        "I_wing = (1/12)(2·20 mg)(2R)²",
+        "§II-D",
+        "5333 mg·mm²".into(),
+        format!("{iw:.0} mg·mm²"),
+        judge(5333.0, iw, 1.0),
+        "",
+    );
+    let ek = 0.5 * l.i_wing * w47 * w47;
+    row(
+        "E_kinetic at 47 rev/s",
+        "§II-D",
+        "233 µJ".into(),
+        format!("{ek:.1} µJ"),
+        judge(233.0, ek, 0.5),
+        "",
+    );
+    let de = 8.8 * 2.0;
+    row(
+        "energy lost in 2 ms at 8.8 mW",
+        "§II-D",
+        "17.8 µJ".into(),
+        format!("{de:.1} µJ"),
+        Verdict::PaperInconsistent,
+        "8.8 mW × 2 ms = 17.6 µJ, not 17.8",
+    );
+    row(
+        "kinetic energy drop in 2 ms",
+        "§II-D",
+        "7.6 %".into(),
+        format!("{:.2} %", 100.0 * de / ek),
+        Verdict::Match,
+        "",
+    );
+    let dv = 100.0 * (1.0 - (1.0 - de / ek).sqrt());
+    row(
+        "speed drop in 2 ms",
+        "§II-D",
+        "3.8 %".into(),
+        format!("{dv:.2} %"),
+        judge(3.8, dv, 0.05),
+        "",
+    );
+    row(
+        "flywheel ripple estimate",
+        "§II-D",
+        "±1.9 %".into(),
+        format!("±{:.2} % (model)", m.ripple_pct),
+        judge(1.9, m.ripple_pct, 0.1),
+        "the estimate assumes a 50/50 engaged duty cycle",
+    );
+    let p = &l.prescribed;
+    row(
+        "P_mech, prescribed kinematics",
+        "§II-B",
+        "8.8 mW".into(),
+        format!(
+            "{:.3} mW (B scale {:.4})",
+            p.p_mech,
+            l.actuator.coupling.scale()
+        ),
+        Verdict::Fitted,
+        "one factor on the geometric B(y) is fitted to this (the paper's FEA field is not given)",
+    );
+    row("P_heat, prescribed kinematics", "§II-B", "51 mW".into(), format!("{:.2} mW", p.p_heat), judge(51.0, p.p_heat, 0.5),
+        "for a ±V square drive no B(y) gives 8.8 / 51 / 59.8 together: P_net = 59.8 would cap P_mech at 8.73");
+    row(
+        "P_net, prescribed kinematics",
+        "§II-B",
+        "59.8 mW".into(),
+        format!("{:.2} mW", p.p_net),
+        judge(59.8, p.p_net, 0.5),
+        "P_mech + P_heat = 8.8 + 51 = 59.8 as printed",
+    );
+    let theta = (f.field_fit.y_max_mm / f.coil.arm_radius_mm).to_degrees();
+    row(
+        "θ_coil for y_max = 1.8 mm",
+        "§II-B",
+        "±26°".into(),
+        format!("±{theta:.2}°"),
+        judge(26.0, theta, 0.5),
+        "y = r·θ with r = 4 mm",
+    );
+    row(
+        "other mechanical losses",
+        "§II-B",
+        "6 mW".into(),
+        format!("{:.3} mW (model, steady)", m.p_loss_mw),
+        judge(6.0, m.p_loss_mw, 0.1),
+        "τ_losses fixed to drain 6 mW at 47 rev/s",
+    );
+    row("coupling κ = B·l·n peak", "§II-B", "(FEA, not printed)".into(), format!("{:.3} N/A at |y| = {:.2} mm (geometric)", l.geometric_peak.1, l.geometric_peak.0), Verdict::Match,
+        "the paper's l_coil = 2π·2.2 mm exceeds the mean turn π·2.175 mm; the fitted scale absorbs it");
+    row(
+        "k_con after gluing",
+        "§II-F",
+        "150 µN·m (2 × 75)".into(),
+        format!("{:.0} µN·m/rad", l.k_con),
+        Verdict::Match,
+        "",
+    );
+    row(
+        "f_wing, steady (calibrated)",
+        "§II-F",
+        "≈ 47.3 rev/s".into(),
+        format!("{:.3} rev/s", m.f_wing_rev_s),
+        judge(47.3, m.f_wing_rev_s, 0.1),
+        "",
+    );
+    row("f_wing, steady (as printed)", "§II-F", "≈ 47.3 rev/s".into(), format!("{:.3} rev/s (coil at {:.1} Hz)", printed.f_wing_rev_s, printed.coil_frequency_hz), Verdict::Differs,
+        "as printed (k_coil 1100) the loaded coil resonates near 266 Hz and a 250 Hz open-loop drive cannot pump it: the wings never turn");
+    row(
+        "flywheel ripple, simulated",
+        "§II-F",
+        "≈ ±2 %".into(),
+        format!("±{:.2} %", m.ripple_pct),
+        judge(2.0, m.ripple_pct, 0.1),
+        "",
+    );
+    row("engaged fraction of a cycle", "§II-F", "≈ 50 % (2 ms)".into(), format!("{:.1} % ({:.2} ms)", 100.0 * m.engaged_fraction, m.engaged_ms_per_cycle), Verdict::PaperInconsistent,
+        "the model (ours and, by DESIGN.md §7, an independent one) engages ≈ 62 %: Fig. 5's θ_con > 0 spans more than half a cycle");
+    row(
+        "|θ_coil,min| − θ_coil,max",
+        "§II-F",
+        "≈ 2°".into(),
+        format!("{:.2}°", m.theta_coil_asymmetry_deg),
+        Verdict::Close,
+        "the sign agrees: the coil loses spring energy while driving the ratchet",
+    );
+    row("θ_coil,max", "§II-F, §III", "< 30° (≈ 26° measured)".into(), format!("{:.2}° (min {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg), Verdict::PaperInconsistent,
+        "≈ 31° of swing is needed to pass 8.9 mW through k_con = 150 at 250 Hz; 26° cannot carry it");
+    row(
+        "lift",
+        "§III, abstract",
+        "> 138 mg (1.35 mN)".into(),
+        format!("{:.1} mg ({:.3} mN)", m.lift_mg, m.lift_mn),
+        if m.lift_mn >= 1.35 {
+            Verdict::Match
+        } else {
+            Verdict::Differs
+        },
+        "",
+    );
+    row(
+        "total power",
+        "abstract",
+        "≈ 60 mW".into(),
+        format!("{:.2} mW", m.p_net_mw),
+        judge(60.0, m.p_net_mw, 2.0),
+        "",
+    );
+    row(
+        "mechanical power, simulated",
+        "abstract",
+        "8.8 mW".into(),
+        format!("{:.3} mW", m.p_mech_mw),
+        judge(8.8, m.p_mech_mw, 0.1),
+        "",
+    );
+    row(
+        "lift-to-power ratio",
+        "abstract, §IV",
+        "2.3 g/W".into(),
+        format!("{:.3} g/W", m.lift_to_power_g_per_w),
+        judge(2.3, m.lift_to_power_g_per_w, 0.1),
+        "",
+    );
+    row(
+        "lift-to-power from the paper's own numbers",
+        "abstract",
+        "2.3 g/W".into(),
+        format!("{:.3} g/W", grams_per_watt(1.35, 59.8)),
+        Verdict::Match,
+        "138 mg / 59.8 mW",
+    );
+    let total: f64 = f.coil.mass_mg
+        + f.coil.dead_coil_mass_mg
+        + f.magnet.mass_mg
+        + f.titanium_spring.mass_mg
+        + f.ratchet.shaft_mass_mg
+        + f.ratchet.ring_mass_mg
+        + f.steel_spring.mass_mg
+        + f.flywheel.assembly_mass_mg
+        + f.structure.support_base_mass_mg;
+    row(
+        "total mass (sum of Table III)",
+        "Table III",
+        "133 mg".into(),
+        format!("{total:.0} mg"),
+        judge(133.0, total, 0.5),
+        "",
+    );
+    row("wing mass", "§II-D, §IV vs Table III", "40 mg (§II-D) / 47 mg (Table III)".into(), format!("{:.0} mg used for I_wing", 2.0 * f.flywheel.wing_mass_mg), Verdict::PaperInconsistent,
+        "Table III's 47 mg wing assembly presumably includes the hub; I_wing uses the 40 mg of §II-D");
+    row(
+        "scaled to 260 mg: lift-to-power",
+        "§IV",
+        "3.6 g/W".into(),
+        format!("{:.2} g/W", 2.3 * 4f64.powf(1.0 / 3.0)),
+        Verdict::Match,
+        "2.3 × (2²)^(1/3) = 3.65",
+    );
+    row(
+        "RoboFly lift-to-power",
+        "§I",
+        "0.6 g/W".into(),
+        format!("{:.2} g/W", 190.0 / 300.0),
+        Verdict::Match,
+        "190 mg / 300 mW",
+    );
+    row(
+        "RoboBee X-wing lift-to-power",
+        "§I",
+        "2.4 g/W".into(),
+        format!("{:.2} g/W", 260.0 / 120.0),
+        Verdict::PaperInconsistent,
+        "260 mg / 120 mW = 2.17 g/W, not 2.4",
+    );
+    row(
+        "coil frequency in the model",
+        "§II-B",
+        "250 Hz".into(),
+        format!(
+            "{:.3} Hz ({})",
+            m.coil_frequency_hz,
+            if m.phase_locked {
+                "phase-locked to the drive"
+            } else {
+                "not locked"
+            }
+        ),
+        judge(250.0, m.coil_frequency_hz, 0.05),
+        "",
+    );
+    row(
+        "measured resonance",
+        "§III",
+        "252.5 Hz (505 Hz drive)".into(),
+        "250 Hz model drive (§II-B)".into(),
+        Verdict::Close,
+        "the robot files drive at §II-B's 500 Hz; set drive.frequency_hz=505 for §III's",
+    );
+    rows
+}
+
+/// Formats rows as a Markdown table.
+#[must_use]
+pub fn markdown(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "| quantity | paper | section | spinwing | verdict | note |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            r.quantity,
+            r.paper,
+            r.section,
+            r.spinwing,
+            r.verdict.text(),
+            r.note
+        ));
+    }
+    s
+}
+
+/// Formats rows as aligned text for a terminal (notes on their own line).
+#[must_use]
+pub fn text(rows: &[Row]) -> String {
+    let w0 = rows
+        .iter()
+        .map(|r| r.quantity.chars().count())
+        .max()
+        .unwrap_or(0);
+    let w1 = rows
+        .iter()
+        .map(|r| r.paper.chars().count())
+        .max()
+        .unwrap_or(0);
+    let w2 = rows
+        .iter()
+        .map(|r| r.spinwing.chars().count())
+        .max()
+        .unwrap_or(0);
+    let mut s = format!(
+        "{:<w0$}  {:<w1$}  {:<w2$}  verdict\n",
+        "quantity", "paper", "spinwing"
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "{:<w0$}  {:<w1$}  {:<w2$}  {}\n",
+            r.quantity,
+            r.paper,
+            r.spinwing,
+            r.verdict.text()
+        ));
+        if !r.note.is_empty() && r.verdict != Verdict::Match {
+            s.push_str(&format!("{:w0$}  └ {}\n", "", r.note));
+        }
+    }
+    s
+}
