@@ -1,1 +1,19 @@
-fn main() {}
+//! 1 s of physical time of the calibrated robot with the reduced model, at the accuracy the tests
+//! check (rtol of the robot file, 10 kHz trace). Target ≤ 5 ms (issue 2).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use spinwing::params::Robot;
+
+fn bench(c: &mut Criterion) {
+    let robot = Robot::load("calibrated", &["simulation.duration_s=1".into()]).unwrap();
+    c.bench_function("reduced: 1 s of the calibrated robot (incl. trace)", |b| {
+        b.iter(|| spinwing::reduced::simulate(&robot).unwrap())
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30);
+    targets = bench
+}
+criterion_main!(benches);

@@ -1,1 +1,6 @@
+//! spinwing's integration tests: one binary, a module per area.
 
+mod cli;
+mod laws;
+mod params;
+mod reduced;

@@ -57,6 +57,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
         c.is::<BadInput>()
             || c.is::<crate::params::ParamError>()
             || c.is::<crate::reduced::SimError>()
+            || c.is::<crate::output::UnwritableDir>()
     });
     if bad_input {
         2

@@ -15,7 +15,7 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
     pub model: ModelKind,
     /// Simulated time, seconds (default: the robot file's simulation.duration_s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Output folder.
     #[arg(long, default_value = "renders/simulate")]

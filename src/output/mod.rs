@@ -43,21 +43,25 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     write_atomic(path, |w| Ok(w.write_all(bytes)?))
 }
 
+/// The output folder cannot be created or written (bad input: exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("output folder {path} cannot be used ({cause}); choose another with --out")]
+pub struct UnwritableDir {
+    /// The folder.
+    pub path: String,
+    /// The operating system's reason.
+    pub cause: String,
+}
+
 /// Creates `dir` (and parents) and checks it is writable, naming the fix if it is not.
 pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| {
-        format!(
-            "creating output folder {} (choose another with --out)",
-            dir.display()
-        )
-    })?;
+    let fail = |e: std::io::Error| UnwritableDir {
+        path: dir.display().to_string(),
+        cause: e.to_string(),
+    };
+    std::fs::create_dir_all(dir).map_err(fail)?;
     let probe = dir.join(format!(".spinwing-write-test-{}", std::process::id()));
-    std::fs::write(&probe, b"").with_context(|| {
-        format!(
-            "output folder {} is not writable (choose another with --out)",
-            dir.display()
-        )
-    })?;
+    std::fs::write(&probe, b"").map_err(fail)?;
     let _ = std::fs::remove_file(probe);
     Ok(())
 }

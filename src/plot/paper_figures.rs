@@ -16,7 +16,8 @@ pub fn fig5_dynamics(trace: &Trace) -> Figure {
     let chan = |f: &dyn Fn(&crate::trace::Sample) -> f64| -> Vec<(f64, f64)> {
         s.iter().map(|x| (x.t / 1000.0, f(x))).collect()
     };
-    let rows: [(&str, &str, Vec<(f64, f64)>, plotters::style::RGBColor); 3] = [
+    type Row<'a> = (&'a str, &'a str, Vec<(f64, f64)>, plotters::style::RGBColor);
+    let rows: [Row; 3] = [
         (
             "θ_coil",
             "θ_coil (°)",

@@ -1,0 +1,182 @@
+//! The `spinwing` binary end to end: simulate on the paper's robot, determinism, bad input.
+
+use std::path::Path;
+use std::process::Command;
+
+fn spinwing() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_spinwing"))
+}
+
+#[test]
+fn simulate_writes_trace_and_metrics_deterministically() {
+    //! `simulate` writes trace.csv and metrics.json; running it twice gives byte-identical CSV.
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = Vec::new();
+    for run in ["a", "b"] {
+        let out = dir.path().join(run);
+        let o = spinwing()
+            .args([
+                "simulate",
+                "--robot",
+                "calibrated",
+                "--model",
+                "reduced",
+                "--duration",
+                "0.5",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains("f_wing") && stdout.contains("wrote"),
+            "{stdout}"
+        );
+        let m: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
+        assert!(m["f_wing_rev_s"].as_f64().unwrap() > 30.0);
+        csv.push(std::fs::read(out.join("trace.csv")).unwrap());
+    }
+    assert!(csv[0] == csv[1], "trace.csv differs between identical runs");
+    let text = String::from_utf8_lossy(&csv[0]);
+    assert!(text.starts_with("t_ms,theta_coil_deg,"));
+    assert_eq!(
+        text.lines().count(),
+        1 + 5001,
+        "header + 0.5 s at 10 kHz incl. t = 0"
+    );
+}
+
+fn assert_bad_input(args: &[&str], key: &str, out: &Path) {
+    let o = spinwing()
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        stderr.contains(key),
+        "{args:?} should name `{key}`: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!out.join("trace.csv").exists(), "{args:?} wrote a trace");
+}
+
+#[test]
+fn bad_input_exits_2_and_writes_nothing() {
+    //! Each bad input: a message naming the key, exit code 2, and no output file created or
+    //! truncated (an existing trace.csv stays as it was).
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\n[aero\n").unwrap();
+    assert_bad_input(
+        &["simulate", "--robot", bad.to_str().unwrap()],
+        "not valid TOML",
+        &out,
+    );
+    let unknown = dir.path().join("unknown.toml");
+    std::fs::write(
+        &unknown,
+        spinwing::params::PRINTED_TOML.replace("[magnet]\n", "[magnet]\ncolour = 1\n"),
+    )
+    .unwrap();
+    assert_bad_input(
+        &["simulate", "--robot", unknown.to_str().unwrap()],
+        "magnet.colour",
+        &out,
+    );
+    let missing = dir.path().join("missing.toml");
+    std::fs::write(
+        &missing,
+        spinwing::params::PRINTED_TOML.replace("mass_mg = 24.0", ""),
+    )
+    .unwrap();
+    assert_bad_input(
+        &["simulate", "--robot", missing.to_str().unwrap()],
+        "mass_mg",
+        &out,
+    );
+    for (set, key) in [
+        ("coil.mass_mg=-13", "coil.mass_mg"),
+        ("coil.resistance_ohm=0", "coil.resistance_ohm"),
+        ("steel_spring.stiffness=-1", "steel_spring.stiffness"),
+        (
+            "aero.air_density_mg_per_mm3=nan",
+            "aero.air_density_mg_per_mm3",
+        ),
+        ("simulation.duration_s=0", "simulation.duration_s"),
+    ] {
+        assert_bad_input(&["simulate", "--set", set], key, &out);
+    }
+    assert_bad_input(
+        &["simulate", "--duration", "-1"],
+        "simulation.duration_s",
+        &out,
+    );
+
+    // An existing output is neither truncated nor replaced by a failing run.
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("trace.csv"), b"old").unwrap();
+    let o = spinwing()
+        .args(["simulate", "--set", "coil.mass_mg=0", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read(out.join("trace.csv")).unwrap(), b"old");
+}
+
+#[test]
+fn unwritable_output_folder_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("plain-file");
+    std::fs::write(&file, b"").unwrap();
+    let o = spinwing()
+        .args(["simulate", "--duration", "0.1", "--out"])
+        .arg(file.join("sub"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--out"), "{stderr}");
+}
+
+#[test]
+fn paper_and_plot_commands_write_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = spinwing()
+        .args(["paper", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(dir.path().join("paper.md")).unwrap();
+    assert!(md.contains("E_kinetic") && md.contains("paper inconsistent"));
+    let o = spinwing()
+        .args(["plot", "--duration", "0.3", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "fig5-dynamics.png",
+        "fig5-dynamics.svg",
+        "fig3-back-emf.png",
+        "fig3-back-emf.svg",
+    ] {
+        let p = dir.path().join(f);
+        assert!(
+            std::fs::metadata(&p)
+                .map(|m| m.len() > 1000)
+                .unwrap_or(false),
+            "{f}"
+        );
+    }
+    let img = image::open(dir.path().join("fig5-dynamics.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (1400, 1000));
+}

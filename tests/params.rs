@@ -1,0 +1,95 @@
+//! Robot files: both presets load, they differ only where calibration requires, and bad input is
+//! rejected with the key named.
+
+use spinwing::params::{ParamError, Robot, CALIBRATED_TOML, PRINTED_TOML};
+
+fn err(text: &str, set: &[&str]) -> String {
+    let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+    match Robot::from_toml("test", text, &set) {
+        Ok(_) => panic!("accepted bad input {set:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn presets_differ_only_in_the_calibrated_keys() {
+    //! The calibrated robot is the printed one with k_coil changed (and its name): nothing else.
+    let p = Robot::load("printed", &[]).unwrap();
+    let c = Robot::load("calibrated", &[]).unwrap();
+    let mut p2 = p.file.clone();
+    p2.titanium_spring.stiffness = c.file.titanium_spring.stiffness;
+    p2.name = c.file.name.clone();
+    assert_eq!(p2, c.file);
+    assert_eq!(p.file.titanium_spring.stiffness, 1100.0);
+}
+
+#[test]
+fn every_number_in_the_printed_file_cites_its_source() {
+    //! Each `key = value` line carries a comment citing the paper (§, Table, Eq.) or marking the
+    //! number as chosen / not in the paper.
+    for (name, text) in [("printed", PRINTED_TOML), ("calibrated", CALIBRATED_TOML)] {
+        for line in text.lines() {
+            let l = line.trim();
+            if l.is_empty() || l.starts_with('#') || l.starts_with('[') || l.starts_with("name") {
+                continue;
+            }
+            let comment = l.split_once('#').map(|x| x.1).unwrap_or("");
+            let cited = [
+                "§",
+                "Table",
+                "Eq.",
+                "CHOSEN",
+                "NOT IN THE PAPER",
+                "CALIBRATED",
+            ]
+            .iter()
+            .any(|c| comment.contains(c));
+            assert!(cited, "{name}: uncited value: {l}");
+        }
+    }
+}
+
+#[test]
+fn overrides_apply_and_keep_types() {
+    let r = Robot::load(
+        "calibrated",
+        &["drive.voltage_v=3".into(), "ratchet.kind=toothed".into()],
+    )
+    .unwrap();
+    assert_eq!(r.file.drive.voltage_v, 3.0);
+    assert_eq!(r.file.ratchet.kind, spinwing::params::RatchetKind::Toothed);
+}
+
+#[test]
+fn bad_input_names_the_key() {
+    //! Malformed TOML, unknown key, missing key, non-positive mass / resistance / stiffness, NaN,
+    //! duration ≤ 0: each error names what is wrong.
+    assert!(err("name = [", &[]).contains("not valid TOML"));
+    let unknown = PRINTED_TOML.replace("[coil]\n", "[coil]\nturns = 3\n");
+    assert!(
+        err(&unknown, &[]).contains("coil.turns"),
+        "{}",
+        err(&unknown, &[])
+    );
+    let missing = PRINTED_TOML.replace("resistance_ohm = 108.0", "");
+    let e = err(&missing, &[]);
+    assert!(e.contains("coil") && e.contains("resistance_ohm"), "{e}");
+    for (set, key) in [
+        ("coil.mass_mg=-1", "coil.mass_mg"),
+        ("coil.mass_mg=0", "coil.mass_mg"),
+        ("coil.resistance_ohm=0", "coil.resistance_ohm"),
+        ("titanium_spring.stiffness=-5", "titanium_spring.stiffness"),
+        ("steel_spring.stiffness=0", "steel_spring.stiffness"),
+        ("flywheel.inertia_mg_mm2=nan", "flywheel.inertia_mg_mm2"),
+        ("simulation.duration_s=0", "simulation.duration_s"),
+        ("simulation.duration_s=-1", "simulation.duration_s"),
+        ("drive.voltag=1", "drive.voltag"),
+    ] {
+        let e = err(PRINTED_TOML, &[set]);
+        assert!(e.contains(key), "{set}: {e}");
+    }
+    assert!(matches!(
+        Robot::load("/nonexistent/robot.toml", &[]),
+        Err(ParamError::Io { .. })
+    ));
+}
