@@ -4,6 +4,7 @@
 //! adapter), 1 anything else.
 
 mod common;
+mod demo;
 mod plot;
 mod simulate;
 
@@ -30,6 +31,8 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Print every number in the paper's text beside what spinwing computes.
     Paper(plot::PaperArgs),
+    /// The paper's robot end to end: simulations, plots, tables (and renders) into one folder.
+    Demo(demo::DemoArgs),
 }
 
 /// Parses the command line and runs the command.
@@ -46,6 +49,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Simulate(a) => simulate::run(&a)?,
         Command::Plot(a) => drop(plot::run_plot(&a)?),
         Command::Paper(a) => drop(plot::run_paper(&a)?),
+        Command::Demo(a) => demo::run(&a)?,
     };
     Ok(ExitCode::SUCCESS)
 }

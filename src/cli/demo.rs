@@ -1,0 +1,103 @@
+//! `spinwing demo`: the paper's robot end to end into one folder, with an index (README.md) that
+//! lists and shows every output.
+
+use super::common::RobotArgs;
+use super::plot::{run_paper, run_plot, PaperArgs, PlotArgs};
+use super::simulate::{metrics_of, metrics_table, simulate_model, write_run};
+use crate::output::{ensure_dir, write_bytes};
+use crate::trace::ModelKind;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Output folder.
+    #[arg(long, default_value = "renders")]
+    pub out: PathBuf,
+    /// Simulated time of the main runs, seconds (shorten for a quick look; default 2).
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub duration: f64,
+}
+
+/// One output of the demo, for the index.
+pub struct Entry {
+    /// The file.
+    pub path: PathBuf,
+    /// What it shows.
+    pub what: String,
+}
+
+fn rel(out: &Path, p: &Path) -> String {
+    p.strip_prefix(out).unwrap_or(p).display().to_string()
+}
+
+/// Runs the demo.
+pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
+    let started = std::time::Instant::now();
+    ensure_dir(&a.out)?;
+    let dur = vec![format!("simulation.duration_s={}", a.duration)];
+    let cal = RobotArgs { robot: "calibrated".into(), set: dur.clone() };
+    let printed = RobotArgs { robot: "printed".into(), set: dur.clone() };
+    let mut entries: Vec<Entry> = Vec::new();
+    let mut summary = String::new();
+
+    for (name, args, what) in [
+        ("reduced", &cal, "calibrated robot, reduced model"),
+        ("printed", &printed, "robot as printed, reduced model (does not spin up)"),
+    ] {
+        eprintln!("[demo] simulating the {what} …");
+        let robot = args.load(&[])?;
+        let trace = simulate_model(&robot, ModelKind::Reduced)?;
+        let m = metrics_of(&robot, &trace);
+        let dir = a.out.join(name);
+        write_run(&dir, &trace, &m)?;
+        summary.push_str(&format!("### {what}\n\n```text\n{}```\n\n", metrics_table(&m)));
+        entries.push(Entry { path: dir.join("trace.csv"), what: format!("{what}: every channel at 10 kHz") });
+        entries.push(Entry { path: dir.join("metrics.json"), what: format!("{what}: steady-state metrics and energy ledger") });
+    }
+
+    eprintln!("[demo] plotting …");
+    let plots = run_plot(&PlotArgs {
+        robot: cal.clone(),
+        model: ModelKind::Reduced,
+        duration: Some(a.duration),
+        out: a.out.join("plots"),
+    })?;
+    for p in plots {
+        let what = if p.to_string_lossy().contains("fig5") {
+            "Fig. 5: θ_coil, f_wing, θ_con over the run and the last 3 coil cycles"
+        } else {
+            "Fig. 3: back-emf and coil current over a quarter cycle of the prescribed kinematics"
+        };
+        entries.push(Entry { path: p, what: what.into() });
+    }
+
+    eprintln!("[demo] the paper's numbers …");
+    for p in run_paper(&PaperArgs { set: Vec::new(), out: a.out.clone() })? {
+        entries.push(Entry { path: p, what: "every number in the paper's text beside spinwing's".into() });
+    }
+
+    // The index.
+    let mut md = String::from(
+        "# spinwing demo outputs\n\nWritten by `cargo run --release -- demo` (the paper's robot, calibrated preset, \
+         unless stated). Regenerate with the same command.\n\n## Files\n\n| file | what it shows |\n|---|---|\n",
+    );
+    for e in &entries {
+        let r = rel(&a.out, &e.path);
+        md.push_str(&format!("| [{r}]({r}) | {} |\n", e.what));
+    }
+    md.push_str("\n## Pictures\n\n");
+    for e in entries.iter().filter(|e| e.path.extension().is_some_and(|x| x == "png" || x == "gif")) {
+        let r = rel(&a.out, &e.path);
+        md.push_str(&format!("### {}\n\n![{r}]({r})\n\n", e.what));
+    }
+    md.push_str("## Metrics\n\n");
+    md.push_str(&summary);
+    let index = a.out.join("README.md");
+    write_bytes(&index, md.as_bytes())?;
+    for e in &entries {
+        anyhow::ensure!(e.path.exists(), "demo did not produce {}", e.path.display());
+    }
+    println!("demo finished in {:.1} s: {} files, index {}", started.elapsed().as_secs_f64(), entries.len() + 1, index.display());
+    Ok(())
+}
