@@ -31,5 +31,6 @@ pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod reduced;
+pub mod study;
 pub mod trace;
 pub mod units;

@@ -4,3 +4,4 @@ mod cli;
 mod laws;
 mod params;
 mod reduced;
+mod study;

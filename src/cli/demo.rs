@@ -36,14 +36,24 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     ensure_dir(&a.out)?;
     let dur = vec![format!("simulation.duration_s={}", a.duration)];
-    let cal = RobotArgs { robot: "calibrated".into(), set: dur.clone() };
-    let printed = RobotArgs { robot: "printed".into(), set: dur.clone() };
+    let cal = RobotArgs {
+        robot: "calibrated".into(),
+        set: dur.clone(),
+    };
+    let printed = RobotArgs {
+        robot: "printed".into(),
+        set: dur.clone(),
+    };
     let mut entries: Vec<Entry> = Vec::new();
     let mut summary = String::new();
 
     for (name, args, what) in [
         ("reduced", &cal, "calibrated robot, reduced model"),
-        ("printed", &printed, "robot as printed, reduced model (does not spin up)"),
+        (
+            "printed",
+            &printed,
+            "robot as printed, reduced model (does not spin up)",
+        ),
     ] {
         eprintln!("[demo] simulating the {what} …");
         let robot = args.load(&[])?;
@@ -51,9 +61,18 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         let m = metrics_of(&robot, &trace);
         let dir = a.out.join(name);
         write_run(&dir, &trace, &m)?;
-        summary.push_str(&format!("### {what}\n\n```text\n{}```\n\n", metrics_table(&m)));
-        entries.push(Entry { path: dir.join("trace.csv"), what: format!("{what}: every channel at 10 kHz") });
-        entries.push(Entry { path: dir.join("metrics.json"), what: format!("{what}: steady-state metrics and energy ledger") });
+        summary.push_str(&format!(
+            "### {what}\n\n```text\n{}```\n\n",
+            metrics_table(&m)
+        ));
+        entries.push(Entry {
+            path: dir.join("trace.csv"),
+            what: format!("{what}: every channel at 10 kHz"),
+        });
+        entries.push(Entry {
+            path: dir.join("metrics.json"),
+            what: format!("{what}: steady-state metrics and energy ledger"),
+        });
     }
 
     eprintln!("[demo] plotting …");
@@ -69,12 +88,21 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         } else {
             "Fig. 3: back-emf and coil current over a quarter cycle of the prescribed kinematics"
         };
-        entries.push(Entry { path: p, what: what.into() });
+        entries.push(Entry {
+            path: p,
+            what: what.into(),
+        });
     }
 
     eprintln!("[demo] the paper's numbers …");
-    for p in run_paper(&PaperArgs { set: Vec::new(), out: a.out.clone() })? {
-        entries.push(Entry { path: p, what: "every number in the paper's text beside spinwing's".into() });
+    for p in run_paper(&PaperArgs {
+        set: Vec::new(),
+        out: a.out.clone(),
+    })? {
+        entries.push(Entry {
+            path: p,
+            what: "every number in the paper's text beside spinwing's".into(),
+        });
     }
 
     // The index.
@@ -87,7 +115,10 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         md.push_str(&format!("| [{r}]({r}) | {} |\n", e.what));
     }
     md.push_str("\n## Pictures\n\n");
-    for e in entries.iter().filter(|e| e.path.extension().is_some_and(|x| x == "png" || x == "gif")) {
+    for e in entries
+        .iter()
+        .filter(|e| e.path.extension().is_some_and(|x| x == "png" || x == "gif"))
+    {
         let r = rel(&a.out, &e.path);
         md.push_str(&format!("### {}\n\n![{r}]({r})\n\n", e.what));
     }
@@ -98,6 +129,11 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     for e in &entries {
         anyhow::ensure!(e.path.exists(), "demo did not produce {}", e.path.display());
     }
-    println!("demo finished in {:.1} s: {} files, index {}", started.elapsed().as_secs_f64(), entries.len() + 1, index.display());
+    println!(
+        "demo finished in {:.1} s: {} files, index {}",
+        started.elapsed().as_secs_f64(),
+        entries.len() + 1,
+        index.display()
+    );
     Ok(())
 }

@@ -7,6 +7,7 @@ mod common;
 mod demo;
 mod plot;
 mod simulate;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -31,6 +32,14 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Print every number in the paper's text beside what spinwing computes.
     Paper(plot::PaperArgs),
+    /// Sweep robot-file parameters over a grid in parallel: CSV + plots.
+    Sweep(study::SweepArgs),
+    /// Join the CSVs of `sweep --shard i/n` runs into one.
+    SweepMerge(study::MergeArgs),
+    /// Fit parameters to measured metrics by least squares; writes a new robot file.
+    Calibrate(study::CalibrateArgs),
+    /// Scale the robot geometrically by a mass factor and compare with the paper's §IV claim.
+    Scale(study::ScaleArgs),
     /// The paper's robot end to end: simulations, plots, tables (and renders) into one folder.
     Demo(demo::DemoArgs),
 }
@@ -50,6 +59,10 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Plot(a) => drop(plot::run_plot(&a)?),
         Command::Paper(a) => drop(plot::run_paper(&a)?),
         Command::Demo(a) => demo::run(&a)?,
+        Command::Sweep(a) => drop(study::run_sweep(&a)?),
+        Command::SweepMerge(a) => study::run_merge(&a)?,
+        Command::Calibrate(a) => study::run_calibrate(&a)?,
+        Command::Scale(a) => study::run_scale(&a)?,
     };
     Ok(ExitCode::SUCCESS)
 }
@@ -62,6 +75,8 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
             || c.is::<crate::params::ParamError>()
             || c.is::<crate::reduced::SimError>()
             || c.is::<crate::output::UnwritableDir>()
+            || c.is::<crate::study::sweep::SweepError>()
+            || c.is::<crate::study::calibrate::CalibrateError>()
     });
     if bad_input {
         2

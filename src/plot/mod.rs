@@ -2,6 +2,7 @@
 //! and a small multi-panel line-chart [`Figure`] other commands reuse.
 
 mod paper_figures;
+pub mod sweep;
 
 pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
 
@@ -56,6 +57,8 @@ pub struct Panel {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range, else from the data (with a margin).
     pub y_range: Option<(f64, f64)>,
+    /// Points drawn as dots (not joined), e.g. sweep results.
+    pub scatter: Vec<Series>,
 }
 
 /// A grid of panels.
@@ -212,7 +215,25 @@ where
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
         }
-        if panel.series.iter().any(|s| !s.label.is_empty()) {
+        for s in &panel.scatter {
+            let color = s.color;
+            chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
+                        .map(|&p| Circle::new(p, 4, color.filled())),
+                )
+                .map_err(err)?
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+        }
+        if panel
+            .series
+            .iter()
+            .chain(&panel.scatter)
+            .any(|s| !s.label.is_empty())
+        {
             chart
                 .configure_series_labels()
                 .background_style(WHITE.mix(0.85))

@@ -1,0 +1,380 @@
+//! Least-squares calibration of robot-file parameters to target metrics (bounded
+//! Levenberg–Marquardt after a coarse grid scan, since the wing speed responds to k_coil and the
+//! drive frequency through a narrow resonance and is flat — zero — away from it).
+
+use super::{metric_names, metric_value, Runner};
+use crate::params::Robot;
+use rayon::prelude::*;
+
+/// Why a calibration cannot run (bad input, exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CalibrateError {
+    /// A `--fit` is malformed.
+    #[error("--fit {text}: {message}")]
+    Fit {
+        /// The text.
+        text: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `--target` is malformed or names no metric.
+    #[error("--target {text}: {message}")]
+    Target {
+        /// The text.
+        text: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// A parameter to fit, within bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitParam {
+    /// Dotted robot-file key.
+    pub key: String,
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+}
+
+impl FitParam {
+    /// Parses `key=lo:hi`.
+    pub fn parse(text: &str) -> Result<Self, CalibrateError> {
+        let err = |m: &str| CalibrateError::Fit {
+            text: text.into(),
+            message: m.into(),
+        };
+        let (key, b) = text
+            .split_once('=')
+            .ok_or_else(|| err("expected key=lo:hi"))?;
+        let (lo, hi) = b
+            .split_once(':')
+            .ok_or_else(|| err("expected bounds lo:hi"))?;
+        let lo: f64 = lo
+            .trim()
+            .parse()
+            .map_err(|_| err("lower bound is not a number"))?;
+        let hi: f64 = hi
+            .trim()
+            .parse()
+            .map_err(|_| err("upper bound is not a number"))?;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(err("bounds must be finite with lo < hi"));
+        }
+        Ok(Self {
+            key: key.trim().into(),
+            lo,
+            hi,
+        })
+    }
+}
+
+/// A measured value a metric should reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Target {
+    /// Metric name (a column of `metrics.json`, e.g. `f_wing_rev_s`).
+    pub metric: String,
+    /// Target value.
+    pub value: f64,
+}
+
+impl Target {
+    /// Parses `metric=value`, checking the metric exists.
+    pub fn parse(text: &str) -> Result<Self, CalibrateError> {
+        let err = |m: String| CalibrateError::Target {
+            text: text.into(),
+            message: m,
+        };
+        let (k, v) = text
+            .split_once('=')
+            .ok_or_else(|| err("expected metric=value".into()))?;
+        let value: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| err("value is not a number".into()))?;
+        let metric = k.trim().to_string();
+        let names = metric_names();
+        if !names.contains(&metric) {
+            return Err(err(format!(
+                "no metric `{metric}`; metrics are: {}",
+                names.join(", ")
+            )));
+        }
+        Ok(Self { metric, value })
+    }
+}
+
+/// The outcome of a calibration.
+#[derive(Debug, Clone)]
+pub struct FitResult {
+    /// `(key, fitted value, standard error if determined)`.
+    pub params: Vec<(String, f64, Option<f64>)>,
+    /// `(metric, target, achieved)`.
+    pub residuals: Vec<(String, f64, f64)>,
+    /// ½·Σ relative residual².
+    pub cost: f64,
+    /// Model runs used.
+    pub evaluations: usize,
+    /// The robot with the fitted values.
+    pub robot: Robot,
+}
+
+struct Problem<'a> {
+    base: &'a Robot,
+    params: &'a [FitParam],
+    targets: &'a [Target],
+    runner: &'a Runner<'a>,
+}
+
+impl Problem<'_> {
+    fn x_of(&self, u: &[f64]) -> Vec<f64> {
+        self.params
+            .iter()
+            .zip(u)
+            .map(|(p, &u)| p.lo + u.clamp(0.0, 1.0) * (p.hi - p.lo))
+            .collect()
+    }
+
+    /// Relative residuals at normalised point `u` (a failed or invalid run counts as far off).
+    fn residuals(&self, u: &[f64]) -> Vec<f64> {
+        let x = self.x_of(u);
+        let sets: Vec<String> = self
+            .params
+            .iter()
+            .zip(&x)
+            .map(|(p, v)| format!("{}={v}", p.key))
+            .collect();
+        let metrics = self.base.with_overrides(&sets).ok().and_then(|r| {
+            (self.runner)(&r).ok().map(|t| {
+                t.metrics(
+                    r.file.simulation.steady_cycles,
+                    r.file.structure.max_coil_angle_deg,
+                )
+            })
+        });
+        self.targets
+            .iter()
+            .map(|t| {
+                let scale = if t.value != 0.0 { t.value.abs() } else { 1.0 };
+                match metrics.as_ref().and_then(|m| metric_value(m, &t.metric)) {
+                    Some(v) if v.is_finite() => (v - t.value) / scale,
+                    _ => 10.0,
+                }
+            })
+            .collect()
+    }
+}
+
+fn cost(r: &[f64]) -> f64 {
+    0.5 * r.iter().map(|x| x * x).sum::<f64>()
+}
+
+/// Solves a small dense system by Gaussian elimination with partial pivoting.
+fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
+    let n = b.len();
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[p][c].abs() < 1e-300 {
+            return None;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        let pivot = a[c].clone();
+        for r in c + 1..n {
+            let f = a[r][c] / pivot[c];
+            for (x, p) in a[r].iter_mut().zip(&pivot).skip(c) {
+                *x -= f * p;
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for r in (0..n).rev() {
+        let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (b[r] - s) / a[r][r];
+    }
+    Some(x)
+}
+
+/// Fits `params` so the model's metrics reach `targets`; `grid` points per parameter for the
+/// initial scan (capped so the scan stays under ~400 runs); `tick` is called after each run.
+pub fn calibrate(
+    base: &Robot,
+    params: &[FitParam],
+    targets: &[Target],
+    runner: &Runner<'_>,
+    grid: usize,
+    tick: &(dyn Fn() + Sync),
+) -> anyhow::Result<FitResult> {
+    anyhow::ensure!(!params.is_empty(), "give at least one --fit key=lo:hi");
+    anyhow::ensure!(
+        !targets.is_empty(),
+        "give at least one --target metric=value"
+    );
+    // Every key must exist and accept both bounds.
+    for p in params {
+        for v in [p.lo, p.hi] {
+            base.with_overrides(&[format!("{}={v}", p.key)])?;
+        }
+    }
+    let prob = Problem {
+        base,
+        params,
+        targets,
+        runner,
+    };
+    let n = params.len();
+    let mut evals = 0usize;
+    let per = grid
+        .max(2)
+        .min((400f64.powf(1.0 / n as f64)).floor().max(2.0) as usize);
+    let total = per.pow(n as u32);
+    let starts: Vec<Vec<f64>> = (0..total)
+        .map(|mut i| {
+            (0..n)
+                .map(|_| {
+                    let k = i % per;
+                    i /= per;
+                    k as f64 / (per - 1) as f64
+                })
+                .collect()
+        })
+        .collect();
+    let scanned: Vec<(f64, Vec<f64>)> = starts
+        .par_iter()
+        .map(|u| {
+            let c = cost(&prob.residuals(u));
+            tick();
+            (c, u.clone())
+        })
+        .collect();
+    evals += scanned.len();
+    let (mut c, mut u) = scanned
+        .into_iter()
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap_or((f64::INFINITY, vec![0.5; n]));
+    let mut r = prob.residuals(&u);
+    evals += 1;
+    let mut lambda = 1e-3;
+    let h = 1e-4;
+    let mut jac = vec![vec![0.0; n]; r.len()];
+    for _ in 0..40 {
+        // Forward-difference Jacobian in normalised coordinates (backward at the upper bound).
+        let cols: Vec<Vec<f64>> = (0..n)
+            .into_par_iter()
+            .map(|j| {
+                let mut up = u.clone();
+                let step = if u[j] + h <= 1.0 { h } else { -h };
+                up[j] += step;
+                let rj = prob.residuals(&up);
+                tick();
+                rj.iter().zip(&r).map(|(a, b)| (a - b) / step).collect()
+            })
+            .collect();
+        evals += n;
+        for (j, col) in cols.iter().enumerate() {
+            for (i, v) in col.iter().enumerate() {
+                jac[i][j] = *v;
+            }
+        }
+        let jtj: Vec<Vec<f64>> = (0..n)
+            .map(|a| {
+                (0..n)
+                    .map(|b| jac.iter().map(|row| row[a] * row[b]).sum())
+                    .collect()
+            })
+            .collect();
+        let jtr: Vec<f64> = (0..n)
+            .map(|a| jac.iter().zip(&r).map(|(row, ri)| row[a] * ri).sum())
+            .collect();
+        let mut improved = false;
+        for _ in 0..12 {
+            let mut m = jtj.clone();
+            for (a, row) in m.iter_mut().enumerate() {
+                row[a] += lambda * jtj[a][a].max(1e-12);
+            }
+            let Some(d) = solve(m, jtr.iter().map(|x| -x).collect()) else {
+                break;
+            };
+            let trial: Vec<f64> = u
+                .iter()
+                .zip(&d)
+                .map(|(a, b)| (a + b).clamp(0.0, 1.0))
+                .collect();
+            let rt = prob.residuals(&trial);
+            evals += 1;
+            tick();
+            let ct = cost(&rt);
+            if ct < c {
+                let rel = (c - ct) / c.max(1e-300);
+                u = trial;
+                r = rt;
+                c = ct;
+                lambda = (lambda / 3.0).max(1e-9);
+                improved = rel > 1e-10;
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !improved || c < 1e-20 {
+            break;
+        }
+    }
+    let x = prob.x_of(&u);
+    // Standard errors from (JᵀJ)⁻¹ scaled by the residual variance, when over-determined.
+    let dof = targets.len() as i64 - n as i64;
+    let mut errs = vec![None; n];
+    if dof > 0 {
+        let jtj: Vec<Vec<f64>> = (0..n)
+            .map(|a| {
+                (0..n)
+                    .map(|b| jac.iter().map(|row| row[a] * row[b]).sum())
+                    .collect()
+            })
+            .collect();
+        let s2 = 2.0 * c / dof as f64;
+        for (j, e) in errs.iter_mut().enumerate() {
+            let mut unit = vec![0.0; n];
+            unit[j] = 1.0;
+            if let Some(col) = solve(jtj.clone(), unit) {
+                if col[j] >= 0.0 {
+                    *e = Some((s2 * col[j]).sqrt() * (params[j].hi - params[j].lo));
+                }
+            }
+        }
+    }
+    let sets: Vec<String> = params
+        .iter()
+        .zip(&x)
+        .map(|(p, v)| format!("{}={v}", p.key))
+        .collect();
+    let robot = base.with_overrides(&sets)?;
+    let m = runner(&robot)?.metrics(
+        robot.file.simulation.steady_cycles,
+        robot.file.structure.max_coil_angle_deg,
+    );
+    evals += 1;
+    Ok(FitResult {
+        params: params
+            .iter()
+            .zip(&x)
+            .zip(errs)
+            .map(|((p, v), e)| (p.key.clone(), *v, e))
+            .collect(),
+        residuals: targets
+            .iter()
+            .map(|t| {
+                (
+                    t.metric.clone(),
+                    t.value,
+                    metric_value(&m, &t.metric).unwrap_or(f64::NAN),
+                )
+            })
+            .collect(),
+        cost: c,
+        evaluations: evals,
+        robot,
+    })
+}

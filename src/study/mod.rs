@@ -1,0 +1,80 @@
+//! Design studies: parameter sweeps ([`sweep`]), least-squares calibration to measurements
+//! ([`calibrate`]) and geometric scaling of the robot ([`scale`]).
+
+pub mod calibrate;
+pub mod scale;
+pub mod sweep;
+
+use crate::params::Robot;
+use crate::trace::{Metrics, Trace};
+
+/// Runs one model on one robot (the CLI passes the reduced or the rigid model).
+pub type Runner<'a> = dyn Fn(&Robot) -> anyhow::Result<Trace> + Sync + 'a;
+
+/// Flattens metrics into `(column, value)` pairs: nested fields as `ledger.e_in_uj`, values as
+/// JSON text (numbers in their shortest round-trip form, `null` for none). Columns are in
+/// alphabetical order, the same for every run.
+#[must_use]
+pub fn flatten_metrics(m: &Metrics) -> Vec<(String, String)> {
+    fn walk(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
+        match v {
+            serde_json::Value::Object(map) => {
+                for (k, v) in map {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    walk(&key, v, out);
+                }
+            }
+            serde_json::Value::Null => out.push((prefix.to_string(), String::new())),
+            other => out.push((prefix.to_string(), other.to_string())),
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        "",
+        &serde_json::to_value(m).unwrap_or(serde_json::Value::Null),
+        &mut out,
+    );
+    out
+}
+
+/// Reads a metric by its flattened column name (e.g. `f_wing_rev_s`, `ledger.residual_uj`).
+#[must_use]
+pub fn metric_value(m: &Metrics, name: &str) -> Option<f64> {
+    flatten_metrics(m)
+        .into_iter()
+        .find(|(k, _)| k == name)
+        .and_then(|(_, v)| match v.as_str() {
+            "true" => Some(1.0),
+            "false" => Some(0.0),
+            s => s.parse().ok(),
+        })
+}
+
+/// The names of all metrics, for error messages.
+#[must_use]
+pub fn metric_names() -> Vec<String> {
+    let r = Robot::load("calibrated", &["simulation.duration_s=0.01".into()]);
+    match r.and_then(|r| {
+        crate::reduced::simulate(&r)
+            .map(|t| t.metrics(1, 30.0))
+            .map_err(|e| crate::params::ParamError::Fit(e.to_string()))
+    }) {
+        Ok(m) => flatten_metrics(&m).into_iter().map(|(k, _)| k).collect(),
+        Err(_) => Vec::new(),
+    }
+}
+
+/// Reads the current value of a robot-file key as text (for reports).
+#[must_use]
+pub fn metric_value_of_key(robot: &Robot, key: &str) -> Option<String> {
+    let v = toml::Value::try_from(&robot.file).ok()?;
+    let mut node = &v;
+    for part in key.split('.') {
+        node = node.get(part)?;
+    }
+    Some(node.to_string())
+}

@@ -1,0 +1,97 @@
+//! Geometric scaling of the whole robot by a mass factor, to test the paper's §IV claim that at
+//! 260 mg (twice the mass) the lift-to-power ratio rises by (2²)^(1/3) to 3.6 g/W.
+//!
+//! With the length factor s = (mass factor)^(1/3), every quantity scales as a power of s:
+//!
+//! | quantity | law | why |
+//! |---|---|---|
+//! | lengths (wings, coil, magnet, springs, arm radius, shaft, y_max) | s | geometric similarity |
+//! | masses | s³ | same materials |
+//! | inertias (I_wing; I_coil follows from masses and radius) | s⁵ | m·L² |
+//! | spring stiffnesses k_coil, k_con | s³ | flexure beams: k ∝ E·w·t³/l |
+//! | drive and resonance frequencies | 1/s | √(k/I) ∝ √(s³/s⁵): keeps the coil at resonance |
+//! | coil resistance (same turns, wire diameter ∝ s) | 1/s | R ∝ length / area ∝ s / s² |
+//! | drive voltage | s^e (`voltage_exponent`, default 0) | the paper's low-voltage drive kept |
+//! | loss torque τ_losses | s³ | the same fraction of the spring torques |
+//! | loss reference speed | 1/s | wings turn at the scaled frequency ratio |
+//! | B(y) | recomputed from the scaled geometry, same fitted factor | same magnet grade |
+//! | air density, C_L, C_D, p̂, α, A_r, remanence | 1 | same air, same shapes |
+
+use crate::params::{BScale, Robot};
+
+/// Returns the robot scaled to `mass_factor` times the mass, with the drive voltage scaled by
+/// s^`voltage_exponent` (s = mass_factor^(1/3)).
+pub fn scale_robot(
+    base: &Robot,
+    mass_factor: f64,
+    voltage_exponent: f64,
+) -> Result<Robot, crate::params::ParamError> {
+    if !(mass_factor.is_finite() && mass_factor > 0.0) {
+        return Err(crate::params::ParamError::OutOfRange {
+            key: "--mass-factor".into(),
+            value: mass_factor.to_string(),
+            expected: "a finite number > 0".into(),
+        });
+    }
+    let s = mass_factor.cbrt();
+    let (s3, s5) = (s.powi(3), s.powi(5));
+    let mut f = base.file.clone();
+    f.name = format!(
+        "{} × {mass_factor} mass (geometric scaling, s = {s:.4})",
+        f.name
+    );
+    f.aero.wing_length_mm *= s;
+    let c = &mut f.coil;
+    c.wire_diameter_mm *= s;
+    c.inner_diameter_mm *= s;
+    c.outer_diameter_mm *= s;
+    c.height_mm *= s;
+    c.paper_average_radius_mm *= s;
+    c.arm_radius_mm *= s;
+    c.resistance_ohm /= s;
+    c.mass_mg *= s3;
+    c.dead_coil_mass_mg *= s3;
+    let m = &mut f.magnet;
+    m.diameter_mm *= s;
+    m.height_mm *= s;
+    m.mass_mg *= s3;
+    f.drive.frequency_hz /= s;
+    f.drive.voltage_v *= s.powf(voltage_exponent);
+    // Keep the fitted field factor of the base robot (a property of the field model, not of size).
+    f.field_fit.b_scale = BScale::Value(base.laws.actuator.coupling.scale());
+    f.field_fit.y_max_mm *= s;
+    f.field_fit.coil_frequency_hz /= s;
+    f.field_fit.table_half_range_mm *= s;
+    let t = &mut f.titanium_spring;
+    t.stiffness *= s3;
+    t.beam_length_mm *= s;
+    t.beam_width_mm *= s;
+    t.beam_thickness_mm *= s;
+    t.mass_mg *= s3;
+    let w = &mut f.flywheel;
+    w.inertia_mg_mm2 *= s5;
+    w.wing_mass_mg *= s3;
+    w.sheet_thickness_mm *= s;
+    w.assembly_mass_mg *= s3;
+    let r = &mut f.ratchet;
+    r.shaft_diameter_mm *= s;
+    r.beam_thickness_mm *= s;
+    r.shaft_mass_mg *= s3;
+    r.ring_mass_mg *= s3;
+    let st = &mut f.steel_spring;
+    st.stiffness *= s3;
+    st.designed_stiffness *= s3;
+    st.beam_length_mm *= s;
+    st.beam_width_mm *= s;
+    st.beam_thickness_mm *= s;
+    st.mass_mg *= s3;
+    // τ = P/ω_ref scales as s³ while ω_ref scales as 1/s, so P scales as s².
+    f.losses.power_mw *= s * s;
+    f.losses.reference_speed_rev_s /= s;
+    f.structure.support_base_mass_mg *= s3;
+    f.structure.total_mass_mg *= s3;
+    if f.rigid.shaft_inertia_mg_mm2 > 0.0 {
+        f.rigid.shaft_inertia_mg_mm2 *= s5;
+    }
+    Robot::from_file(&format!("{} scaled ×{mass_factor}", base.origin), f)
+}

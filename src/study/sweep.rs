@@ -1,0 +1,377 @@
+//! Parameter sweeps: a full grid over robot-file keys, run in parallel, one CSV row per point.
+
+use super::{flatten_metrics, Runner};
+use crate::params::{ParamError, Robot};
+use rayon::prelude::*;
+use std::io::Write;
+
+/// Why a sweep cannot run (bad input, exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// A `--vary` is malformed.
+    #[error("--vary {text}: {message}")]
+    Vary {
+        /// The text given.
+        text: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `--shard` is malformed or out of range.
+    #[error("--shard {text}: {message}")]
+    Shard {
+        /// The text given.
+        text: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A point's parameters are invalid.
+    #[error("sweep point {index} ({params}): {source}")]
+    Point {
+        /// Its index.
+        index: usize,
+        /// Its parameters.
+        params: String,
+        /// Why.
+        source: ParamError,
+    },
+    /// Shard files cannot be merged.
+    #[error("merging {file}: {message}")]
+    Merge {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// One swept parameter: a key and its values (as text, passed to the robot file as overrides).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// Dotted robot-file key.
+    pub key: String,
+    /// The values, in order.
+    pub values: Vec<String>,
+}
+
+impl Vary {
+    /// Parses `key=a:b:n` (n evenly spaced values from a to b inclusive) or `key=v1,v2,…`.
+    pub fn parse(text: &str) -> Result<Self, SweepError> {
+        let err = |m: &str| SweepError::Vary {
+            text: text.to_string(),
+            message: m.to_string(),
+        };
+        let (key, spec) = text
+            .split_once('=')
+            .ok_or_else(|| err("expected key=a:b:n or key=v1,v2,…"))?;
+        let key = key.trim().to_string();
+        if key.is_empty() {
+            return Err(err("empty key"));
+        }
+        let spec = spec.trim();
+        let values = if spec.contains(':') {
+            let parts: Vec<&str> = spec.split(':').collect();
+            if parts.len() != 3 {
+                return Err(err("a range is a:b:n (start, end, number of points)"));
+            }
+            let a: f64 = parts[0]
+                .trim()
+                .parse()
+                .map_err(|_| err("range start is not a number"))?;
+            let b: f64 = parts[1]
+                .trim()
+                .parse()
+                .map_err(|_| err("range end is not a number"))?;
+            let n: usize = parts[2]
+                .trim()
+                .parse()
+                .map_err(|_| err("the number of points is not a whole number"))?;
+            if n == 0 {
+                return Err(err("empty range: the number of points must be ≥ 1"));
+            }
+            if !(a.is_finite() && b.is_finite()) {
+                return Err(err("range ends must be finite"));
+            }
+            if n == 1 {
+                vec![short(a)]
+            } else {
+                (0..n)
+                    .map(|i| short(a + (b - a) * i as f64 / (n - 1) as f64))
+                    .collect()
+            }
+        } else {
+            let v: Vec<String> = spec
+                .split(',')
+                .map(|s| s.trim().to_string())
+                .filter(|s| !s.is_empty())
+                .collect();
+            if v.is_empty() {
+                return Err(err("empty list of values"));
+            }
+            v
+        };
+        Ok(Self { key, values })
+    }
+}
+
+/// Formats a range value with at most 10 decimals and no trailing zeros (2.2142857143, 2.5, 3).
+fn short(v: f64) -> String {
+    let s = format!("{v:.10}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+/// A deterministic slice of the grid: points whose index ≡ `index` (mod `count`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, 0-based.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parses `i/n` with 0 ≤ i < n.
+    pub fn parse(text: &str) -> Result<Self, SweepError> {
+        let err = |m: &str| SweepError::Shard {
+            text: text.to_string(),
+            message: m.to_string(),
+        };
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| err("expected i/n, e.g. 0/4"))?;
+        let index: usize = i
+            .trim()
+            .parse()
+            .map_err(|_| err("i is not a whole number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| err("n is not a whole number"))?;
+        if count == 0 {
+            return Err(err("n must be ≥ 1"));
+        }
+        if index >= count {
+            return Err(err(&format!(
+                "shard index {index} out of range: must be 0…{}",
+                count - 1
+            )));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// The whole grid as one shard.
+    #[must_use]
+    pub fn all() -> Self {
+        Self { index: 0, count: 1 }
+    }
+}
+
+/// One grid point: its index in the full grid and its overrides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Point {
+    /// Index in the full grid (row-major, the first `--vary` slowest).
+    pub index: usize,
+    /// `(key, value)` per swept parameter.
+    pub values: Vec<(String, String)>,
+}
+
+impl Point {
+    /// The point's overrides as `key=value`.
+    #[must_use]
+    pub fn overrides(&self) -> Vec<String> {
+        self.values
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect()
+    }
+}
+
+/// The full grid of `varies`, row-major.
+#[must_use]
+pub fn grid(varies: &[Vary]) -> Vec<Point> {
+    let total: usize = varies.iter().map(|v| v.values.len()).product();
+    (0..total)
+        .map(|index| {
+            let mut rest = index;
+            let mut values = vec![(String::new(), String::new()); varies.len()];
+            for (d, v) in varies.iter().enumerate().rev() {
+                let n = v.values.len();
+                values[d] = (v.key.clone(), v.values[rest % n].clone());
+                rest /= n;
+            }
+            Point { index, values }
+        })
+        .collect()
+}
+
+/// The result of one point: its metrics as flattened columns, or why it failed.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// The point.
+    pub point: Point,
+    /// `(column, value)` metrics; empty on failure.
+    pub metrics: Vec<(String, String)>,
+    /// `ok`, or the error.
+    pub status: String,
+}
+
+/// Checks every point's parameters (so a bad key fails before any work), then runs the shard's
+/// points in parallel, calling `tick` after each. Rows come back in grid order.
+pub fn run(
+    base: &Robot,
+    varies: &[Vary],
+    shard: Shard,
+    runner: &Runner<'_>,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Row>, SweepError> {
+    let points: Vec<Point> = grid(varies)
+        .into_iter()
+        .filter(|p| p.index % shard.count == shard.index)
+        .collect();
+    let robots: Vec<Robot> = points
+        .iter()
+        .map(|p| {
+            base.with_overrides(&p.overrides())
+                .map_err(|source| SweepError::Point {
+                    index: p.index,
+                    params: p.overrides().join(" "),
+                    source,
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(points
+        .into_par_iter()
+        .zip(robots.into_par_iter())
+        .map(|(point, robot)| {
+            let row = match runner(&robot) {
+                Ok(trace) => {
+                    let m = trace.metrics(
+                        robot.file.simulation.steady_cycles,
+                        robot.file.structure.max_coil_angle_deg,
+                    );
+                    Row {
+                        point,
+                        metrics: flatten_metrics(&m),
+                        status: "ok".into(),
+                    }
+                }
+                Err(e) => Row {
+                    point,
+                    metrics: Vec::new(),
+                    status: format!("{e:#}").replace([',', '\n'], ";"),
+                },
+            };
+            tick();
+            row
+        })
+        .collect())
+}
+
+/// Writes rows as CSV: `index`, one column per swept key, every metric, `status`.
+pub fn write_csv(varies: &[Vary], rows: &[Row], mut w: impl Write) -> std::io::Result<()> {
+    let metric_cols: Vec<String> = rows
+        .iter()
+        .find(|r| !r.metrics.is_empty())
+        .map(|r| r.metrics.iter().map(|(k, _)| k.clone()).collect())
+        .unwrap_or_else(super::metric_names);
+    let mut header = vec!["index".to_string()];
+    header.extend(varies.iter().map(|v| v.key.clone()));
+    header.extend(metric_cols.iter().cloned());
+    header.push("status".into());
+    writeln!(w, "{}", header.join(","))?;
+    for r in rows {
+        let mut cells = vec![r.point.index.to_string()];
+        cells.extend(r.point.values.iter().map(|(_, v)| v.clone()));
+        if r.metrics.is_empty() {
+            cells.extend(metric_cols.iter().map(|_| String::new()));
+        } else {
+            cells.extend(r.metrics.iter().map(|(_, v)| v.clone()));
+        }
+        cells.push(r.status.clone());
+        writeln!(w, "{}", cells.join(","))?;
+    }
+    Ok(())
+}
+
+/// Joins shard CSVs (same header) into one, rows sorted by grid index; duplicates are an error.
+pub fn merge(files: &[(String, String)]) -> Result<String, SweepError> {
+    let mut header: Option<String> = None;
+    let mut rows: Vec<(usize, String)> = Vec::new();
+    for (name, text) in files {
+        let err = |m: String| SweepError::Merge {
+            file: name.clone(),
+            message: m,
+        };
+        let mut lines = text.lines();
+        let h = lines.next().ok_or_else(|| err("empty file".into()))?;
+        if !h.starts_with("index,") {
+            return Err(err("not a spinwing sweep CSV (no index column)".into()));
+        }
+        match &header {
+            None => header = Some(h.to_string()),
+            Some(x) if x != h => {
+                return Err(err("its columns differ from the first file's".into()))
+            }
+            _ => {}
+        }
+        for l in lines.filter(|l| !l.is_empty()) {
+            let idx: usize = l
+                .split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| err(format!("bad row: {l}")))?;
+            rows.push((idx, l.to_string()));
+        }
+    }
+    rows.sort_by_key(|r| r.0);
+    for w in rows.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(SweepError::Merge {
+                file: "(all)".into(),
+                message: format!(
+                    "grid point {} appears twice (the same shard given twice?)",
+                    w[0].0
+                ),
+            });
+        }
+    }
+    let mut out = header.unwrap_or_default();
+    out.push('\n');
+    for (_, l) in rows {
+        out.push_str(&l);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_and_lists_parse() {
+        let v = Vary::parse("drive.voltage_v=2.0:3.5:4").unwrap();
+        assert_eq!(v.values, ["2", "2.5", "3", "3.5"]);
+        let v = Vary::parse("drive.frequency_hz=495, 500,505").unwrap();
+        assert_eq!(v.values, ["495", "500", "505"]);
+        assert!(Vary::parse("drive.voltage_v=2:3:0").is_err());
+        assert!(Vary::parse("drive.voltage_v=").is_err());
+        assert!(Shard::parse("4/4").is_err());
+        assert_eq!(Shard::parse("1/4").unwrap(), Shard { index: 1, count: 4 });
+    }
+
+    #[test]
+    fn grid_is_row_major() {
+        let g = grid(&[
+            Vary::parse("a=1,2").unwrap(),
+            Vary::parse("b=x,y,z").unwrap(),
+        ]);
+        assert_eq!(g.len(), 6);
+        assert_eq!(g[4].overrides(), ["a=2", "b=y"]);
+    }
+}
