@@ -34,3 +34,4 @@ pub mod reduced;
 pub mod study;
 pub mod trace;
 pub mod units;
+pub mod video;

@@ -5,3 +5,4 @@ mod laws;
 mod params;
 mod reduced;
 mod study;
+mod video;

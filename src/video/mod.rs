@@ -1,0 +1,10 @@
+//! Image sequences and videos: which instants to draw ([`timing`]) and where frames go
+//! ([`sink`]: numbered PNGs, MP4 through the `ffmpeg` program, or an animated GIF fallback),
+//! streamed through a bounded queue to an encoder thread so rendering and encoding overlap and
+//! memory stays bounded.
+
+pub mod sink;
+pub mod timing;
+
+pub use self::sink::{ffmpeg_available, Format, StreamSink, VideoSink, Written};
+pub use self::timing::{frame_times, Timing};
