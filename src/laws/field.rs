@@ -239,28 +239,7 @@ impl CouplingTable {
     #[inline]
     #[must_use]
     pub fn try_eval(&self, y: f64) -> Option<f64> {
-        let s = (y - self.y0) * self.inv_dy;
-        if s.is_nan() || s < 0.0 {
-            return None;
-        }
-        let i = s as usize;
-        if i + 1 >= self.values.len() {
-            return if i + 1 == self.values.len() && s == i as f64 {
-                Some(self.values[i] * self.scale)
-            } else {
-                None
-            };
-        }
-        let t = s - i as f64;
-        let (p0, p1) = (self.values[i], self.values[i + 1]);
-        let (m0, m1) = (self.slopes[i] * self.dy, self.slopes[i + 1] * self.dy);
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let v = (2.0 * t3 - 3.0 * t2 + 1.0) * p0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (-2.0 * t3 + 3.0 * t2) * p1
-            + (t3 - t2) * m1;
-        Some(v * self.scale)
+        (y.abs() <= self.half_range()).then(|| self.eval(y))
     }
 
     /// Evaluates κ(y), N/A, holding the end value outside the table (callers that care check

@@ -167,6 +167,17 @@ impl Problem<'_> {
     }
 }
 
+/// JᵀJ of a Jacobian stored by rows.
+fn normal_matrix(jac: &[Vec<f64>], n: usize) -> Vec<Vec<f64>> {
+    (0..n)
+        .map(|a| {
+            (0..n)
+                .map(|b| jac.iter().map(|row| row[a] * row[b]).sum())
+                .collect()
+        })
+        .collect()
+}
+
 fn cost(r: &[f64]) -> f64 {
     0.5 * r.iter().map(|x| x * x).sum::<f64>()
 }
@@ -279,13 +290,7 @@ pub fn calibrate(
                 jac[i][j] = *v;
             }
         }
-        let jtj: Vec<Vec<f64>> = (0..n)
-            .map(|a| {
-                (0..n)
-                    .map(|b| jac.iter().map(|row| row[a] * row[b]).sum())
-                    .collect()
-            })
-            .collect();
+        let jtj = normal_matrix(&jac, n);
         let jtr: Vec<f64> = (0..n)
             .map(|a| jac.iter().zip(&r).map(|(row, ri)| row[a] * ri).sum())
             .collect();
@@ -327,13 +332,7 @@ pub fn calibrate(
     let dof = targets.len() as i64 - n as i64;
     let mut errs = vec![None; n];
     if dof > 0 {
-        let jtj: Vec<Vec<f64>> = (0..n)
-            .map(|a| {
-                (0..n)
-                    .map(|b| jac.iter().map(|row| row[a] * row[b]).sum())
-                    .collect()
-            })
-            .collect();
+        let jtj = normal_matrix(&jac, n);
         let s2 = 2.0 * c / dof as f64;
         for (j, e) in errs.iter_mut().enumerate() {
             let mut unit = vec![0.0; n];

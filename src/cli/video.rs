@@ -1,0 +1,147 @@
+//! `spinwing video`: a simulation as an image sequence or video — slow motion or stroboscopic,
+//! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
+
+use super::common::{progress_bar, BadInput, RobotArgs};
+use super::render::open_renderer;
+use super::simulate::simulate_model;
+use crate::output::ensure_dir;
+use crate::params::Robot;
+use crate::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Timeline};
+use crate::trace::{ModelKind, Trace};
+use crate::video::debug_panel::{side_by_side, DebugPanel};
+use crate::video::{frame_times, Format, StreamSink, Timing, VideoSink, Written};
+use anyhow::Context;
+use std::path::PathBuf;
+
+/// Arguments of `video`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct VideoArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Which model.
+    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
+    pub model: ModelKind,
+    /// Camera preset (the debug view always shows the ratchet close-up).
+    #[arg(long, value_enum, default_value_t = CameraPreset::Hero)]
+    pub camera: CameraPreset,
+    /// Start of the window, seconds of simulated time.
+    #[arg(long, default_value_t = 1.9)]
+    pub from: f64,
+    /// End of the window, seconds.
+    #[arg(long, default_value_t = 1.912)]
+    pub to: f64,
+    /// Video frame rate, Hz.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
+    /// Slow-motion factor (200: a 4 ms coil cycle lasts 0.8 s).
+    #[arg(long, default_value_t = 200.0)]
+    pub slowmo: f64,
+    /// Stroboscopic sampling instead: one frame per coil cycle at this phase (degrees).
+    #[arg(long, allow_negative_numbers = true)]
+    pub strobe: Option<f64>,
+    /// Split frame: ratchet close-up with overlays beside live plots of θ_con, engaged, θ_coil, f_wing.
+    #[arg(long)]
+    pub debug: bool,
+    /// Debug overlays on the 3D view (ratchet tint, spring colour, HUD, timeline).
+    #[arg(long)]
+    pub overlay: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Auto)]
+    pub format: Format,
+    /// Frame width, pixels (the debug view puts the 3D view in the left half).
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    /// Frame height, pixels.
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Graphics API (`auto` honours WGPU_BACKEND).
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+    /// Output file (extension set by the format) or, for `--format png`, folder.
+    #[arg(long, default_value = "renders/video/slowmo.mp4")]
+    pub out: PathBuf,
+}
+
+/// Simulates far enough, at a sample rate fine enough for smooth poses, for a video to `to_s`.
+fn trace_for(robot_args: &RobotArgs, model: ModelKind, to_s: f64, dt_frame_ms: f64) -> anyhow::Result<(Robot, Trace)> {
+    // Poses are interpolated linearly between samples: keep samples ≤ 20 µs apart (θ_coil within
+    // ~0.005°) or finer than the frame spacing, whichever is finer, capped at 200 kHz.
+    let rate = (1000.0 / dt_frame_ms.min(0.02)).min(200_000.0);
+    let robot = robot_args.load(&[
+        format!("simulation.duration_s={}", to_s + 0.0005),
+        format!("simulation.output_rate_hz={rate}"),
+    ])?;
+    let trace = simulate_model(&robot, model)?;
+    Ok((robot, trace))
+}
+
+/// Renders a video; returns what was written.
+pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
+    if !(16..=8192).contains(&a.width) || !(16..=8192).contains(&a.height) {
+        anyhow::bail!(BadInput(format!("--width {} --height {}: each must be 16 to 8192 pixels", a.width, a.height)));
+    }
+    let (from_ms, to_ms) = (a.from * 1000.0, a.to * 1000.0);
+    let probe = a.robot.load(&[])?;
+    let coil_period_ms = 2000.0 / probe.file.drive.frequency_hz;
+    let timing = match a.strobe {
+        Some(phase_deg) => Timing::Strobe { phase_deg, coil_period_ms },
+        None => Timing::SlowMotion { fps: a.fps, slowmo: a.slowmo },
+    };
+    let times = frame_times(timing, from_ms, to_ms).map_err(BadInput)?;
+    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
+        anyhow::bail!(BadInput(format!("--fps {}: need 0 < fps ≤ 240", a.fps)));
+    }
+    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        ensure_dir(dir)?;
+    }
+    let dt = if times.len() > 1 { times[1] - times[0] } else { 1.0 };
+    let (robot, trace) = trace_for(&a.robot, a.model, a.to, dt)?;
+    let view_w = if a.debug { a.width / 2 } else { a.width };
+    let mut renderer = open_renderer(&robot, &RenderOptions { width: view_w, height: a.height, backend: a.backend })?;
+    let layout = renderer.scene().layout;
+    let camera = if a.debug { CameraPreset::Ratchet } else { a.camera };
+    let view = camera.view(&layout);
+    let panel = a.debug.then(|| DebugPanel::new(&trace, from_ms, to_ms, a.width - view_w, a.height));
+    let sink = VideoSink::create(&a.out, a.format, a.width, a.height, a.fps)?;
+    let mut stream = StreamSink::spawn(sink, 3);
+    let pb = progress_bar(times.len() as u64, "render");
+    let show_overlay = a.overlay || a.debug;
+    let frames = times.iter().map(|&t| {
+        let sample = trace.at(t);
+        let overlay = if show_overlay {
+            Overlay { timeline: (!a.debug).then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)), ..Overlay::all() }
+        } else {
+            Overlay::default()
+        };
+        Frame { sample, view: view.clone(), overlay }
+    });
+    renderer
+        .render_stream(frames, |i, img| {
+            let img = match &panel {
+                Some(p) => side_by_side(&img, &p.at(&trace.at(times[i]))),
+                None => img,
+            };
+            stream.push(img).map_err(|e| format!("{e:#}"))?;
+            pb.set_position(i as u64 + 1);
+            Ok(())
+        })
+        .context("rendering frames")?;
+    pb.finish_and_clear();
+    stream.finish()
+}
+
+/// Runs `video`.
+pub fn run(a: &VideoArgs) -> anyhow::Result<()> {
+    let started = std::time::Instant::now();
+    let w = render_video(a)?;
+    println!(
+        "wrote {} ({:?}, {} frames, {}×{}) in {:.1} s",
+        w.path.display(),
+        w.format,
+        w.frames,
+        a.width,
+        a.height,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
