@@ -30,5 +30,6 @@ pub mod output;
 pub mod params;
 pub mod plot;
 pub mod reduced;
+pub mod rigid;
 pub mod trace;
 pub mod units;

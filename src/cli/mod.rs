@@ -4,6 +4,7 @@
 //! adapter), 1 anything else.
 
 mod common;
+mod compare;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,9 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one robot with one model: writes DIR/trace.csv and DIR/metrics.json.
     Simulate(simulate::SimulateArgs),
+    /// Run both models on one robot: writes DIR/compare.csv, DIR/compare.md, both traces and an
+    /// overlay plot DIR/compare.png.
+    Compare(compare::CompareArgs),
 }
 
 /// Parses the command line and runs the command.
@@ -39,6 +43,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
     };
     match cli.command {
         Command::Simulate(a) => simulate::run(&a),
+        Command::Compare(a) => compare::run(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }
@@ -50,6 +55,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
         c.is::<BadInput>()
             || c.is::<crate::params::ParamError>()
             || c.is::<crate::reduced::SimError>()
+            || c.is::<crate::rigid::RigidError>()
     });
     if bad_input {
         2

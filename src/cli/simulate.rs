@@ -32,9 +32,13 @@ pub fn simulate_model(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> 
                 pb.set_position((f * 1000.0) as u64)
             })?
         }
-        ModelKind::Rigid => anyhow::bail!(super::BadInput(
-            "the rigid-body model is not built yet".into()
-        )),
+        ModelKind::Rigid => {
+            let set = crate::rigid::RigidSettings::from_robot(robot);
+            crate::rigid::simulate_with(robot, &set, &mut |f| {
+                pb.set_position((f * 1000.0) as u64)
+            })?
+            .trace
+        }
     };
     pb.finish_and_clear();
     Ok(trace)

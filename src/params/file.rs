@@ -285,15 +285,29 @@ pub struct SimulationParams {
 #[serde(deny_unknown_fields, default)]
 pub struct RigidParams {
     /// Inertia of the ratchet's inner shaft about the spin axis, mg·mm², or negative for "from the
-    /// shaft's shape and Table III mass" (chosen default: 1.0, small, to match the reduced model's
-    /// massless shaft, §II-F).
+    /// shaft's shape and Table III mass" (chosen default: 0.05, small, to match the reduced model's
+    /// massless shaft, §II-F; the rigid model converges to the reduced one as it falls).
     pub shaft_inertia_mg_mm2: f64,
+    /// Length of the ratchet's inner shaft along the spin axis, mm (chosen: 3; not in the paper).
+    /// Only its tilt inertia depends on it, which the revolute joints hold.
+    pub shaft_length_mm: f64,
+    /// Height of the ratchet ring along the spin axis, mm (chosen: 0.5; not in the paper). Only the
+    /// rotor's tilt inertia depends on it.
+    pub ring_height_mm: f64,
+    /// The rigid step must resolve the fastest spring mode (the steel spring on the shaft, or the
+    /// titanium spring on the rotor) with at least this many steps per period (chosen: 20, a
+    /// margin of ×6 over symplectic Euler's stability limit of π steps, and a frequency error of
+    /// (2π/20)²/24 ≈ 0.4 % on that mode).
+    pub min_steps_per_spring_period: f64,
 }
 
 impl Default for RigidParams {
     fn default() -> Self {
         Self {
-            shaft_inertia_mg_mm2: 1.0,
+            shaft_inertia_mg_mm2: 0.05,
+            shaft_length_mm: 3.0,
+            ring_height_mm: 0.5,
+            min_steps_per_spring_period: 20.0,
         }
     }
 }

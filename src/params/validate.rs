@@ -249,6 +249,19 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
             "a finite number > 0, or < 0 for the shaft's own shape",
         );
     }
+    c.positive("rigid.shaft_length_mm", f.rigid.shaft_length_mm);
+    c.positive("rigid.ring_height_mm", f.rigid.ring_height_mm);
+    c.positive(
+        "rigid.min_steps_per_spring_period",
+        f.rigid.min_steps_per_spring_period,
+    );
+    if f.geometry.ring_outer_diameter_mm <= r.shaft_diameter_mm {
+        c.fail(
+            "geometry.ring_outer_diameter_mm",
+            f.geometry.ring_outer_diameter_mm.to_string(),
+            "larger than ratchet.shaft_diameter_mm (the ring surrounds the shaft)",
+        );
+    }
     c.positive(
         "geometry.ring_outer_diameter_mm",
         f.geometry.ring_outer_diameter_mm,

@@ -1,0 +1,161 @@
+//! `spinwing compare`: the reduced and the rigid-body model on one robot, side by side.
+
+use super::common::RobotArgs;
+use super::simulate::{metrics_of, simulate_model, write_run};
+use crate::output::{ensure_dir, write_atomic, write_bytes};
+use crate::plot::{compare_overlay_png, OverlayStyle};
+use crate::trace::{Metrics, ModelKind};
+use std::path::PathBuf;
+
+/// Arguments of `compare`.
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Simulated time, seconds (default: the robot file's simulation.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "renders/compare")]
+    pub out: PathBuf,
+}
+
+/// One compared metric: name (with unit) and its value in each model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Metric name with its unit.
+    pub metric: &'static str,
+    /// Reduced model's value.
+    pub reduced: f64,
+    /// Rigid model's value.
+    pub rigid: f64,
+}
+
+impl Row {
+    /// rigid − reduced.
+    #[must_use]
+    pub fn difference(&self) -> f64 {
+        self.rigid - self.reduced
+    }
+
+    /// (rigid − reduced) / |reduced|, or NaN where the reduced value is 0.
+    #[must_use]
+    pub fn relative(&self) -> f64 {
+        if self.reduced == 0.0 {
+            f64::NAN
+        } else {
+            self.difference() / self.reduced.abs()
+        }
+    }
+}
+
+/// The metrics both models are compared on.
+#[must_use]
+pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
+    let get: [(&'static str, fn(&Metrics) -> f64); 20] = [
+        ("f_wing_rev_s", |m| m.f_wing_rev_s),
+        ("f_wing_min_rev_s", |m| m.f_wing_min_rev_s),
+        ("f_wing_max_rev_s", |m| m.f_wing_max_rev_s),
+        ("ripple_pct", |m| m.ripple_pct),
+        ("engaged_fraction", |m| m.engaged_fraction),
+        ("coil_frequency_hz", |m| m.coil_frequency_hz),
+        ("coil_phase_deg", |m| m.coil_phase_deg),
+        ("theta_coil_max_deg", |m| m.theta_coil_max_deg),
+        ("theta_coil_min_deg", |m| m.theta_coil_min_deg),
+        ("theta_con_max_deg", |m| m.theta_con_max_deg),
+        ("p_mech_mw", |m| m.p_mech_mw),
+        ("p_heat_mw", |m| m.p_heat_mw),
+        ("p_net_mw", |m| m.p_net_mw),
+        ("p_aero_mw", |m| m.p_aero_mw),
+        ("p_loss_mw", |m| m.p_loss_mw),
+        ("lift_mn", |m| m.lift_mn),
+        ("lift_to_power_g_per_w", |m| m.lift_to_power_g_per_w),
+        ("t95_s", |m| m.t95_s.unwrap_or(f64::NAN)),
+        ("ledger_residual_relative", |m| m.ledger.residual_relative),
+        ("window_cycles", |m| f64::from(m.window_cycles)),
+    ];
+    get.iter()
+        .map(|&(metric, f)| Row {
+            metric,
+            reduced: f(a),
+            rigid: f(b),
+        })
+        .collect()
+}
+
+/// Formats the rows as a Markdown table.
+#[must_use]
+pub fn markdown(robot: &str, rows: &[Row]) -> String {
+    let mut s = format!(
+        "# reduced vs rigid: {robot}\n\n| metric | reduced | rigid | difference | relative |\n|---|---:|---:|---:|---:|\n"
+    );
+    for r in rows {
+        s += &format!(
+            "| {} | {:.6} | {:.6} | {:+.6} | {} |\n",
+            r.metric,
+            r.reduced,
+            r.rigid,
+            r.difference(),
+            fmt_relative(r.relative())
+        );
+    }
+    s
+}
+
+fn fmt_relative(x: f64) -> String {
+    if x.is_finite() {
+        format!("{:+.4} %", 100.0 * x)
+    } else {
+        "—".into()
+    }
+}
+
+/// Runs `compare`.
+pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
+    let mut extra = Vec::new();
+    if let Some(d) = a.duration {
+        extra.push(format!("simulation.duration_s={d}"));
+    }
+    let robot = a.robot.load(&extra)?;
+    ensure_dir(&a.out)?;
+    // Check the rigid settings before spending time on the reduced run.
+    crate::rigid::check(&robot, &crate::rigid::RigidSettings::from_robot(&robot))?;
+    let reduced = simulate_model(&robot, ModelKind::Reduced)?;
+    let rigid = simulate_model(&robot, ModelKind::Rigid)?;
+    let (ma, mb) = (metrics_of(&robot, &reduced), metrics_of(&robot, &rigid));
+    let rows = rows(&ma, &mb);
+    write_run(&a.out.join("reduced"), &reduced, &ma)?;
+    write_run(&a.out.join("rigid"), &rigid, &mb)?;
+    let csv = a.out.join("compare.csv");
+    write_atomic(&csv, |w| {
+        writeln!(w, "metric,reduced,rigid,difference,relative")?;
+        for r in &rows {
+            writeln!(
+                w,
+                "{},{},{},{},{}",
+                r.metric,
+                r.reduced,
+                r.rigid,
+                r.difference(),
+                r.relative()
+            )?;
+        }
+        Ok(())
+    })?;
+    let md_path = a.out.join("compare.md");
+    let md = markdown(&robot.file.name, &rows);
+    write_bytes(&md_path, md.as_bytes())?;
+    let png_path = a.out.join("compare.png");
+    let png = compare_overlay_png(&[&reduced, &rigid], &OverlayStyle::default())?;
+    write_bytes(&png_path, &png)?;
+    print!("{md}");
+    println!(
+        "wrote {}, {}, {}, and the traces in {} and {}",
+        csv.display(),
+        md_path.display(),
+        png_path.display(),
+        a.out.join("reduced").display(),
+        a.out.join("rigid").display()
+    );
+    Ok(())
+}

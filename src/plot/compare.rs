@@ -1,0 +1,148 @@
+//! The overlay plot of `spinwing compare`: θ_coil, f_wing, θ_con and the ratchet state of two
+//! traces against time, over the whole run and over its last coil cycles.
+
+use crate::trace::{Sample, Trace};
+use crate::units::rev_per_s_from_rad_per_ms;
+use plotters::prelude::*;
+
+/// Size and zoom of the overlay plot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OverlayStyle {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Coil cycles shown in the zoomed (right-hand) column.
+    pub zoom_cycles: f64,
+}
+
+impl Default for OverlayStyle {
+    fn default() -> Self {
+        Self {
+            width: 1600,
+            height: 1200,
+            zoom_cycles: 3.0,
+        }
+    }
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// One plotted channel: title, y-axis label, value.
+struct Channel {
+    title: &'static str,
+    unit: &'static str,
+    get: fn(&Sample) -> f64,
+}
+
+const CHANNELS: [Channel; 4] = [
+    Channel {
+        title: "coil angle θ_coil",
+        unit: "deg",
+        get: |s| s.theta_coil * DEG,
+    },
+    Channel {
+        title: "wing speed f_wing",
+        unit: "rev/s",
+        get: |s| rev_per_s_from_rad_per_ms(s.omega_wing),
+    },
+    Channel {
+        title: "steel spring θ_con",
+        unit: "deg",
+        get: |s| s.theta_con * DEG,
+    },
+    Channel {
+        title: "ratchet engaged",
+        unit: "0/1",
+        get: |s| s.engaged,
+    },
+];
+
+/// Colours of the traces, in order (reduced first).
+const COLOURS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+
+/// Renders the overlay of `traces` (labelled by their model) as PNG bytes.
+pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::Result<Vec<u8>> {
+    super::register_fonts()?;
+    let (w, h) = (style.width, style.height);
+    let mut rgb = vec![255u8; (w as usize) * (h as usize) * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let t_end = traces.iter().map(|t| t.end_time()).fold(0.0, f64::max);
+        let period = traces.first().map_or(4.0, |t| t.coil_period_ms());
+        let zoom0 = (t_end - style.zoom_cycles * period).max(0.0);
+        let panels = root.split_evenly((CHANNELS.len(), 2));
+        for (k, area) in panels.iter().enumerate() {
+            let ch = &CHANNELS[k / 2];
+            let (t0, t1) = if k % 2 == 0 { (0.0, t_end) } else { (zoom0, t_end) };
+            // Times in s for the whole run, in ms for the zoom.
+            let scale = if k % 2 == 0 { 1e-3 } else { 1.0 };
+            let mut lo = f64::INFINITY;
+            let mut hi = f64::NEG_INFINITY;
+            for tr in traces {
+                for s in tr.samples.iter().filter(|s| s.t >= t0 && s.t <= t1) {
+                    let v = (ch.get)(s);
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
+            if !lo.is_finite() || !hi.is_finite() {
+                lo = 0.0;
+                hi = 1.0;
+            }
+            let pad = 0.05 * (hi - lo).max(1e-9);
+            let caption = if k % 2 == 0 {
+                format!("{} ({}), whole run", ch.title, ch.unit)
+            } else {
+                format!("{} ({}), last {} coil cycles", ch.title, ch.unit, style.zoom_cycles)
+            };
+            let mut chart = ChartBuilder::on(area)
+                .caption(caption, ("sans-serif", 18))
+                .margin(8)
+                .x_label_area_size(32)
+                .y_label_area_size(56)
+                .build_cartesian_2d(t0 * scale..t1 * scale, (lo - pad)..(hi + pad))
+                .map_err(plot_err)?;
+            chart
+                .configure_mesh()
+                .x_desc(if k % 2 == 0 { "t (s)" } else { "t (ms)" })
+                .y_desc(ch.unit)
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(plot_err)?;
+            for (i, tr) in traces.iter().enumerate() {
+                let colour = COLOURS[i % COLOURS.len()];
+                let pts = tr
+                    .samples
+                    .iter()
+                    .filter(|s| s.t >= t0 && s.t <= t1)
+                    .map(|s| (s.t * scale, (ch.get)(s)));
+                chart
+                    .draw_series(LineSeries::new(pts, colour.stroke_width(1)))
+                    .map_err(plot_err)?
+                    .label(tr.model.to_string())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .draw()
+                .map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    let mut png = Vec::new();
+    use image::ImageEncoder;
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)?;
+    Ok(png)
+}
+
+fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("drawing the overlay plot: {e}")
+}

@@ -1,0 +1,512 @@
+//! The robot in rapier3d (f64): four bodies, revolute joints, springs and laws as user torques.
+//!
+//! Frame: the spin axis is world z, pointing up; gravity is −z (the robot hovers with its spin
+//! axis vertical). Every angle is measured about +z, which is "anticlockwise seen from below"
+//! of the paper once the robot is viewed with its wings below the base, the way it flies — the
+//! sign convention of [`crate::trace::Sample`]. Gravity pulls along the axis, on bodies whose
+//! centres of mass lie on it, so it loads the joints and never the spin.
+//!
+//! Per step (symplectic Euler, `num_solver_iterations = 1`, DESIGN §7):
+//! 1. read angles (`2·atan2(q.z, q.w)`, unwrapped) and speeds (`angvel().z`);
+//! 2. move the ratchet's limit (see [`super::ratchet`]);
+//! 3. apply user torques from the state at the step's start: titanium spring −k_coil·θ_coil and
+//!    the Lorentz torque on the rotor (its reaction on the fixed base needs no body), the steel
+//!    spring ∓k_con·θ_con on shaft and wings (equal and opposite), aero drag and the loss torque
+//!    on the wings with the stick rule of the reduced model;
+//! 4. step; read the ratchet's limit impulse (engaged when it pushes, torque = impulse/dt);
+//! 5. accumulate energies: electrical in and heat at the step's current, mechanical work of each
+//!    dissipative torque with the step's mean speed (so each body's kinetic energy balances
+//!    its torques exactly over the step).
+
+use super::bodies::BodyInertias;
+use super::ratchet::{wrap, RatchetLimit};
+use crate::laws::Laws;
+use crate::params::{RatchetKind, Robot};
+use crate::trace::{ModelKind, Sample, Trace};
+use crate::units::STANDARD_GRAVITY_MM_PER_MS2;
+use glam::{DQuat, DVec3};
+use rapier3d_f64::prelude::*;
+use std::f64::consts::TAU;
+
+/// Why the rigid-body model would not run, or stopped.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RigidError {
+    /// A setting makes the rigid model unusable; found before any step is taken.
+    #[error("key `{key}` = {value}: {reason}")]
+    Invalid {
+        /// Dotted key path in the robot file.
+        key: String,
+        /// The value found.
+        value: String,
+        /// What is wrong, and what would work.
+        reason: String,
+    },
+    /// The coil swung past the end of the B(y) table.
+    #[error(
+        "the coil swung to {angle_deg:.1}° at t = {t_ms:.3} ms, past the ±{limit_deg:.1}° that \
+         field_fit.table_half_range_mm covers; lower drive.voltage_v or check the springs"
+    )]
+    CoilOutOfRange {
+        /// When.
+        t_ms: f64,
+        /// The angle reached.
+        angle_deg: f64,
+        /// The table's limit.
+        limit_deg: f64,
+    },
+    /// The state became non-finite (a step far too large for the parameters).
+    #[error("the rigid-body state became non-finite at t = {t_ms:.3} ms; lower simulation.rigid_step_us")]
+    NonFinite {
+        /// When.
+        t_ms: f64,
+    },
+}
+
+/// Settings of one rigid run (defaults from the robot file).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidSettings {
+    /// Simulated time, ms.
+    pub duration_ms: f64,
+    /// Time step, ms.
+    pub dt_ms: f64,
+    /// Interval between trace samples, ms.
+    pub sample_interval_ms: f64,
+    /// Initial coil angle, rad.
+    pub initial_coil_angle: f64,
+    /// Apply the Lorentz torque (off: the free titanium-spring oscillator).
+    pub drive: bool,
+    /// Couple ring and shaft through the ratchet (off: the rotor swings alone).
+    pub ratchet: bool,
+}
+
+impl RigidSettings {
+    /// The settings the robot file asks for.
+    #[must_use]
+    pub fn from_robot(robot: &Robot) -> Self {
+        let s = &robot.file.simulation;
+        Self {
+            duration_ms: s.duration_s * 1000.0,
+            dt_ms: s.rigid_step_us / 1000.0,
+            sample_interval_ms: 1000.0 / s.output_rate_hz,
+            initial_coil_angle: s.initial_coil_angle_deg.to_radians(),
+            drive: true,
+            ratchet: true,
+        }
+    }
+}
+
+/// Checks that the step resolves every spring mode and the run has at least one step; returns
+/// the inertias the model will use.
+pub fn check(robot: &Robot, set: &RigidSettings) -> Result<BodyInertias, RigidError> {
+    let f = &robot.file;
+    let l = &robot.laws;
+    let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
+        key: key.into(),
+        value: value.to_string(),
+        reason,
+    };
+    let step_us = set.dt_ms * 1000.0;
+    if !(set.dt_ms.is_finite() && set.dt_ms > 0.0) {
+        return Err(invalid(
+            "simulation.rigid_step_us",
+            step_us,
+            "must be a finite number > 0".into(),
+        ));
+    }
+    if !(set.duration_ms.is_finite() && set.duration_ms >= set.dt_ms) {
+        return Err(invalid(
+            "simulation.duration_s",
+            set.duration_ms / 1000.0,
+            format!("must cover at least one rigid step ({step_us} µs)"),
+        ));
+    }
+    if !(set.sample_interval_ms.is_finite() && set.sample_interval_ms > 0.0) {
+        return Err(invalid(
+            "simulation.output_rate_hz",
+            1000.0 / set.sample_interval_ms,
+            "must be a finite number > 0".into(),
+        ));
+    }
+    let b = BodyInertias::new(f, l);
+    // Spring modes: the rotor on the titanium spring, and the shaft on the steel spring against
+    // the wings (reduced inertia; the mode that remains when the ratchet is free).
+    let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
+    let modes = [
+        ("titanium spring on the coil rotor", b.izz[0], l.k_coil),
+        ("steel spring on the ratchet shaft", i_shaft, l.k_con),
+    ];
+    let n_min = f.rigid.min_steps_per_spring_period;
+    for (what, inertia, k) in modes {
+        let period = TAU * (inertia / k).sqrt();
+        if set.dt_ms > period / n_min {
+            return Err(invalid(
+                "simulation.rigid_step_us",
+                step_us,
+                format!(
+                    "too large for the {what} (period {:.1} µs): the step must be at most 1/{n_min} \
+                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {:.3} µs",
+                    period * 1000.0,
+                    period * 1000.0 / n_min
+                ),
+            ));
+        }
+    }
+    if f.ratchet.kind == RatchetKind::Toothed && f.ratchet.teeth == 0 {
+        return Err(invalid(
+            "ratchet.teeth",
+            0.0,
+            "a toothed ratchet needs at least 1 tooth".into(),
+        ));
+    }
+    Ok(b)
+}
+
+/// What a rigid run measures besides its trace: how well the joints held the spin axis, and the
+/// energy the ratchet's constraint absorbed.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RigidDiagnostics {
+    /// Largest tilt of any moving body's spin axis from world z, rad.
+    pub max_tilt_rad: f64,
+    /// Largest distance of any moving body's centre of mass from the spin axis, mm.
+    pub max_off_axis_mm: f64,
+    /// Largest axial displacement of any moving body's centre of mass (gravity sag), mm.
+    pub max_axial_mm: f64,
+    /// Energy absorbed by the ratchet's constraint (inelastic catches), cumulative, µJ.
+    pub e_ratchet_uj: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Spin-axis inertias in use (rotor, shaft, wings), mg·mm².
+    pub izz: [f64; 3],
+}
+
+/// A rigid run: its trace and diagnostics.
+#[derive(Debug, Clone)]
+pub struct RigidRun {
+    /// The trace (model = rigid), same channels as the reduced model's.
+    pub trace: Trace,
+    /// Axis hold and constraint energy.
+    pub diagnostics: RigidDiagnostics,
+}
+
+/// Mechanical state at a step boundary plus the cumulative quantities of the trace.
+#[derive(Debug, Clone, Copy, Default)]
+struct State {
+    t: f64,
+    theta: [f64; 3],
+    omega: [f64; 3],
+    v_s: f64,
+    engaged: bool,
+    ratchet_torque: f64,
+    e_in: f64,
+    e_heat: f64,
+    e_aero: f64,
+    e_loss: f64,
+    t_engaged: f64,
+}
+
+const ROTOR: usize = 0;
+const SHAFT: usize = 1;
+const WINGS: usize = 2;
+
+fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
+    let e = l.actuator.electrical(s.theta[ROTOR], s.omega[ROTOR], s.v_s);
+    let theta_con = s.theta[SHAFT] - s.theta[WINGS];
+    let ww = s.omega[WINGS];
+    Sample {
+        t: s.t,
+        theta_coil: s.theta[ROTOR],
+        omega_coil: s.omega[ROTOR],
+        theta_con,
+        theta_shaft: s.theta[SHAFT],
+        theta_wing: s.theta[WINGS],
+        omega_wing: ww,
+        engaged: if s.engaged { 1.0 } else { 0.0 },
+        v_s: s.v_s,
+        v_emf: e.v_emf,
+        current: e.current,
+        p_mech: e.p_mech,
+        p_heat: e.p_heat,
+        p_net: e.p_net,
+        lift: l.aero.lift(ww),
+        drag_torque: l.aero.drag_torque(ww),
+        ratchet_torque: s.ratchet_torque,
+        e_in: s.e_in,
+        e_heat: s.e_heat,
+        e_aero: s.e_aero,
+        e_loss: s.e_loss,
+        e_kinetic: (0..3).map(|i| 0.5 * izz[i] * s.omega[i] * s.omega[i]).sum(),
+        e_spring: 0.5 * l.k_coil * s.theta[ROTOR] * s.theta[ROTOR]
+            + 0.5 * l.k_con * theta_con * theta_con,
+        t_engaged: s.t_engaged,
+    }
+}
+
+/// Blends two samples (continuous channels linearly; discrete ones from the later sample).
+fn lerp(a: &Sample, b: &Sample, u: f64) -> Sample {
+    let l = |x: f64, y: f64| x + (y - x) * u;
+    Sample {
+        t: l(a.t, b.t),
+        theta_coil: l(a.theta_coil, b.theta_coil),
+        omega_coil: l(a.omega_coil, b.omega_coil),
+        theta_con: l(a.theta_con, b.theta_con),
+        theta_shaft: l(a.theta_shaft, b.theta_shaft),
+        theta_wing: l(a.theta_wing, b.theta_wing),
+        omega_wing: l(a.omega_wing, b.omega_wing),
+        v_emf: l(a.v_emf, b.v_emf),
+        current: l(a.current, b.current),
+        p_mech: l(a.p_mech, b.p_mech),
+        p_heat: l(a.p_heat, b.p_heat),
+        p_net: l(a.p_net, b.p_net),
+        lift: l(a.lift, b.lift),
+        drag_torque: l(a.drag_torque, b.drag_torque),
+        ratchet_torque: l(a.ratchet_torque, b.ratchet_torque),
+        e_in: l(a.e_in, b.e_in),
+        e_heat: l(a.e_heat, b.e_heat),
+        e_aero: l(a.e_aero, b.e_aero),
+        e_loss: l(a.e_loss, b.e_loss),
+        e_kinetic: l(a.e_kinetic, b.e_kinetic),
+        e_spring: l(a.e_spring, b.e_spring),
+        t_engaged: l(a.t_engaged, b.t_engaged),
+        ..*b
+    }
+}
+
+/// The spin angle of a rotation about z, in (−2π, 2π] (unwrap it against the last value).
+#[inline]
+fn spin_angle(q: DQuat) -> f64 {
+    2.0 * q.z.atan2(q.w)
+}
+
+/// Simulates the robot with the settings of its file.
+pub fn simulate(robot: &Robot) -> Result<Trace, RigidError> {
+    Ok(simulate_with(robot, &RigidSettings::from_robot(robot), &mut |_| {})?.trace)
+}
+
+/// Simulates with explicit settings, calling `progress` with the fraction done now and then.
+pub fn simulate_with(
+    robot: &Robot,
+    set: &RigidSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RigidRun, RigidError> {
+    let inertias = check(robot, set)?;
+    let f = &robot.file;
+    let l: &Laws = &robot.laws;
+    let act = &l.actuator;
+    let dt = set.dt_ms;
+    let izz = inertias.izz;
+    let limit = act.coupling.half_range() / act.arm_radius;
+
+    let mut world = PhysicsWorld::new();
+    world.gravity = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_MM_PER_MS2);
+    let ip = &mut world.integration_parameters;
+    ip.dt = dt;
+    // Symplectic Euler: the only setting in which user-torque springs conserve energy (DESIGN §7).
+    ip.num_solver_iterations = 1;
+    ip.length_unit = 1.0;
+
+    let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
+    let dynamic = |mp: MassProperties, angle: f64| {
+        RigidBodyBuilder::dynamic()
+            .rotation(DVec3::new(0.0, 0.0, angle))
+            .additional_mass_properties(mp)
+            .can_sleep(false)
+            .build()
+    };
+    let theta0 = set.initial_coil_angle;
+    let h = [
+        world.bodies.insert(dynamic(inertias.rotor, theta0)),
+        world.bodies.insert(dynamic(inertias.shaft, 0.0)),
+        world.bodies.insert(dynamic(inertias.wings, 0.0)),
+    ];
+    for &b in &h {
+        let joint = RevoluteJointBuilder::new(DVec3::Z).build();
+        world.impulse_joints.insert(base, b, joint, true);
+    }
+    // Ring (on the rotor) → shaft: only the spin axis is constrained, by the moving limit; the
+    // base revolutes hold the rest, so the loop has no redundant rows.
+    let mut ratchet = RatchetLimit::new(f.ratchet.kind, f.ratchet.teeth, -theta0);
+    let ratchet_joint = set.ratchet.then(|| {
+        let joint = GenericJointBuilder::new(JointAxesMask::empty())
+            .local_axis1(DVec3::Z)
+            .local_axis2(DVec3::Z)
+            .limits(JointAxis::AngX, ratchet.joint_limits())
+            .build();
+        world.impulse_joints.insert(h[ROTOR], h[SHAFT], joint, true)
+    });
+    let n_steps = (set.duration_ms / dt).round().max(1.0) as u64;
+    let t_end = n_steps as f64 * dt;
+    let n_samples = (t_end / set.sample_interval_ms + 1e-9).floor() as usize + 1;
+    let mut samples = Vec::with_capacity(n_samples);
+
+    let mut s = State {
+        theta: [theta0, 0.0, 0.0],
+        v_s: act.supply(0.5 * dt),
+        ..State::default()
+    };
+    let mut raw = [theta0, 0.0, 0.0];
+    let mut stuck = true;
+    let mut diag = RigidDiagnostics {
+        izz,
+        ..RigidDiagnostics::default()
+    };
+    samples.push(sample(l, &izz, &s));
+    let mut next_sample = 1usize;
+    let tau_loss = l.losses.torque;
+
+    for n in 0..n_steps {
+        let t0 = n as f64 * dt;
+        let v_s = if set.drive {
+            act.supply(t0 + 0.5 * dt)
+        } else {
+            0.0
+        };
+        let [tc, ts, tw] = s.theta;
+        let [wc, _, ww] = s.omega;
+        if let Some(j) = ratchet_joint {
+            ratchet.update(ts - tc);
+            if let Some(joint) = world.impulse_joints.get_mut(j, false) {
+                joint
+                    .data
+                    .set_limits(JointAxis::AngX, ratchet.joint_limits());
+            }
+        }
+        let e = if set.drive {
+            act.electrical(tc, wc, v_s)
+        } else {
+            Default::default()
+        };
+        let tau_con = l.k_con * (ts - tw);
+        let drag = l.aero.drag_torque(ww);
+        let applied = tau_con - drag;
+        // Stick rule (§II-F): a wheel at rest stays at rest until the drive exceeds τ_losses.
+        if stuck && !l.losses.sticks(applied) {
+            stuck = false;
+        }
+        let friction = if stuck {
+            -applied
+        } else if ww != 0.0 {
+            l.losses.moving_torque(ww)
+        } else {
+            -tau_loss * applied.signum()
+        };
+        let torques = [
+            -l.k_coil * tc + e.torque,
+            -tau_con,
+            applied + friction,
+        ];
+        for i in 0..3 {
+            if let Some(rb) = world.bodies.get_mut(h[i]) {
+                rb.reset_torques(false);
+                rb.add_torque(DVec3::new(0.0, 0.0, torques[i]), false);
+            }
+        }
+        world.step();
+
+        let mut theta = [0.0; 3];
+        let mut omega = [0.0; 3];
+        for i in 0..3 {
+            let Some(rb) = world.bodies.get(h[i]) else {
+                continue;
+            };
+            let pos = rb.position();
+            let q = pos.rotation;
+            let a = spin_angle(q);
+            theta[i] = s.theta[i] + wrap(a - raw[i]);
+            raw[i] = a;
+            omega[i] = rb.angvel().z;
+            let tilt = 2.0 * (q.x * q.x + q.y * q.y).sqrt().min(1.0).asin();
+            let com = rb.center_of_mass();
+            diag.max_tilt_rad = diag.max_tilt_rad.max(tilt);
+            diag.max_off_axis_mm = diag.max_off_axis_mm.max(com.x.hypot(com.y));
+            diag.max_axial_mm = diag.max_axial_mm.max(com.z.abs());
+        }
+        if !stuck && ww > 0.0 && omega[WINGS] <= 0.0 {
+            // The wheel stopped within the step: it sticks (the reduced model's ω_wing ↓ 0).
+            if let Some(rb) = world.bodies.get_mut(h[WINGS]) {
+                rb.set_angvel(DVec3::ZERO, false);
+            }
+            s.e_loss += 0.5 * izz[WINGS] * omega[WINGS] * omega[WINGS];
+            omega[WINGS] = 0.0;
+            stuck = true;
+        }
+        if stuck && omega[WINGS] != 0.0 {
+            // Held by friction: any speed left is the joint solver's rounding.
+            if let Some(rb) = world.bodies.get_mut(h[WINGS]) {
+                rb.set_angvel(DVec3::ZERO, false);
+            }
+            omega[WINGS] = 0.0;
+        }
+        let impulse = ratchet_joint
+            .and_then(|j| world.impulse_joints.get(j))
+            .and_then(|j| j.data.limits(JointAxis::AngX))
+            .map_or(0.0, |lim| lim.impulse);
+
+        // Energies of the step.
+        let mean = |i: usize, w: &[f64; 3]| 0.5 * (s.omega[i] + w[i]);
+        let mut work_user = 0.0;
+        let mut d_kin = 0.0;
+        for i in 0..3 {
+            work_user += torques[i] * mean(i, &omega) * dt;
+            d_kin += 0.5 * izz[i] * (omega[i] * omega[i] - s.omega[i] * s.omega[i]);
+        }
+        diag.e_ratchet_uj += work_user - d_kin;
+        let w_mean = mean(WINGS, &omega);
+        let prev = s;
+        s.e_in += e.p_net * dt;
+        s.e_heat += e.p_heat * dt;
+        s.e_aero += drag * w_mean * dt;
+        s.e_loss -= friction * w_mean * dt;
+        let engaged = impulse < 0.0;
+        if engaged {
+            s.t_engaged += dt;
+        }
+        s.engaged = engaged;
+        s.ratchet_torque = -impulse / dt;
+        s.theta = theta;
+        s.omega = omega;
+        s.v_s = v_s;
+        s.t = t0 + dt;
+
+        if !(theta.iter().chain(&omega).all(|x| x.is_finite())) {
+            return Err(RigidError::NonFinite { t_ms: s.t });
+        }
+        if theta[ROTOR].abs() > limit {
+            return Err(RigidError::CoilOutOfRange {
+                t_ms: s.t,
+                angle_deg: theta[ROTOR].to_degrees(),
+                limit_deg: limit.to_degrees(),
+            });
+        }
+        if next_sample < n_samples
+            && next_sample as f64 * set.sample_interval_ms <= s.t + 1e-9 * dt
+        {
+            let (a, b) = (sample(l, &izz, &prev), sample(l, &izz, &s));
+            while next_sample < n_samples {
+                let t_s = next_sample as f64 * set.sample_interval_ms;
+                if t_s > s.t + 1e-9 * dt {
+                    break;
+                }
+                let u = ((t_s - t0) / dt).clamp(0.0, 1.0);
+                let mut x = lerp(&a, &b, u);
+                x.t = t_s;
+                samples.push(x);
+                next_sample += 1;
+            }
+        }
+        diag.steps = n + 1;
+        if n % 4096 == 0 {
+            progress(n as f64 / n_steps as f64);
+        }
+    }
+    progress(1.0);
+    Ok(RigidRun {
+        trace: Trace {
+            model: ModelKind::Rigid,
+            robot: f.name.clone(),
+            drive_frequency_hz: act.drive_frequency * 1000.0,
+            samples,
+        },
+        diagnostics: diag,
+    })
+}
