@@ -161,7 +161,7 @@ mod tests {
         let b = BodyInertias::new(&robot.file, &robot.laws);
         assert!((b.izz[0] - robot.laws.i_coil).abs() < 1e-9 * robot.laws.i_coil);
         assert!((b.izz[2] - robot.laws.i_wing).abs() < 1e-9 * robot.laws.i_wing);
-        assert!((b.izz[1] - 1.0).abs() < 1e-12);
+        assert!((b.izz[1] - robot.file.rigid.shaft_inertia_mg_mm2).abs() < 1e-12);
         // The shapes: two 13 mg coils at 4 mm give 2·13·16 = 416 plus their own small inertia.
         assert!(b.rotor_shape_izz > 416.0 && b.rotor_shape_izz < 440.0);
         // Two 23.5 mg plates 20 mm long from the axis: (1/3)·47·400 ≈ 6267 (plus chord terms).
