@@ -364,11 +364,15 @@ pub fn simulate_with(
         let [tc, ts, tw] = s.theta;
         let [wc, _, ww] = s.omega;
         if let Some(j) = ratchet_joint {
-            ratchet.update(ts - tc);
-            if let Some(joint) = world.impulse_joints.get_mut(j, false) {
-                joint
-                    .data
-                    .set_limits(JointAxis::AngX, ratchet.joint_limits());
+            let before = ratchet.lower();
+            // Touch the joint only when its limit moves: every `get_mut` makes rapier rebuild
+            // its joint solver layout for the step.
+            if ratchet.update(ts - tc) != before {
+                if let Some(joint) = world.impulse_joints.get_mut(j, false) {
+                    joint
+                        .data
+                        .set_limits(JointAxis::AngX, ratchet.joint_limits());
+                }
             }
         }
         let e = if set.drive {
