@@ -28,11 +28,22 @@ impl Default for OverlayStyle {
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
-/// One plotted channel: title, y-axis label, value.
+/// One plotted channel: title, y-axis label, value, and how the whole-run column condenses it
+/// per coil cycle (at 250 Hz a raw 2 s trace is a solid band).
 struct Channel {
     title: &'static str,
     unit: &'static str,
     get: fn(&Sample) -> f64,
+    per_cycle: PerCycle,
+}
+
+/// How a channel is condensed per coil cycle in the whole-run column.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum PerCycle {
+    /// Its largest and smallest value (an oscillation's envelope).
+    Envelope,
+    /// Its mean (a speed's cycle mean, the engaged share of a cycle).
+    Mean,
 }
 
 const CHANNELS: [Channel; 4] = [
@@ -40,21 +51,25 @@ const CHANNELS: [Channel; 4] = [
         title: "coil angle θ_coil",
         unit: "deg",
         get: |s| s.theta_coil * DEG,
+        per_cycle: PerCycle::Envelope,
     },
     Channel {
         title: "wing speed f_wing",
         unit: "rev/s",
         get: |s| rev_per_s_from_rad_per_ms(s.omega_wing),
+        per_cycle: PerCycle::Mean,
     },
     Channel {
         title: "steel spring θ_con",
         unit: "deg",
         get: |s| s.theta_con * DEG,
+        per_cycle: PerCycle::Envelope,
     },
     Channel {
         title: "ratchet engaged",
         unit: "0/1",
         get: |s| s.engaged,
+        per_cycle: PerCycle::Mean,
     },
 ];
 
@@ -81,10 +96,17 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
             let mut lo = f64::INFINITY;
             let mut hi = f64::NEG_INFINITY;
             for tr in traces {
-                for s in tr.samples.iter().filter(|s| s.t >= t0 && s.t <= t1) {
-                    let v = (ch.get)(s);
-                    lo = lo.min(v);
-                    hi = hi.max(v);
+                if k % 2 == 0 {
+                    for (_, v) in per_cycle(tr, ch, period).into_iter().flatten() {
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                } else {
+                    for s in tr.samples.iter().filter(|s| s.t >= t0 && s.t <= t1) {
+                        let v = (ch.get)(s);
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
                 }
             }
             if !lo.is_finite() || !hi.is_finite() {
@@ -93,7 +115,11 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
             }
             let pad = 0.05 * (hi - lo).max(1e-9);
             let caption = if k % 2 == 0 {
-                format!("{} ({}), whole run", ch.title, ch.unit)
+                let how = match ch.per_cycle {
+                    PerCycle::Envelope => "max and min",
+                    PerCycle::Mean => "mean",
+                };
+                format!("{} ({}), whole run: {how} of each coil cycle", ch.title, ch.unit)
             } else {
                 format!("{} ({}), last {} coil cycles", ch.title, ch.unit, style.zoom_cycles)
             };
@@ -113,14 +139,31 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
                 .map_err(plot_err)?;
             for (i, tr) in traces.iter().enumerate() {
                 let colour = COLOURS[i % COLOURS.len()];
-                let pts = tr
-                    .samples
-                    .iter()
-                    .filter(|s| s.t >= t0 && s.t <= t1)
-                    .map(|s| (s.t * scale, (ch.get)(s)));
-                chart
-                    .draw_series(LineSeries::new(pts, colour.stroke_width(1)))
-                    .map_err(plot_err)?
+                // The first trace drawn wider, so that it shows where the second covers it.
+                let stroke = colour.stroke_width(if i == 0 { 3 } else { 1 });
+                let lines: Vec<Vec<(f64, f64)>> = if k % 2 == 0 {
+                    per_cycle(tr, ch, period)
+                        .into_iter()
+                        .map(|l| l.into_iter().map(|(t, v)| (t * scale, v)).collect())
+                        .collect()
+                } else {
+                    vec![tr
+                        .samples
+                        .iter()
+                        .filter(|s| s.t >= t0 && s.t <= t1)
+                        .map(|s| (s.t * scale, (ch.get)(s)))
+                        .collect()]
+                };
+                let mut drawn = None;
+                for line in lines {
+                    drawn = Some(
+                        chart
+                            .draw_series(LineSeries::new(line, stroke))
+                            .map_err(plot_err)?,
+                    );
+                }
+                let Some(drawn) = drawn else { continue };
+                drawn
                     .label(tr.model.to_string())
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
@@ -141,6 +184,41 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
     image::codecs::png::PngEncoder::new(&mut png)
         .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)?;
     Ok(png)
+}
+
+/// The channel condensed per coil cycle, at each cycle's middle (ms): one line (mean) or two
+/// (max, min).
+fn per_cycle(tr: &Trace, ch: &Channel, period: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut max = Vec::new();
+    let mut min = Vec::new();
+    let mut mean = Vec::new();
+    let mut k = 0usize;
+    let s = &tr.samples;
+    let mut i = 0;
+    while i < s.len() {
+        let end = (k + 1) as f64 * period;
+        let (mut hi, mut lo, mut sum, mut n) = (f64::NEG_INFINITY, f64::INFINITY, 0.0, 0usize);
+        while i < s.len() && s[i].t < end {
+            let v = (ch.get)(&s[i]);
+            hi = hi.max(v);
+            lo = lo.min(v);
+            sum += v;
+            n += 1;
+            i += 1;
+        }
+        // Whole cycles only: a last partial cycle's extremes would be a spurious jump.
+        if n > 0 && end <= tr.end_time() + 1e-9 {
+            let mid = (k as f64 + 0.5) * period;
+            max.push((mid, hi));
+            min.push((mid, lo));
+            mean.push((mid, sum / n as f64));
+        }
+        k += 1;
+    }
+    match ch.per_cycle {
+        PerCycle::Envelope => vec![max, min],
+        PerCycle::Mean => vec![mean],
+    }
 }
 
 fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
