@@ -84,10 +84,22 @@ fn assert_agrees(p: &Pair, label: &str) {
     let rel = |x: f64, y: f64| (y - x) / x.abs();
     let (main, all) = main_engaged_fraction(p);
     println!("{label}: metric reduced rigid");
-    println!("  f_wing   {:.4} {:.4} rev/s", a.f_wing_rev_s, b.f_wing_rev_s);
-    println!("  θ_max    {:.3} {:.3} °", a.theta_coil_max_deg, b.theta_coil_max_deg);
-    println!("  θ_min    {:.3} {:.3} °", a.theta_coil_min_deg, b.theta_coil_min_deg);
-    println!("  engaged  {:.4} {:.4} (main engagements; {all:.4} with chatter)", a.engaged_fraction, main);
+    println!(
+        "  f_wing   {:.4} {:.4} rev/s",
+        a.f_wing_rev_s, b.f_wing_rev_s
+    );
+    println!(
+        "  θ_max    {:.3} {:.3} °",
+        a.theta_coil_max_deg, b.theta_coil_max_deg
+    );
+    println!(
+        "  θ_min    {:.3} {:.3} °",
+        a.theta_coil_min_deg, b.theta_coil_min_deg
+    );
+    println!(
+        "  engaged  {:.4} {:.4} (main engagements; {all:.4} with chatter)",
+        a.engaged_fraction, main
+    );
     println!("  ripple   {:.4} {:.4} %", a.ripple_pct, b.ripple_pct);
     println!("  t95      {:?} {:?} s", a.t95_s, b.t95_s);
     println!("  P_mech/heat/net/aero/loss  {:.4}/{:.4}/{:.4}/{:.4}/{:.4}  {:.4}/{:.4}/{:.4}/{:.4}/{:.4} mW",
@@ -96,15 +108,30 @@ fn assert_agrees(p: &Pair, label: &str) {
     // 0.2 %: what is left of the shaft's inertia (it scales as ≈ I_shaft^1.2: 1.0 → 2.5 %,
     // 0.25 → 0.45 %, 0.05 → 0.06 %) plus the first-order explicit Lorentz and drag torques
     // (≈ 1e-4 at 800 steps per coil cycle).
-    assert!(rel(a.f_wing_rev_s, b.f_wing_rev_s).abs() < 2e-3, "{label}: f_wing");
+    assert!(
+        rel(a.f_wing_rev_s, b.f_wing_rev_s).abs() < 2e-3,
+        "{label}: f_wing"
+    );
     // 0.2°: the same shaft effect on the coil's stroke (≈ 0.12° at 0.05 mg·mm²).
-    assert!((a.theta_coil_max_deg - b.theta_coil_max_deg).abs() < 0.2, "{label}: θ_max");
-    assert!((a.theta_coil_min_deg - b.theta_coil_min_deg).abs() < 0.2, "{label}: θ_min");
+    assert!(
+        (a.theta_coil_max_deg - b.theta_coil_max_deg).abs() < 0.2,
+        "{label}: θ_max"
+    );
+    assert!(
+        (a.theta_coil_min_deg - b.theta_coil_min_deg).abs() < 0.2,
+        "{label}: θ_min"
+    );
     // 0.02 of a cycle on the main engagements (the reduced model's only kind); the chatter
     // between them is physics the massless shaft lacks (see main_engaged_fraction) and is
     // asserted to be present and small in torque, not in time.
-    assert!((a.engaged_fraction - main).abs() < 0.02, "{label}: engaged fraction");
-    assert!(all > main, "{label}: a shaft with inertia chatters on the ring");
+    assert!(
+        (a.engaged_fraction - main).abs() < 0.02,
+        "{label}: engaged fraction"
+    );
+    assert!(
+        all > main,
+        "{label}: a shaft with inertia chatters on the ring"
+    );
     // 0.1 percentage point of ripple: ripple is set by k_con·θ_con on I_wing, which agree.
     assert!((a.ripple_pct - b.ripple_pct).abs() < 0.1, "{label}: ripple");
     // 3 % on t95: spin-up is read from cycle means crossing 95 %, a slope-limited quantity.
@@ -183,7 +210,10 @@ fn rigid_matches_reduced_at_a_second_design_point() {
     //! calibrated one (930 vs 955 µN·m/rad): the wings still spin up (to ≈ 32 rev/s, a different
     //! regime: shorter stroke, longer engagement) and the two models still agree as tightly.
     let p = pair(&["drive.voltage_v=2.5", "titanium_spring.stiffness=930"]);
-    assert!(p.rigid.spun_up && p.rigid.f_wing_rev_s > 25.0, "it spins up");
+    assert!(
+        p.rigid.spun_up && p.rigid.f_wing_rev_s > 25.0,
+        "it spins up"
+    );
     assert_agrees(&p, "2.5 V, k_coil 930");
 }
 
@@ -197,7 +227,8 @@ fn rigid_table_iii_shaft_is_slower() {
     //! the wing's share of each cycle's work shrink. Measured: f_wing ≈ 20 % below the reduced
     //! model (38 vs 47.3 rev/s), the coil's stroke ≈ 8° shorter.
     let robot = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();
-    let run = rigid::simulate_with(&robot, &RigidSettings::from_robot(&robot), &mut |_| {}).unwrap();
+    let run =
+        rigid::simulate_with(&robot, &RigidSettings::from_robot(&robot), &mut |_| {}).unwrap();
     assert!((run.diagnostics.izz[1] - 6.86).abs() < 1e-9);
     let reduced = metrics(&robot, &spinwing::reduced::simulate(&robot).unwrap());
     let m = metrics(&robot, &run.trace);
@@ -239,7 +270,10 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
         )
         .unwrap();
         let m = metrics(&robot, &rigid::simulate(&robot).unwrap());
-        println!("teeth {n:>3}: f_wing {:.3} rev/s (ideal {ideal:.3})", m.f_wing_rev_s);
+        println!(
+            "teeth {n:>3}: f_wing {:.3} rev/s (ideal {ideal:.3})",
+            m.f_wing_rev_s
+        );
         f.push(m.f_wing_rev_s);
     }
     for w in f.windows(2) {
@@ -247,7 +281,10 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
     }
     assert!(f[0] < 0.8 * ideal, "10 teeth lose much: {f:?}");
     // Within 2 % of ideal at 80 teeth (4.5° pitch, ≈ 8 % of the stroke's 60°; measured 1 %).
-    assert!((ideal - f[3]) / ideal < 0.02 && f[3] < ideal, "{f:?} vs {ideal}");
+    assert!(
+        (ideal - f[3]) / ideal < 0.02 && f[3] < ideal,
+        "{f:?} vs {ideal}"
+    );
 }
 
 #[test]
@@ -257,7 +294,10 @@ fn rigid_energy_ledger_closes() {
     //! bounded spring-energy error, both ≪ 0.5 % of the ≈ 23 mJ drawn.
     let p = calibrated();
     let l = &p.rigid.ledger;
-    println!("ledger {l:?}; ratchet absorbed {:.3} µJ in 2 s", p.run.diagnostics.e_ratchet_uj);
+    println!(
+        "ledger {l:?}; ratchet absorbed {:.3} µJ in 2 s",
+        p.run.diagnostics.e_ratchet_uj
+    );
     assert!(l.e_in_uj > 1e4, "the window draws energy");
     assert!(l.residual_relative < 5e-3);
 }
@@ -267,7 +307,10 @@ fn rigid_spin_axis_stays_put() {
     //! Gravity along the spin axis, centres of mass on it and revolute joints: no body tilts
     //! (< 1e-9 rad) or leaves the axis (< 1e-6 mm) over 2 s.
     let d = calibrated().run.diagnostics;
-    println!("tilt {:e} rad, off-axis {:e} mm, axial {:e} mm", d.max_tilt_rad, d.max_off_axis_mm, d.max_axial_mm);
+    println!(
+        "tilt {:e} rad, off-axis {:e} mm, axial {:e} mm",
+        d.max_tilt_rad, d.max_off_axis_mm, d.max_axial_mm
+    );
     assert!(d.max_tilt_rad < 1e-9);
     assert!(d.max_off_axis_mm < 1e-6);
     assert_eq!(d.steps, 400_000);
@@ -300,7 +343,10 @@ fn rigid_rejects_bad_input_before_running() {
     // The titanium spring limits the step too (shaft from its shape: the steel mode is slow).
     let robot = Robot::load(
         "calibrated",
-        &["rigid.shaft_inertia_mg_mm2=-1".into(), "simulation.rigid_step_us=300".into()],
+        &[
+            "rigid.shaft_inertia_mg_mm2=-1".into(),
+            "simulation.rigid_step_us=300".into(),
+        ],
     )
     .unwrap();
     let text = rigid::simulate(&robot).unwrap_err().to_string();

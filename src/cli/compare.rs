@@ -49,10 +49,13 @@ impl Row {
     }
 }
 
+/// Reads one metric.
+type MetricOf = fn(&Metrics) -> f64;
+
 /// The metrics both models are compared on.
 #[must_use]
 pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
-    let get: [(&'static str, fn(&Metrics) -> f64); 20] = [
+    let get: [(&'static str, MetricOf); 20] = [
         ("f_wing_rev_s", |m| m.f_wing_rev_s),
         ("f_wing_min_rev_s", |m| m.f_wing_min_rev_s),
         ("f_wing_max_rev_s", |m| m.f_wing_max_rev_s),

@@ -34,10 +34,8 @@ pub fn simulate_model(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> 
         }
         ModelKind::Rigid => {
             let set = crate::rigid::RigidSettings::from_robot(robot);
-            crate::rigid::simulate_with(robot, &set, &mut |f| {
-                pb.set_position((f * 1000.0) as u64)
-            })?
-            .trace
+            crate::rigid::simulate_with(robot, &set, &mut |f| pb.set_position((f * 1000.0) as u64))?
+                .trace
         }
     };
     pb.finish_and_clear();

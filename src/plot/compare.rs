@@ -90,13 +90,15 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
         let panels = root.split_evenly((CHANNELS.len(), 2));
         for (k, area) in panels.iter().enumerate() {
             let ch = &CHANNELS[k / 2];
-            let (t0, t1) = if k % 2 == 0 { (0.0, t_end) } else { (zoom0, t_end) };
+            // Left column: the whole run; right column: the zoom.
+            let whole = k.is_multiple_of(2);
+            let (t0, t1) = if whole { (0.0, t_end) } else { (zoom0, t_end) };
             // Times in s for the whole run, in ms for the zoom.
-            let scale = if k % 2 == 0 { 1e-3 } else { 1.0 };
+            let scale = if whole { 1e-3 } else { 1.0 };
             let mut lo = f64::INFINITY;
             let mut hi = f64::NEG_INFINITY;
             for tr in traces {
-                if k % 2 == 0 {
+                if whole {
                     for (_, v) in per_cycle(tr, ch, period).into_iter().flatten() {
                         lo = lo.min(v);
                         hi = hi.max(v);
@@ -114,14 +116,20 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
                 hi = 1.0;
             }
             let pad = 0.05 * (hi - lo).max(1e-9);
-            let caption = if k % 2 == 0 {
+            let caption = if whole {
                 let how = match ch.per_cycle {
                     PerCycle::Envelope => "max and min",
                     PerCycle::Mean => "mean",
                 };
-                format!("{} ({}), whole run: {how} of each coil cycle", ch.title, ch.unit)
+                format!(
+                    "{} ({}), whole run: {how} of each coil cycle",
+                    ch.title, ch.unit
+                )
             } else {
-                format!("{} ({}), last {} coil cycles", ch.title, ch.unit, style.zoom_cycles)
+                format!(
+                    "{} ({}), last {} coil cycles",
+                    ch.title, ch.unit, style.zoom_cycles
+                )
             };
             let mut chart = ChartBuilder::on(area)
                 .caption(caption, ("sans-serif", 18))
@@ -132,7 +140,7 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
                 .map_err(plot_err)?;
             chart
                 .configure_mesh()
-                .x_desc(if k % 2 == 0 { "t (s)" } else { "t (ms)" })
+                .x_desc(if whole { "t (s)" } else { "t (ms)" })
                 .y_desc(ch.unit)
                 .label_style(("sans-serif", 13))
                 .draw()
@@ -141,7 +149,7 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
                 let colour = COLOURS[i % COLOURS.len()];
                 // The first trace drawn wider, so that it shows where the second covers it.
                 let stroke = colour.stroke_width(if i == 0 { 3 } else { 1 });
-                let lines: Vec<Vec<(f64, f64)>> = if k % 2 == 0 {
+                let lines: Vec<Vec<(f64, f64)>> = if whole {
                     per_cycle(tr, ch, period)
                         .into_iter()
                         .map(|l| l.into_iter().map(|(t, v)| (t * scale, v)).collect())
@@ -163,11 +171,9 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
                     );
                 }
                 let Some(drawn) = drawn else { continue };
-                drawn
-                    .label(tr.model.to_string())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                    });
+                drawn.label(tr.model.to_string()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
             }
             chart
                 .configure_series_labels()
@@ -181,8 +187,12 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
     }
     let mut png = Vec::new();
     use image::ImageEncoder;
-    image::codecs::png::PngEncoder::new(&mut png)
-        .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)?;
+    image::codecs::png::PngEncoder::new(&mut png).write_image(
+        &rgb,
+        w,
+        h,
+        image::ExtendedColorType::Rgb8,
+    )?;
     Ok(png)
 }
 

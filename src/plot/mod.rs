@@ -15,7 +15,9 @@ pub fn register_fonts() -> anyhow::Result<()> {
     RESULT
         .get_or_init(|| {
             plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, FONT)
-                .map_err(|_| "the bundled font assets/fonts/DejaVuSans.ttf is not a valid font".into())
+                .map_err(|_| {
+                    "the bundled font assets/fonts/DejaVuSans.ttf is not a valid font".into()
+                })
         })
         .clone()
         .map_err(anyhow::Error::msg)

@@ -165,7 +165,11 @@ mod tests {
         // The shapes: two 13 mg coils at 4 mm give 2·13·16 = 416, plus each coil's own inertia
         // about a transverse axis, m(3(r_i² + r_o²) + h²)/12 = 10.6, plus the ring's
         // ½·1·(1.4² + 2²) = 3.0: 440.1.
-        assert!((b.rotor_shape_izz - 440.15).abs() < 0.01, "{}", b.rotor_shape_izz);
+        assert!(
+            (b.rotor_shape_izz - 440.15).abs() < 0.01,
+            "{}",
+            b.rotor_shape_izz
+        );
         // Two 23.5 mg plates 20 mm long from the axis: (1/3)·47·400 ≈ 6267 (plus chord terms).
         assert!((b.wings_shape_izz - 47.0 * 400.0 / 3.0).abs() < 150.0);
         let shape = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();

@@ -394,11 +394,7 @@ pub fn simulate_with(
         } else {
             -tau_loss * applied.signum()
         };
-        let torques = [
-            -l.k_coil * tc + e.torque,
-            -tau_con,
-            applied + friction,
-        ];
+        let torques = [-l.k_coil * tc + e.torque, -tau_con, applied + friction];
         for i in 0..3 {
             if let Some(rb) = world.bodies.get_mut(h[i]) {
                 rb.reset_torques(false);
@@ -482,8 +478,7 @@ pub fn simulate_with(
                 limit_deg: limit.to_degrees(),
             });
         }
-        if next_sample < n_samples
-            && next_sample as f64 * set.sample_interval_ms <= s.t + 1e-9 * dt
+        if next_sample < n_samples && next_sample as f64 * set.sample_interval_ms <= s.t + 1e-9 * dt
         {
             let (a, b) = (sample(l, &izz, &prev), sample(l, &izz, &s));
             while next_sample < n_samples {
@@ -499,7 +494,7 @@ pub fn simulate_with(
             }
         }
         diag.steps = n + 1;
-        if n % 4096 == 0 {
+        if n.is_multiple_of(4096) {
             progress(n as f64 / n_steps as f64);
         }
     }
