@@ -6,7 +6,8 @@
 //!
 //! A run passes through these stages:
 //! [`params`] (robot files → checked [`params::Robot`]) → [`laws`] (aero, actuator, B(y),
-//! losses, ratchet; shared by both models) → a model ([`reduced`], the paper's ODE) → a
+//! losses, ratchet; shared by both models) → a model ([`reduced`], the paper's ODE, or
+//! [`rigid`], the same robot as rapier3d bodies and joints) → a
 //! [`trace::Trace`] and its [`trace::Metrics`] → [`output`] files and [`plot`]s.
 //!
 //! ## Units

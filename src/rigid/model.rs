@@ -17,6 +17,17 @@
 //! 5. accumulate energies: electrical in and heat at the step's current, mechanical work of each
 //!    dissipative torque with the step's mean speed (so each body's kinetic energy balances
 //!    its torques exactly over the step).
+//!
+//! The ratchet's inelastic catches absorb a little energy that no law accounts for. It is
+//! measured as the constraint's work (ΔE_kinetic − Σ user-torque work, per step) in
+//! [`RigidDiagnostics::e_ratchet_uj`] and deliberately left out of `e_loss`: it shows in the
+//! ledger's residual, which therefore checks that it stays small.
+//!
+//! The shaft's inertia is the one physical difference from the reduced model (whose shaft is
+//! massless, §II-F): at each release the shaft leaves the ring at the ring's speed and rings on
+//! the steel spring, and the ring catches its backswings (brief "chatter" engagements). Both
+//! models agree as the inertia falls (`rigid.shaft_inertia_mg_mm2`: 1.0 → f_wing −2.5 %,
+//! 0.05 → −0.06 %); the Table III shaft (6.86 mg·mm²) rings at ≈ 745 Hz and costs ≈ 20 %.
 
 use super::bodies::BodyInertias;
 use super::ratchet::{wrap, RatchetLimit};

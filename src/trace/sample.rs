@@ -12,7 +12,8 @@ pub struct Sample {
     pub theta_coil: f64,
     /// Coil rotor speed, rad/ms.
     pub omega_coil: f64,
-    /// Steel spring deflection θ_con = θ_shaft − θ_wing, rad (≥ 0, Eq. 13).
+    /// Steel spring deflection θ_con = θ_shaft − θ_wing, rad (≥ 0 in the reduced model, Eq. 13;
+    /// the rigid model's shaft has inertia and rings slightly either side of 0 while free).
     pub theta_con: f64,
     /// Ratchet inner shaft angle, rad.
     pub theta_shaft: f64,
