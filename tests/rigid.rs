@@ -226,7 +226,15 @@ fn rigid_table_iii_shaft_is_slower() {
     //! swing: the ring then catches it early, on its backswing, and the steel spring's stroke and
     //! the wing's share of each cycle's work shrink. Measured: f_wing ≈ 20 % below the reduced
     //! model (38 vs 47.3 rev/s), the coil's stroke ≈ 8° shorter.
-    let robot = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();
+    // Its slow steel-spring mode allows the 10 µs step.
+    let robot = Robot::load(
+        "calibrated",
+        &[
+            "rigid.shaft_inertia_mg_mm2=-1".into(),
+            "simulation.rigid_step_us=10".into(),
+        ],
+    )
+    .unwrap();
     let run =
         rigid::simulate_with(&robot, &RigidSettings::from_robot(&robot), &mut |_| {}).unwrap();
     assert!((run.diagnostics.izz[1] - 6.86).abs() < 1e-9);
