@@ -102,6 +102,12 @@ pub fn markdown(robot: &str, rows: &[Row]) -> String {
             fmt_relative(r.relative())
         );
     }
+    s +=
+        "\nNotes: the rigid model's shaft has inertia (`rigid.shaft_inertia_mg_mm2`), the reduced \
+          model's none; the two agree as it falls. Between main engagements such a shaft rings on \
+          the steel spring and its backswings touch the ring briefly (chatter): \
+          `engaged_fraction` counts those steps too. The ledger residual is relative to the \
+          electrical energy drawn over the window.\n";
     s
 }
 
