@@ -6,7 +6,8 @@
 //!
 //! A run passes through these stages:
 //! [`params`] (robot files → checked [`params::Robot`]) → [`laws`] (aero, actuator, B(y),
-//! losses, ratchet; shared by both models) → a model ([`reduced`], the paper's ODE) → a
+//! losses, ratchet; shared by both models) → a model ([`reduced`], the paper's ODE, or
+//! [`rigid`], the same robot as rapier3d bodies and joints) → a
 //! [`trace::Trace`] and its [`trace::Metrics`] → [`output`] files and [`plot`]s.
 //!
 //! ## Units
@@ -31,6 +32,7 @@ pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod reduced;
+pub mod rigid;
 pub mod study;
 pub mod trace;
 pub mod units;

@@ -4,5 +4,6 @@ mod cli;
 mod laws;
 mod params;
 mod reduced;
+mod rigid;
 mod study;
 mod video;

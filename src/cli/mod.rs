@@ -4,6 +4,7 @@
 //! adapter), 1 anything else.
 
 mod common;
+mod compare;
 mod demo;
 mod plot;
 mod simulate;
@@ -28,6 +29,9 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one robot with one model: writes DIR/trace.csv and DIR/metrics.json.
     Simulate(simulate::SimulateArgs),
+    /// Run both models on one robot: writes DIR/compare.csv, DIR/compare.md, both traces and an
+    /// overlay plot DIR/compare.png.
+    Compare(compare::CompareArgs),
     /// Plot the paper's Fig. 5 (dynamics) and Fig. 3 (back-emf, current) as PNG and SVG.
     Plot(plot::PlotArgs),
     /// Print every number in the paper's text beside what spinwing computes.
@@ -56,6 +60,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
     };
     match cli.command {
         Command::Simulate(a) => simulate::run(&a)?,
+        Command::Compare(a) => compare::run(&a)?,
         Command::Plot(a) => drop(plot::run_plot(&a)?),
         Command::Paper(a) => drop(plot::run_paper(&a)?),
         Command::Demo(a) => demo::run(&a)?,
@@ -77,6 +82,7 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
             || c.is::<crate::output::UnwritableDir>()
             || c.is::<crate::study::sweep::SweepError>()
             || c.is::<crate::study::calibrate::CalibrateError>()
+            || c.is::<crate::rigid::RigidError>()
     });
     if bad_input {
         2

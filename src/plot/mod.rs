@@ -1,9 +1,11 @@
 //! Plots of traces (PNG and SVG) with the bundled DejaVu Sans font: the paper's Fig. 5 and Fig. 3,
 //! and a small multi-panel line-chart [`Figure`] other commands reuse.
 
+mod compare;
 mod paper_figures;
 pub mod sweep;
 
+pub use self::compare::{compare_overlay_png, OverlayStyle};
 pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
 
 use anyhow::{anyhow, Context};

@@ -1,0 +1,236 @@
+//! The overlay plot of `spinwing compare`: θ_coil, f_wing, θ_con and the ratchet state of two
+//! traces against time, over the whole run and over its last coil cycles.
+
+use crate::trace::{Sample, Trace};
+use crate::units::rev_per_s_from_rad_per_ms;
+use plotters::prelude::*;
+
+/// Size and zoom of the overlay plot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OverlayStyle {
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// Coil cycles shown in the zoomed (right-hand) column.
+    pub zoom_cycles: f64,
+}
+
+impl Default for OverlayStyle {
+    fn default() -> Self {
+        Self {
+            width: 1600,
+            height: 1200,
+            zoom_cycles: 3.0,
+        }
+    }
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// One plotted channel: title, y-axis label, value, and how the whole-run column condenses it
+/// per coil cycle (at 250 Hz a raw 2 s trace is a solid band).
+struct Channel {
+    title: &'static str,
+    unit: &'static str,
+    get: fn(&Sample) -> f64,
+    per_cycle: PerCycle,
+}
+
+/// How a channel is condensed per coil cycle in the whole-run column.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum PerCycle {
+    /// Its largest and smallest value (an oscillation's envelope).
+    Envelope,
+    /// Its mean (a speed's cycle mean, the engaged share of a cycle).
+    Mean,
+}
+
+const CHANNELS: [Channel; 4] = [
+    Channel {
+        title: "coil angle θ_coil",
+        unit: "deg",
+        get: |s| s.theta_coil * DEG,
+        per_cycle: PerCycle::Envelope,
+    },
+    Channel {
+        title: "wing speed f_wing",
+        unit: "rev/s",
+        get: |s| rev_per_s_from_rad_per_ms(s.omega_wing),
+        per_cycle: PerCycle::Mean,
+    },
+    Channel {
+        title: "steel spring θ_con",
+        unit: "deg",
+        get: |s| s.theta_con * DEG,
+        per_cycle: PerCycle::Envelope,
+    },
+    Channel {
+        title: "ratchet engaged",
+        unit: "0/1",
+        get: |s| s.engaged,
+        per_cycle: PerCycle::Mean,
+    },
+];
+
+/// Colours of the traces, in order (reduced first).
+const COLOURS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+
+/// Renders the overlay of `traces` (labelled by their model) as PNG bytes.
+pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::Result<Vec<u8>> {
+    super::register_font();
+    let (w, h) = (style.width, style.height);
+    let mut rgb = vec![255u8; (w as usize) * (h as usize) * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let t_end = traces.iter().map(|t| t.end_time()).fold(0.0, f64::max);
+        let period = traces.first().map_or(4.0, |t| t.coil_period_ms());
+        let zoom0 = (t_end - style.zoom_cycles * period).max(0.0);
+        let panels = root.split_evenly((CHANNELS.len(), 2));
+        for (k, area) in panels.iter().enumerate() {
+            let ch = &CHANNELS[k / 2];
+            // Left column: the whole run; right column: the zoom.
+            let whole = k.is_multiple_of(2);
+            let (t0, t1) = if whole { (0.0, t_end) } else { (zoom0, t_end) };
+            // Times in s for the whole run, in ms for the zoom.
+            let scale = if whole { 1e-3 } else { 1.0 };
+            let mut lo = f64::INFINITY;
+            let mut hi = f64::NEG_INFINITY;
+            for tr in traces {
+                if whole {
+                    for (_, v) in per_cycle(tr, ch, period).into_iter().flatten() {
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                } else {
+                    for s in tr.samples.iter().filter(|s| s.t >= t0 && s.t <= t1) {
+                        let v = (ch.get)(s);
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                }
+            }
+            if !lo.is_finite() || !hi.is_finite() {
+                lo = 0.0;
+                hi = 1.0;
+            }
+            let pad = 0.05 * (hi - lo).max(1e-9);
+            let caption = if whole {
+                let how = match ch.per_cycle {
+                    PerCycle::Envelope => "max and min",
+                    PerCycle::Mean => "mean",
+                };
+                format!(
+                    "{} ({}), whole run: {how} of each coil cycle",
+                    ch.title, ch.unit
+                )
+            } else {
+                format!(
+                    "{} ({}), last {} coil cycles",
+                    ch.title, ch.unit, style.zoom_cycles
+                )
+            };
+            let mut chart = ChartBuilder::on(area)
+                .caption(caption, ("sans-serif", 18))
+                .margin(8)
+                .x_label_area_size(32)
+                .y_label_area_size(56)
+                .build_cartesian_2d(t0 * scale..t1 * scale, (lo - pad)..(hi + pad))
+                .map_err(plot_err)?;
+            chart
+                .configure_mesh()
+                .x_desc(if whole { "t (s)" } else { "t (ms)" })
+                .y_desc(ch.unit)
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(plot_err)?;
+            for (i, tr) in traces.iter().enumerate() {
+                let colour = COLOURS[i % COLOURS.len()];
+                // The first trace drawn wider, so that it shows where the second covers it.
+                let stroke = colour.stroke_width(if i == 0 { 3 } else { 1 });
+                let lines: Vec<Vec<(f64, f64)>> = if whole {
+                    per_cycle(tr, ch, period)
+                        .into_iter()
+                        .map(|l| l.into_iter().map(|(t, v)| (t * scale, v)).collect())
+                        .collect()
+                } else {
+                    vec![tr
+                        .samples
+                        .iter()
+                        .filter(|s| s.t >= t0 && s.t <= t1)
+                        .map(|s| (s.t * scale, (ch.get)(s)))
+                        .collect()]
+                };
+                let mut drawn = None;
+                for line in lines {
+                    drawn = Some(
+                        chart
+                            .draw_series(LineSeries::new(line, stroke))
+                            .map_err(plot_err)?,
+                    );
+                }
+                let Some(drawn) = drawn else { continue };
+                drawn.label(tr.model.to_string()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 14))
+                .draw()
+                .map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    let mut png = Vec::new();
+    use image::ImageEncoder;
+    image::codecs::png::PngEncoder::new(&mut png).write_image(
+        &rgb,
+        w,
+        h,
+        image::ExtendedColorType::Rgb8,
+    )?;
+    Ok(png)
+}
+
+/// The channel condensed per coil cycle, at each cycle's middle (ms): one line (mean) or two
+/// (max, min).
+fn per_cycle(tr: &Trace, ch: &Channel, period: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut max = Vec::new();
+    let mut min = Vec::new();
+    let mut mean = Vec::new();
+    let mut k = 0usize;
+    let s = &tr.samples;
+    let mut i = 0;
+    while i < s.len() {
+        let end = (k + 1) as f64 * period;
+        let (mut hi, mut lo, mut sum, mut n) = (f64::NEG_INFINITY, f64::INFINITY, 0.0, 0usize);
+        while i < s.len() && s[i].t < end {
+            let v = (ch.get)(&s[i]);
+            hi = hi.max(v);
+            lo = lo.min(v);
+            sum += v;
+            n += 1;
+            i += 1;
+        }
+        // Whole cycles only: a last partial cycle's extremes would be a spurious jump.
+        if n > 0 && end <= tr.end_time() + 1e-9 {
+            let mid = (k as f64 + 0.5) * period;
+            max.push((mid, hi));
+            min.push((mid, lo));
+            mean.push((mid, sum / n as f64));
+        }
+        k += 1;
+    }
+    match ch.per_cycle {
+        PerCycle::Envelope => vec![max, min],
+        PerCycle::Mean => vec![mean],
+    }
+}
+
+fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("drawing the overlay plot: {e}")
+}
