@@ -75,6 +75,38 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         });
     }
 
+    eprintln!("[demo] rigid-body model (rapier) against the reduced model …");
+    let cmp_dir = a.out.join("compare");
+    super::compare::run(&super::compare::CompareArgs {
+        robot: cal.clone(),
+        duration: Some(a.duration),
+        out: cmp_dir.clone(),
+    })?;
+    for (f, what) in [
+        (
+            "compare.md",
+            "rigid-body (rapier) against reduced model: every metric side by side",
+        ),
+        ("compare.csv", "the same comparison as CSV"),
+        (
+            "compare.png",
+            "overlay of θ_coil, f_wing, θ_con and engaged for both models",
+        ),
+        (
+            "rigid/trace.csv",
+            "calibrated robot, rigid-body model: every channel",
+        ),
+        (
+            "rigid/metrics.json",
+            "calibrated robot, rigid-body model: metrics and energy ledger",
+        ),
+    ] {
+        entries.push(Entry {
+            path: cmp_dir.join(f),
+            what: what.into(),
+        });
+    }
+
     eprintln!("[demo] plotting …");
     let plots = run_plot(&PlotArgs {
         robot: cal.clone(),
