@@ -25,10 +25,12 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod geometry;
 pub mod laws;
 pub mod output;
 pub mod params;
 pub mod plot;
 pub mod reduced;
+pub mod render;
 pub mod trace;
 pub mod units;

@@ -4,6 +4,7 @@
 //! adapter), 1 anything else.
 
 mod common;
+mod render;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,11 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one robot with one model: writes DIR/trace.csv and DIR/metrics.json.
     Simulate(simulate::SimulateArgs),
+    /// Render one still of the robot at time T from a camera preset into a PNG.
+    Render(render::RenderArgs),
+    /// Render the paper's figures: hero, exploded, ratchet close-ups and a strip across one coil
+    /// cycle (frames plus a contact sheet).
+    Snapshots(render::SnapshotsArgs),
 }
 
 /// Parses the command line and runs the command.
@@ -39,6 +45,8 @@ pub fn run() -> anyhow::Result<ExitCode> {
     };
     match cli.command {
         Command::Simulate(a) => simulate::run(&a),
+        Command::Render(a) => render::run_render(&a),
+        Command::Snapshots(a) => render::run_snapshots(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }
@@ -50,6 +58,8 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
         c.is::<BadInput>()
             || c.is::<crate::params::ParamError>()
             || c.is::<crate::reduced::SimError>()
+            || c.downcast_ref::<crate::render::RenderError>()
+                .is_some_and(crate::render::RenderError::is_input_error)
     });
     if bad_input {
         2

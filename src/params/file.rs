@@ -298,18 +298,98 @@ impl Default for RigidParams {
     }
 }
 
-/// Dimensions used only for drawing the robot (issue 4). None are in the paper unless noted.
+/// Dimensions used only for drawing the robot (issue 4). The paper gives none of these unless a
+/// field says so; dimensions it does give are read from their own sections (`aero`, `coil`,
+/// `magnet`, `titanium_spring`, `steel_spring`, `ratchet`, `flywheel`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GeometryParams {
     /// Ratchet ring outer diameter, mm (not in the paper: chosen to clear the 2.8 mm shaft).
     pub ring_outer_diameter_mm: f64,
+    /// Diameter through the tips of the ring's inner teeth (the hills), mm (not in the paper:
+    /// chosen 3.2, 0.2 mm outside the 2.8 mm shaft).
+    pub ring_tooth_tip_diameter_mm: f64,
+    /// Diameter through the roots of the ring's inner teeth (the valleys), mm (not in the paper:
+    /// chosen 3.6).
+    pub ring_tooth_root_diameter_mm: f64,
+    /// Number of zig-zag teeth on the ring's inner circumference (not in the paper: chosen 20).
+    pub ring_teeth: u32,
+    /// Fraction of a tooth pitch taken by the steep (locking) face, 0–1 (not in the paper: chosen
+    /// 0.15).
+    pub ring_steep_fraction: f64,
+    /// Ring height along the spin axis, mm (not in the paper: chosen 0.5).
+    pub ring_height_mm: f64,
+    /// Inner shaft height along the spin axis, mm (not in the paper: chosen 0.6).
+    pub shaft_height_mm: f64,
+    /// Lean of each Kapton beam from the radial direction, degrees (not in the paper: chosen 55).
+    pub kapton_beam_lean_deg: f64,
+    /// Height of each Kapton beam along the spin axis, mm (not in the paper: chosen 0.4).
+    pub kapton_beam_height_mm: f64,
+    /// Carbon-fibre rod diameter, mm (§II-E: 0.3).
+    pub cf_rod_diameter_mm: f64,
+    /// Kapton tube length, mm (§II-E: 0.5).
+    pub kapton_tube_length_mm: f64,
+    /// Kapton tube inner diameter, mm (§II-E: 0.34).
+    pub kapton_tube_inner_diameter_mm: f64,
+    /// Kapton tube outer diameter, mm (§II-E: 0.4).
+    pub kapton_tube_outer_diameter_mm: f64,
+    /// Side of the hollow square support base, mm (not in the paper: chosen 3.0).
+    pub base_side_mm: f64,
+    /// Height of the support base, mm (not in the paper: chosen 2.0).
+    pub base_height_mm: f64,
+    /// Wall thickness of the support base, mm (§II-H Assembly: 50 µm aluminium).
+    pub base_wall_thickness_mm: f64,
+    /// Radius of the titanium spring's beam centres from the spin axis, mm (not in the paper:
+    /// chosen 0.9).
+    pub titanium_beam_radius_mm: f64,
+    /// Radius of the steel spring's beam centres from the spin axis, mm (not in the paper: chosen
+    /// 0.75).
+    pub steel_beam_radius_mm: f64,
+    /// Thickness of the spring end plates, mm (not in the paper: chosen 0.1).
+    pub spring_plate_thickness_mm: f64,
+    /// Width of each coil arm (tangential), mm (not in the paper: chosen 0.4).
+    pub arm_width_mm: f64,
+    /// Thickness of each coil arm (axial), mm (not in the paper: chosen 0.15).
+    pub arm_thickness_mm: f64,
+    /// Angle from the coil's neutral position at which the magnet holder's post stands, degrees
+    /// (not in the paper: chosen −70, beyond the coil's ±30° swing).
+    pub magnet_post_angle_deg: f64,
+    /// Diameter of the magnet holder's rod and post, mm (not in the paper: chosen 0.35).
+    pub magnet_holder_diameter_mm: f64,
+    /// Wing hub diameter, mm (not in the paper: chosen 3.0).
+    pub wing_hub_diameter_mm: f64,
+    /// Wing hub height, mm (not in the paper: chosen 0.4).
+    pub wing_hub_height_mm: f64,
 }
 
 impl Default for GeometryParams {
     fn default() -> Self {
         Self {
             ring_outer_diameter_mm: 4.0,
+            ring_tooth_tip_diameter_mm: 3.2,
+            ring_tooth_root_diameter_mm: 3.6,
+            ring_teeth: 20,
+            ring_steep_fraction: 0.15,
+            ring_height_mm: 0.5,
+            shaft_height_mm: 0.6,
+            kapton_beam_lean_deg: 55.0,
+            kapton_beam_height_mm: 0.4,
+            cf_rod_diameter_mm: 0.3,
+            kapton_tube_length_mm: 0.5,
+            kapton_tube_inner_diameter_mm: 0.34,
+            kapton_tube_outer_diameter_mm: 0.4,
+            base_side_mm: 3.0,
+            base_height_mm: 2.0,
+            base_wall_thickness_mm: 0.05,
+            titanium_beam_radius_mm: 0.9,
+            steel_beam_radius_mm: 0.75,
+            spring_plate_thickness_mm: 0.1,
+            arm_width_mm: 0.4,
+            arm_thickness_mm: 0.15,
+            magnet_post_angle_deg: -70.0,
+            magnet_holder_diameter_mm: 0.35,
+            wing_hub_diameter_mm: 3.0,
+            wing_hub_height_mm: 0.4,
         }
     }
 }

@@ -249,13 +249,155 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
             "a finite number > 0, or < 0 for the shaft's own shape",
         );
     }
-    c.positive(
-        "geometry.ring_outer_diameter_mm",
-        f.geometry.ring_outer_diameter_mm,
-    );
+    check_geometry(&mut c, f);
 
     match c.error {
         Some(e) => Err(e),
         None => Ok(()),
     }
+}
+
+/// Range checks of the drawing-only `[geometry]` section, and that its parts fit together.
+fn check_geometry(c: &mut Checker, f: &RobotFile) {
+    let g = &f.geometry;
+    let positives = [
+        ("geometry.ring_outer_diameter_mm", g.ring_outer_diameter_mm),
+        (
+            "geometry.ring_tooth_tip_diameter_mm",
+            g.ring_tooth_tip_diameter_mm,
+        ),
+        (
+            "geometry.ring_tooth_root_diameter_mm",
+            g.ring_tooth_root_diameter_mm,
+        ),
+        ("geometry.ring_height_mm", g.ring_height_mm),
+        ("geometry.shaft_height_mm", g.shaft_height_mm),
+        ("geometry.kapton_beam_height_mm", g.kapton_beam_height_mm),
+        ("geometry.cf_rod_diameter_mm", g.cf_rod_diameter_mm),
+        ("geometry.kapton_tube_length_mm", g.kapton_tube_length_mm),
+        (
+            "geometry.kapton_tube_inner_diameter_mm",
+            g.kapton_tube_inner_diameter_mm,
+        ),
+        (
+            "geometry.kapton_tube_outer_diameter_mm",
+            g.kapton_tube_outer_diameter_mm,
+        ),
+        ("geometry.base_side_mm", g.base_side_mm),
+        ("geometry.base_height_mm", g.base_height_mm),
+        ("geometry.base_wall_thickness_mm", g.base_wall_thickness_mm),
+        (
+            "geometry.titanium_beam_radius_mm",
+            g.titanium_beam_radius_mm,
+        ),
+        ("geometry.steel_beam_radius_mm", g.steel_beam_radius_mm),
+        (
+            "geometry.spring_plate_thickness_mm",
+            g.spring_plate_thickness_mm,
+        ),
+        ("geometry.arm_width_mm", g.arm_width_mm),
+        ("geometry.arm_thickness_mm", g.arm_thickness_mm),
+        (
+            "geometry.magnet_holder_diameter_mm",
+            g.magnet_holder_diameter_mm,
+        ),
+        ("geometry.wing_hub_diameter_mm", g.wing_hub_diameter_mm),
+        ("geometry.wing_hub_height_mm", g.wing_hub_height_mm),
+    ];
+    for (key, v) in positives {
+        c.positive(key, v);
+    }
+    // A drawing scale sanity bound: the whole robot is ~40 mm across.
+    for (key, v) in positives {
+        if v.is_finite() && v > 100.0 {
+            c.fail(key, v.to_string(), "at most 100 mm");
+        }
+    }
+    c.at_least("geometry.ring_teeth", g.ring_teeth, 3);
+    if g.ring_teeth > 500 {
+        c.fail(
+            "geometry.ring_teeth",
+            g.ring_teeth.to_string(),
+            "at most 500",
+        );
+    }
+    c.between(
+        "geometry.ring_steep_fraction",
+        g.ring_steep_fraction,
+        0.0,
+        1.0,
+    );
+    c.between(
+        "geometry.kapton_beam_lean_deg",
+        g.kapton_beam_lean_deg,
+        0.0,
+        85.0,
+    );
+    c.between(
+        "geometry.magnet_post_angle_deg",
+        g.magnet_post_angle_deg,
+        -180.0,
+        180.0,
+    );
+    let shaft = f.ratchet.shaft_diameter_mm;
+    let mut order = |key: &str, v: f64, below: f64, what: &str| {
+        if v.is_finite() && below.is_finite() && v <= below {
+            c.fail(key, v.to_string(), what);
+        }
+    };
+    order(
+        "geometry.ring_tooth_tip_diameter_mm",
+        g.ring_tooth_tip_diameter_mm,
+        shaft,
+        "larger than ratchet.shaft_diameter_mm (the hills clear the shaft)",
+    );
+    order(
+        "geometry.ring_tooth_root_diameter_mm",
+        g.ring_tooth_root_diameter_mm,
+        g.ring_tooth_tip_diameter_mm,
+        "larger than geometry.ring_tooth_tip_diameter_mm",
+    );
+    order(
+        "geometry.ring_outer_diameter_mm",
+        g.ring_outer_diameter_mm,
+        g.ring_tooth_root_diameter_mm,
+        "larger than geometry.ring_tooth_root_diameter_mm",
+    );
+    order(
+        "geometry.kapton_tube_inner_diameter_mm",
+        g.kapton_tube_inner_diameter_mm,
+        g.cf_rod_diameter_mm,
+        "larger than geometry.cf_rod_diameter_mm (the rod turns in the tube)",
+    );
+    order(
+        "geometry.kapton_tube_outer_diameter_mm",
+        g.kapton_tube_outer_diameter_mm,
+        g.kapton_tube_inner_diameter_mm,
+        "larger than geometry.kapton_tube_inner_diameter_mm",
+    );
+    order(
+        "geometry.titanium_beam_radius_mm",
+        g.titanium_beam_radius_mm,
+        f.titanium_spring.beam_width_mm / 2.0 + g.kapton_tube_outer_diameter_mm / 2.0,
+        "larger than half titanium_spring.beam_width_mm plus the Kapton tube radius",
+    );
+    order(
+        "geometry.steel_beam_radius_mm",
+        g.steel_beam_radius_mm,
+        f.steel_spring.beam_width_mm / 2.0 + g.kapton_tube_outer_diameter_mm / 2.0,
+        "larger than half steel_spring.beam_width_mm plus the Kapton tube radius",
+    );
+    order(
+        "geometry.shaft_height_mm",
+        g.shaft_height_mm,
+        g.kapton_beam_height_mm,
+        "larger than geometry.kapton_beam_height_mm",
+    );
+    let coil_inner = f.coil.arm_radius_mm - f.coil.outer_diameter_mm / 2.0;
+    order(
+        "coil.arm_radius_mm",
+        coil_inner,
+        g.ring_outer_diameter_mm / 2.0,
+        "large enough that the coil's winding clears the ratchet ring (arm_radius − OD/2 > ring radius)",
+    );
 }

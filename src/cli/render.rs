@@ -1,0 +1,384 @@
+//! `spinwing render` (one still at time T from a camera preset) and `spinwing snapshots` (the
+//! paper's figures: hero, exploded, ratchet close-ups, and a strip across one coil cycle).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use image::RgbaImage;
+
+use super::common::{progress_bar, BadInput, RobotArgs};
+use super::simulate::simulate_model;
+use crate::output::{ensure_dir, write_bytes};
+use crate::render::{
+    encode_png, overlay, Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline,
+};
+use crate::trace::{ModelKind, Sample, Trace};
+
+/// Arguments of `render`.
+#[derive(Debug, clap::Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Time to show, seconds (the model is simulated up to it).
+    #[arg(long)]
+    pub at: f64,
+    /// Camera preset.
+    #[arg(long, value_enum, default_value_t = CameraPreset::Hero)]
+    pub camera: CameraPreset,
+    /// Output PNG file.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Which model.
+    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
+    pub model: ModelKind,
+    /// Image width, pixels.
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    /// Image height, pixels.
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Debug overlays: ratchet engaged/free tint, steel spring coloured by θ_con, HUD, timeline.
+    #[arg(long)]
+    pub overlay: bool,
+    /// Graphics API (`auto` honours WGPU_BACKEND).
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+}
+
+/// Arguments of `snapshots`.
+#[derive(Debug, clap::Args)]
+pub struct SnapshotsArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Output folder.
+    #[arg(long, default_value = "renders")]
+    pub out: PathBuf,
+    /// Which model.
+    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
+    pub model: ModelKind,
+    /// Image width, pixels.
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    /// Image height, pixels.
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Frames in the strip across one coil cycle (2 to 24).
+    #[arg(long, default_value_t = 8)]
+    pub frames: u32,
+    /// Graphics API (`auto` honours WGPU_BACKEND).
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+}
+
+/// Opens the renderer, turning the user-caused failures (no adapter, bad backend or size) into
+/// [`BadInput`] so the exit code is 2.
+fn open_renderer(robot: &crate::params::Robot, opts: &RenderOptions) -> anyhow::Result<Renderer> {
+    Renderer::new(&robot.file, opts).map_err(|e| match e {
+        crate::render::RenderError::Device(_) | crate::render::RenderError::Readback(_) => {
+            anyhow::Error::new(e).context("starting the renderer")
+        }
+        other => anyhow::Error::new(BadInput(other.to_string())),
+    })
+}
+
+fn write_png(path: &Path, img: &RgbaImage) -> anyhow::Result<()> {
+    let bytes = encode_png(img).with_context(|| format!("encoding {}", path.display()))?;
+    write_bytes(path, &bytes)
+}
+
+fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
+    if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
+        anyhow::bail!(BadInput(format!(
+            "--width {width} --height {height}: each must be 16 to 8192 pixels"
+        )));
+    }
+    Ok(())
+}
+
+/// Runs `render`.
+pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
+    if !(a.at.is_finite() && a.at >= 0.0) {
+        anyhow::bail!(BadInput(format!(
+            "--at {}: expected a time ≥ 0 in seconds",
+            a.at
+        )));
+    }
+    check_size(a.width, a.height)?;
+    if a.out.extension().and_then(|e| e.to_str()) != Some("png") {
+        anyhow::bail!(BadInput(format!(
+            "--out {}: expected a .png file",
+            a.out.display()
+        )));
+    }
+    // Simulate a little past T so the sample at T is interior.
+    let duration_s = a.at.max(0.001) + 0.001;
+    let robot = a
+        .robot
+        .load(&[format!("simulation.duration_s={duration_s}")])?;
+    let dir = a
+        .out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    ensure_dir(dir)?;
+    let trace = simulate_model(&robot, a.model)?;
+    let t = a.at * 1000.0;
+    let mut renderer = open_renderer(
+        &robot,
+        &RenderOptions {
+            width: a.width,
+            height: a.height,
+            backend: a.backend,
+        },
+    )?;
+    let overlay = if a.overlay {
+        let p = trace.coil_period_ms();
+        Overlay {
+            timeline: Some(Timeline::from_trace(&trace, t - 3.0 * p, t + p, t)),
+            ..Overlay::all()
+        }
+    } else {
+        Overlay::default()
+    };
+    let frame = Frame {
+        sample: trace.at(t),
+        view: a.camera.view(&renderer.scene().layout),
+        overlay,
+    };
+    let img = renderer.render(&frame).context("rendering")?;
+    write_png(&a.out, &img)?;
+    println!(
+        "wrote {} ({}×{}, camera {}, t = {:.4} s, {})",
+        a.out.display(),
+        a.width,
+        a.height,
+        a.camera,
+        a.at,
+        renderer.adapter_name()
+    );
+    Ok(())
+}
+
+/// The start of the last whole coil cycle of a trace: the last upward zero crossing of θ_coil at
+/// least one period before the end (ms).
+#[must_use]
+pub fn last_cycle_start(trace: &Trace) -> f64 {
+    let p = trace.coil_period_ms();
+    let end = trace.end_time() - p;
+    let s = &trace.samples;
+    (1..s.len())
+        .rev()
+        .find(|&i| s[i].t <= end && s[i - 1].theta_coil < 0.0 && s[i].theta_coil >= 0.0)
+        .map_or((end).max(0.0), |i| s[i].t)
+}
+
+/// Times (ms) in `[t0, t0 + p)` in the middle of the longest engaged and longest free spans.
+fn mid_engaged_and_free(trace: &Trace, t0: f64, p: f64) -> (f64, f64) {
+    let window: Vec<&Sample> = trace
+        .samples
+        .iter()
+        .filter(|s| s.t >= t0 && s.t < t0 + p)
+        .collect();
+    let mut best = [(0.0, t0), (0.0, t0 + p / 2.0)];
+    let mut i = 0;
+    while i < window.len() {
+        let state = window[i].engaged > 0.5;
+        let mut j = i;
+        while j + 1 < window.len() && (window[j + 1].engaged > 0.5) == state {
+            j += 1;
+        }
+        let len = window[j].t - window[i].t;
+        let k = usize::from(!state);
+        if len >= best[k].0 {
+            best[k] = (len, (window[i].t + window[j].t) / 2.0);
+        }
+        i = j + 1;
+    }
+    (best[0].1, best[1].1)
+}
+
+/// Runs `snapshots`.
+pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
+    check_size(a.width, a.height)?;
+    if !(2..=24).contains(&a.frames) {
+        anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
+    }
+    let robot = a.robot.load(&[])?;
+    ensure_dir(&a.out)?;
+    let trace = simulate_model(&robot, a.model)?;
+    let mut renderer = open_renderer(
+        &robot,
+        &RenderOptions {
+            width: a.width,
+            height: a.height,
+            backend: a.backend,
+        },
+    )?;
+    let layout = renderer.scene().layout;
+    let p = trace.coil_period_ms();
+    let t0 = last_cycle_start(&trace);
+    let (t_engaged, t_free) = mid_engaged_and_free(&trace, t0, p);
+    let timeline = |t: f64| Some(Timeline::from_trace(&trace, t0 - 0.5 * p, t0 + 1.5 * p, t));
+    let still = |camera: CameraPreset, t: f64, overlay: Overlay| Frame {
+        sample: trace.at(t),
+        view: camera.view(&layout),
+        overlay,
+    };
+    let caption = |s: &str| Overlay {
+        caption: Some(s.to_string()),
+        ..Overlay::default()
+    };
+    let mut jobs: Vec<(String, Frame)> = vec![
+        (
+            "hero.png".into(),
+            still(
+                CameraPreset::Hero,
+                t0,
+                caption("spinwing: the paper's robot"),
+            ),
+        ),
+        (
+            "bottom.png".into(),
+            still(
+                CameraPreset::Bottom,
+                t0,
+                caption("from below: wings turn anticlockwise"),
+            ),
+        ),
+        (
+            "side.png".into(),
+            still(CameraPreset::Side, t0, Overlay::default()),
+        ),
+        (
+            "exploded.png".into(),
+            still(CameraPreset::Exploded, t0, caption("parts (cf. Fig. 2)")),
+        ),
+    ];
+    for (name, t, what) in [
+        ("ratchet-engaged.png", t_engaged, "ENGAGED"),
+        ("ratchet-free.png", t_free, "free"),
+    ] {
+        let overlay = Overlay {
+            engagement: true,
+            hud: true,
+            caption: Some(format!("ratchet {what} (cf. Fig. 4)")),
+            timeline: timeline(t),
+            ..Overlay::default()
+        };
+        jobs.push((name.into(), still(CameraPreset::Ratchet, t, overlay)));
+    }
+    let spring = Overlay {
+        engagement: true,
+        spring: true,
+        hud: true,
+        timeline: timeline(t_engaged),
+        caption: Some("steel spring, colour = θ_con".into()),
+    };
+    jobs.push((
+        "steel-spring.png".into(),
+        still(CameraPreset::SteelSpring, t_engaged, spring),
+    ));
+
+    // The strip across one cycle (cf. Fig. 7).
+    let n = a.frames as usize;
+    let letters = "abcdefghijklmnopqrstuvwx";
+    let strip_labels: Vec<String> = (0..n)
+        .map(|i| {
+            let t = t0 + p * i as f64 / n as f64;
+            let s = trace.at(t);
+            format!(
+                "({}) t0+{:.2} ms {} θ_con {:.0}°",
+                &letters[i..=i],
+                t - t0,
+                if s.engaged > 0.5 { "ENGAGED" } else { "free" },
+                s.theta_con.to_degrees()
+            )
+        })
+        .collect();
+    for (i, label) in strip_labels.iter().enumerate() {
+        let t = t0 + p * i as f64 / n as f64;
+        let overlay = Overlay {
+            engagement: true,
+            spring: true,
+            hud: true,
+            timeline: timeline(t),
+            caption: Some(label.clone()),
+        };
+        jobs.push((
+            format!("cycle-{i:02}.png"),
+            still(CameraPreset::SteelSpring, t, overlay),
+        ));
+    }
+
+    let pb = progress_bar(jobs.len() as u64, "snapshots");
+    let names: Vec<String> = jobs.iter().map(|j| j.0.clone()).collect();
+    let mut strip: Vec<RgbaImage> = Vec::new();
+    let out = a.out.clone();
+    let first_strip = names
+        .iter()
+        .position(|n| n.starts_with("cycle-"))
+        .unwrap_or(names.len());
+    renderer
+        .render_stream(jobs.into_iter().map(|j| j.1), |i, img| {
+            write_png(&out.join(&names[i]), &img)?;
+            if i >= first_strip {
+                strip.push(img);
+            }
+            pb.inc(1);
+            Ok(())
+        })
+        .context("rendering the snapshots")?;
+    pb.finish_and_clear();
+    let sheet = contact_sheet(&strip, &strip_labels, 4);
+    let sheet_path = a.out.join("cycle-sheet.png");
+    write_png(&sheet_path, &sheet)?;
+    println!(
+        "wrote {} images and {} into {} (cycle from t = {:.3} ms, period {:.3} ms; {})",
+        names.len(),
+        sheet_path.display(),
+        a.out.display(),
+        t0,
+        p,
+        renderer.adapter_name()
+    );
+    Ok(())
+}
+
+/// Lays frames out in a grid of `columns` at half size, each under its label.
+#[must_use]
+pub fn contact_sheet(frames: &[RgbaImage], labels: &[String], columns: usize) -> RgbaImage {
+    let Some(first) = frames.first() else {
+        return RgbaImage::new(1, 1);
+    };
+    let (tw, th) = ((first.width() / 2).max(1), (first.height() / 2).max(1));
+    let px = (th as f32 / 12.0).clamp(10.0, 20.0);
+    let band = (px * 1.6) as u32;
+    let cols = columns.clamp(1, frames.len()) as u32;
+    let rows = (frames.len() as u32).div_ceil(cols);
+    let mut sheet = RgbaImage::from_pixel(
+        cols * tw,
+        rows * (th + band),
+        image::Rgba([20, 22, 26, 255]),
+    );
+    for (i, f) in frames.iter().enumerate() {
+        let (c, r) = (i as u32 % cols, i as u32 / cols);
+        let small = image::imageops::resize(f, tw, th, image::imageops::FilterType::Triangle);
+        image::imageops::overlay(
+            &mut sheet,
+            &small,
+            i64::from(c * tw),
+            i64::from(r * (th + band) + band),
+        );
+        if let Some(l) = labels.get(i) {
+            overlay::draw_text(
+                &mut sheet,
+                (c * tw) as f32 + px * 0.4,
+                (r * (th + band)) as f32 + px * 0.25,
+                px,
+                [255, 255, 255, 255],
+                l,
+            );
+        }
+    }
+    sheet
+}
