@@ -197,6 +197,24 @@ fn mid_engaged_and_free(trace: &Trace, t0: f64, p: f64) -> (f64, f64) {
     (best[0].1, best[1].1)
 }
 
+/// The time (ms) in `[t0, t1]` at which the wings' angle is closest to `angle` modulo π (two
+/// wings look the same every half turn): lets a still show the wings broadside to the camera.
+fn time_with_wing_angle(trace: &Trace, t0: f64, t1: f64, angle: f64) -> f64 {
+    use std::f64::consts::PI;
+    trace
+        .samples
+        .iter()
+        .filter(|s| s.t >= t0 && s.t <= t1)
+        .min_by(|a, b| {
+            let d = |s: &Sample| {
+                let x = (s.theta_wing - angle).rem_euclid(PI);
+                x.min(PI - x)
+            };
+            d(a).total_cmp(&d(b))
+        })
+        .map_or(t1, |s| s.t)
+}
+
 /// Runs `snapshots`.
 pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
     check_size(a.width, a.height)?;
@@ -218,6 +236,8 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
     let p = trace.coil_period_ms();
     let t0 = last_cycle_start(&trace);
     let (t_engaged, t_free) = mid_engaged_and_free(&trace, t0, p);
+    // Hero and overview stills: wings across the hero camera's line of sight (azimuth −60°).
+    let t_hero = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 30f64.to_radians());
     let timeline = |t: f64| Some(Timeline::from_trace(&trace, t0 - 0.5 * p, t0 + 1.5 * p, t));
     let still = |camera: CameraPreset, t: f64, overlay: Overlay| Frame {
         sample: trace.at(t),
@@ -247,11 +267,15 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
         ),
         (
             "side.png".into(),
-            still(CameraPreset::Side, t0, Overlay::default()),
+            still(CameraPreset::Side, t_hero, Overlay::default()),
         ),
         (
             "exploded.png".into(),
-            still(CameraPreset::Exploded, t0, caption("parts (cf. Fig. 2)")),
+            still(
+                CameraPreset::Exploded,
+                t_hero,
+                caption("parts (cf. Fig. 2)"),
+            ),
         ),
     ];
     for (name, t, what) in [

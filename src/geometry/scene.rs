@@ -539,7 +539,8 @@ impl Scene {
             let chord = wing_len / v(f.aero.aspect_ratio);
             let alpha = v(f.aero.angle_of_attack_deg).to_radians();
             let thick = v(f.flywheel.sheet_thickness_mm);
-            let root = v(g.wing_hub_diameter_mm) / 2.0 * 0.6;
+            let hub_r = v(g.wing_hub_diameter_mm) / 2.0;
+            let root = v(g.wing_root_radius_mm).max(hub_r);
             for k in 0..f.aero.wing_count.max(1) {
                 let a = TAU * k as f32 / f.aero.wing_count.max(1) as f32;
                 let radial = Vec3::new(a.cos(), a.sin(), 0.0);
@@ -558,6 +559,9 @@ impl Scene {
                     [-thick / 2.0, thick / 2.0],
                     1,
                 );
+                // The spar: a strip in the wing's plane from inside the hub onto the plate.
+                let spar = Shape::bar([hub_r * 0.7, root + 1.0], [-0.3, 0.3], [-thick, thick], 1);
+                b.rigid(&spar.transformed(m), Material::Aluminium);
                 b.rigid(&plate.transformed(m), Material::Aluminium);
             }
         }

@@ -360,6 +360,9 @@ pub struct GeometryParams {
     pub wing_hub_diameter_mm: f64,
     /// Wing hub height, mm (not in the paper: chosen 0.4).
     pub wing_hub_height_mm: f64,
+    /// Radius where each wing plate begins, mm; a spar joins it to the hub (not in the paper:
+    /// chosen 2.6 so the pitched plate clears the steel spring; the tip stays at R).
+    pub wing_root_radius_mm: f64,
 }
 
 impl Default for GeometryParams {
@@ -390,6 +393,7 @@ impl Default for GeometryParams {
             magnet_holder_diameter_mm: 0.35,
             wing_hub_diameter_mm: 3.0,
             wing_hub_height_mm: 0.4,
+            wing_root_radius_mm: 2.6,
         }
     }
 }

@@ -303,6 +303,7 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         ),
         ("geometry.wing_hub_diameter_mm", g.wing_hub_diameter_mm),
         ("geometry.wing_hub_height_mm", g.wing_hub_height_mm),
+        ("geometry.wing_root_radius_mm", g.wing_root_radius_mm),
     ];
     for (key, v) in positives {
         c.positive(key, v);
@@ -339,6 +340,13 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         -180.0,
         180.0,
     );
+    if g.wing_root_radius_mm.is_finite() && g.wing_root_radius_mm >= 0.9 * f.aero.wing_length_mm {
+        c.fail(
+            "geometry.wing_root_radius_mm",
+            g.wing_root_radius_mm.to_string(),
+            "less than 0.9 × aero.wing_length_mm",
+        );
+    }
     let shaft = f.ratchet.shaft_diameter_mm;
     let mut order = |key: &str, v: f64, below: f64, what: &str| {
         if v.is_finite() && below.is_finite() && v <= below {

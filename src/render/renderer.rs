@@ -220,6 +220,85 @@ struct Targets {
     readback: [wgpu::Buffer; 2],
 }
 
+/// The vertical background gradient, composited on the CPU under the robot's alpha.
+///
+/// A full-screen background pass costs lavapipe about as much as the whole robot at 4× MSAA
+/// (every sample of every pixel is written and depth-tested); blending on the CPU after readback
+/// costs a few milliseconds and leaves anti-aliased edges intact (the resolve averages the
+/// robot's colour with transparent samples, i.e. premultiplied alpha).
+struct Background {
+    /// sRGB bytes of the gradient per row (alpha 0 fast path).
+    rows: Vec<[u8; 3]>,
+    /// Linear gradient colour per row.
+    rows_linear: Vec<[f32; 3]>,
+    /// sRGB byte → linear.
+    to_linear: [f32; 256],
+}
+
+impl Background {
+    /// Linear RGB at the top and bottom of the image.
+    const TOP: [f32; 3] = [0.23, 0.26, 0.31];
+    const BOTTOM: [f32; 3] = [0.035, 0.04, 0.05];
+
+    fn new(height: u32) -> Self {
+        let rows_linear: Vec<[f32; 3]> = (0..height)
+            .map(|y| {
+                let u = y as f32 / (height.max(2) - 1) as f32;
+                std::array::from_fn(|k| Self::TOP[k] + (Self::BOTTOM[k] - Self::TOP[k]) * u)
+            })
+            .collect();
+        let rows = rows_linear.iter().map(|c| c.map(srgb_byte)).collect();
+        let to_linear = std::array::from_fn(|i| {
+            let c = i as f32 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        });
+        Self {
+            rows,
+            rows_linear,
+            to_linear,
+        }
+    }
+
+    /// Puts the gradient under every pixel whose alpha is below 1 (rows of `width` RGBA pixels).
+    fn composite(&self, pixels: &mut [u8], width: usize) {
+        for (y, row) in pixels.chunks_exact_mut(width * 4).enumerate() {
+            let (bg, bg_lin) = (self.rows[y], self.rows_linear[y]);
+            for p in row.chunks_exact_mut(4) {
+                match p[3] {
+                    255 => {}
+                    0 => {
+                        p[..3].copy_from_slice(&bg);
+                        p[3] = 255;
+                    }
+                    a => {
+                        let a = f32::from(a) / 255.0;
+                        for k in 0..3 {
+                            let c = self.to_linear[p[k] as usize] + bg_lin[k] * (1.0 - a);
+                            p[k] = srgb_byte(c);
+                        }
+                        p[3] = 255;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Encodes a linear value as an sRGB byte.
+fn srgb_byte(c: f32) -> u8 {
+    let c = c.clamp(0.0, 1.0);
+    let s = if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0).round() as u8
+}
+
 /// A frame submitted and not yet read back.
 struct Pending {
     index: usize,
@@ -236,10 +315,9 @@ pub struct Renderer {
     info: wgpu::AdapterInfo,
     samples: u32,
     scene_pipeline: wgpu::RenderPipeline,
-    background_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     scene_bind: wgpu::BindGroup,
-    background_bind: wgpu::BindGroup,
+    background: Background,
     vertices: wgpu::Buffer,
     vertex_count: u32,
     targets: Targets,
@@ -355,14 +433,6 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        // Background gradient, linear RGB (the target is sRGB).
-        let bg: [[f32; 4]; 2] = [[0.23, 0.26, 0.31, 1.0], [0.035, 0.04, 0.05, 1.0]];
-        let bg_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("background"),
-            contents: bytemuck::cast_slice(&bg),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-
         let layout_entry = |visibility| wgpu::BindGroupLayoutEntry {
             binding: 0,
             visibility,
@@ -377,10 +447,6 @@ impl Renderer {
             label: Some("scene"),
             entries: &[layout_entry(wgpu::ShaderStages::VERTEX_FRAGMENT)],
         });
-        let bg_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("background"),
-            entries: &[layout_entry(wgpu::ShaderStages::FRAGMENT)],
-        });
         let scene_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene"),
             layout: &scene_layout,
@@ -389,22 +455,9 @@ impl Renderer {
                 resource: globals.as_entire_binding(),
             }],
         });
-        let background_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("background"),
-            layout: &bg_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: bg_buf.as_entire_binding(),
-            }],
-        });
-
         let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(shaders::SCENE.into()),
-        });
-        let bg_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("background.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(shaders::BACKGROUND.into()),
         });
         let multisample = wgpu::MultisampleState {
             count: samples,
@@ -459,38 +512,6 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
-        let bg_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("background"),
-            bind_group_layouts: &[Some(&bg_layout)],
-            immediate_size: 0,
-        });
-        let background_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("background"),
-            layout: Some(&bg_pl),
-            vertex: wgpu::VertexState {
-                module: &bg_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &bg_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &color_target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
         let targets = Self::make_targets(&device, opts.width, opts.height, samples);
         Ok(Self {
             device,
@@ -498,10 +519,9 @@ impl Renderer {
             info,
             samples,
             scene_pipeline,
-            background_pipeline,
             globals,
             scene_bind,
-            background_bind,
+            background: Background::new(opts.height),
             vertex_count: scene.vertices.len() as u32,
             vertices,
             targets,
@@ -682,7 +702,9 @@ impl Renderer {
                     depth_slice: None,
                     resolve_target,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        // Transparent: the background is composited on the CPU, where the
+                        // robot's (MSAA-resolved) alpha is below 1.
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -698,9 +720,6 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.background_pipeline);
-            pass.set_bind_group(0, &self.background_bind, &[]);
-            pass.draw(0..3, 0..1);
             pass.set_pipeline(&self.scene_pipeline);
             pass.set_bind_group(0, &self.scene_bind, &[]);
             pass.set_vertex_buffer(0, self.vertices.slice(..));
@@ -770,6 +789,7 @@ impl Renderer {
             }
         }
         buf.unmap();
+        self.background.composite(&mut pixels, t.width as usize);
         let mut img = RgbaImage::from_raw(t.width, t.height, pixels)
             .ok_or_else(|| RenderError::Readback("image buffer size mismatch".into()))?;
         self.draw_2d(&mut img, &p.frame);
@@ -891,6 +911,36 @@ impl Renderer {
             sink(index, img).map_err(RenderError::Sink)?;
         }
         Ok(())
+    }
+}
+
+impl Renderer {
+    /// Renders one view of a sequence of samples (e.g. a trace resampled at a video's frame
+    /// times) through [`Renderer::render_stream`]; the HUD and engagement tints follow each
+    /// sample, and a timeline's cursor moves to each sample's time.
+    pub fn render_samples<I, F>(
+        &mut self,
+        samples: I,
+        view: &View,
+        overlay: &Overlay,
+        sink: F,
+    ) -> Result<(), RenderError>
+    where
+        I: IntoIterator<Item = Sample>,
+        F: FnMut(usize, RgbaImage) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
+    {
+        let frames = samples.into_iter().map(|sample| {
+            let mut overlay = overlay.clone();
+            if let Some(t) = overlay.timeline.as_mut() {
+                t.cursor = sample.t;
+            }
+            Frame {
+                sample,
+                view: view.clone(),
+                overlay,
+            }
+        });
+        self.render_stream(frames, sink)
     }
 }
 

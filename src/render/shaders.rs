@@ -2,8 +2,6 @@
 
 /// The robot: body transforms, spring twist, Kapton beam bending, lighting.
 pub const SCENE: &str = include_str!("../../shaders/scene.wgsl");
-/// The background gradient.
-pub const BACKGROUND: &str = include_str!("../../shaders/background.wgsl");
 
 /// Every shader with its file name (what the naga test validates).
-pub const ALL: [(&str, &str); 2] = [("scene.wgsl", SCENE), ("background.wgsl", BACKGROUND)];
+pub const ALL: [(&str, &str); 1] = [("scene.wgsl", SCENE)];

@@ -1,0 +1,87 @@
+//! Rendering throughput: the full robot at 1280×720 with 4× MSAA, including readback and PNG
+//! encoding, through the double-buffered frame stream with PNG encoding on a worker thread.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use spinwing::params::Robot;
+use spinwing::render::{encode_png, Backend, CameraPreset, Overlay, RenderOptions, Renderer};
+use spinwing::trace::Sample;
+use std::sync::mpsc;
+use std::time::Instant;
+
+const FRAMES: usize = 12;
+
+/// A turning robot: FRAMES samples over one coil cycle.
+fn samples() -> Vec<Sample> {
+    (0..FRAMES)
+        .map(|i| {
+            let u = i as f64 / FRAMES as f64;
+            let phase = std::f64::consts::TAU * u;
+            Sample {
+                t: 4.0 * u,
+                theta_coil: 0.45 * phase.sin(),
+                theta_shaft: 1.2 * u + 0.3,
+                theta_wing: 1.2 * u,
+                theta_con: 0.3,
+                omega_wing: 0.3,
+                engaged: if u < 0.6 { 1.0 } else { 0.0 },
+                ..Sample::default()
+            }
+        })
+        .collect()
+}
+
+/// Renders the samples, encoding each PNG on a worker thread while the next frame renders.
+/// Returns the total PNG bytes (so nothing is optimised away).
+fn render_and_encode(r: &mut Renderer, view: &spinwing::render::View, s: &[Sample]) -> usize {
+    let (tx, rx) = mpsc::channel::<image::RgbaImage>();
+    let worker = std::thread::spawn(move || {
+        rx.iter()
+            .map(|img| encode_png(&img).map(|b| b.len()).unwrap_or(0))
+            .sum::<usize>()
+    });
+    r.render_samples(s.iter().copied(), view, &Overlay::all(), |_, img| {
+        tx.send(img).map_err(|e| e.to_string().into())
+    })
+    .expect("renders");
+    drop(tx);
+    worker.join().expect("encoder thread")
+}
+
+fn bench(c: &mut Criterion) {
+    let robot = Robot::load("calibrated", &[]).expect("robot");
+    let mut r = Renderer::new(
+        &robot.file,
+        &RenderOptions {
+            width: 1280,
+            height: 720,
+            backend: Backend::Auto,
+        },
+    )
+    .expect("a renderer (install mesa-vulkan-drivers on a machine without a GPU)");
+    let view = CameraPreset::Hero.view(&r.scene().layout);
+    let s = samples();
+    // One timed pass printed as frames per second, for the report.
+    render_and_encode(&mut r, &view, &s);
+    let t0 = Instant::now();
+    let bytes = render_and_encode(&mut r, &view, &s);
+    let dt = t0.elapsed().as_secs_f64();
+    eprintln!(
+        "render: {} ({} triangles, {}× MSAA) 1280×720 + readback + PNG: {:.1} fps ({:.1} ms/frame, {} kB/frame)",
+        r.adapter_name(),
+        r.scene().triangle_count(),
+        r.msaa_samples(),
+        FRAMES as f64 / dt,
+        dt * 1000.0 / FRAMES as f64,
+        bytes / FRAMES / 1024
+    );
+    let mut g = c.benchmark_group("render");
+    g.throughput(Throughput::Elements(FRAMES as u64));
+    g.sample_size(10);
+    g.bench_function("hero_1280x720_msaa4_readback_png_stream", |b| {
+        b.iter(|| render_and_encode(&mut r, &view, &s))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
