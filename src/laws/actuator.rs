@@ -60,7 +60,7 @@ impl Actuator {
     #[inline]
     #[must_use]
     pub fn supply_in_half_period(&self, k: u64) -> f64 {
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             self.voltage
         } else {
             -self.voltage

@@ -240,7 +240,7 @@ impl CouplingTable {
     #[must_use]
     pub fn try_eval(&self, y: f64) -> Option<f64> {
         let s = (y - self.y0) * self.inv_dy;
-        if !(s >= 0.0) {
+        if s.is_nan() || s < 0.0 {
             return None;
         }
         let i = s as usize;

@@ -378,7 +378,7 @@ pub fn simulate_with(
         };
         h = (h_try.max(h) * grow).min(h_max);
         steps += 1;
-        if steps % 4096 == 0 {
+        if steps.is_multiple_of(4096) {
             progress(t / t_end);
         }
     }
