@@ -154,7 +154,7 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let r = reflect(-v, n);
     let env = mix(g.ground.rgb * g.ground.w, g.sky.rgb * g.sky.w, -r.z * 0.5 + 0.5);
     c += env * f0 * (1.0 - 0.6 * roughness);
-    // Soft shoulder so bright speculars on flat plates do not clip to white.
-    let mapped = c / (1.0 + 0.35 * max(max(c.r, c.g), c.b));
-    return vec4<f32>(mapped * 1.2, 1.0);
+    // Exponential shoulder: bright speculars on flat plates roll off instead of clipping.
+    let mapped = vec3<f32>(1.0) - exp(-1.4 * c);
+    return vec4<f32>(mapped, 1.0);
 }

@@ -431,3 +431,29 @@ fn render_cli_writes_a_png() {
     let img = image::open(&out).expect("a PNG").to_rgba8();
     assert_eq!(img.dimensions(), (200, 120));
 }
+
+#[test]
+fn render_large_unwrapped_angles_draw_like_their_remainder() {
+    // After 2 s the wings' unwrapped angle is ~600 rad: it must draw exactly as its remainder.
+    let mut r = renderer(256, 144);
+    let mut s = sample(true);
+    let view = CameraPreset::Hero.view(&r.scene().layout);
+    let mut at = |s: Sample| {
+        r.render(&Frame {
+            sample: s,
+            view: view.clone(),
+            overlay: Overlay::default(),
+        })
+        .expect("renders")
+    };
+    let small = at(s);
+    let turns = std::f64::consts::TAU * 95.0;
+    s.theta_wing += turns;
+    s.theta_shaft += turns;
+    let large = at(s);
+    let (ok, mean, _) = within_tolerance(&delta_e(&small, &large));
+    assert!(
+        ok && mean < 0.05,
+        "95 turns later the image differs (mean ΔE {mean})"
+    );
+}

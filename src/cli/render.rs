@@ -238,6 +238,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
     let (t_engaged, t_free) = mid_engaged_and_free(&trace, t0, p);
     // Hero and overview stills: wings across the hero camera's line of sight (azimuth −60°).
     let t_hero = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 30f64.to_radians());
+    let t_side = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 0.0);
     let timeline = |t: f64| Some(Timeline::from_trace(&trace, t0 - 0.5 * p, t0 + 1.5 * p, t));
     let still = |camera: CameraPreset, t: f64, overlay: Overlay| Frame {
         sample: trace.at(t),
@@ -253,7 +254,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
             "hero.png".into(),
             still(
                 CameraPreset::Hero,
-                t0,
+                t_hero,
                 caption("spinwing: the paper's robot"),
             ),
         ),
@@ -261,13 +262,13 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<()> {
             "bottom.png".into(),
             still(
                 CameraPreset::Bottom,
-                t0,
+                t_hero,
                 caption("from below: wings turn anticlockwise"),
             ),
         ),
         (
             "side.png".into(),
-            still(CameraPreset::Side, t_hero, Overlay::default()),
+            still(CameraPreset::Side, t_side, Overlay::default()),
         ),
         (
             "exploded.png".into(),

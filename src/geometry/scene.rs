@@ -640,11 +640,15 @@ mod tests {
     fn wing_span_is_twice_r() {
         let s = scene();
         let r = s.part_ranges[Part::Wings as usize].clone();
-        let span = s.vertices[r.start as usize..r.end as usize]
+        // The first wing lies along +x at rest, the second along −x: each reaches R.
+        let xs = s.vertices[r.start as usize..r.end as usize]
             .iter()
-            .map(|v| Vec2::new(v.position[0], v.position[1]).length())
-            .fold(0.0, f32::max);
-        assert!((span - 20.0).abs() < 0.01, "wing tip radius {span}");
+            .map(|v| v.position[0]);
+        let (lo, hi) = xs.fold((0.0f32, 0.0f32), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        assert!(
+            (hi - 20.0).abs() < 1e-3 && (lo + 20.0).abs() < 1e-3,
+            "wing tips {lo} {hi}"
+        );
     }
 
     #[test]

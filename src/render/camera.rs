@@ -107,7 +107,7 @@ impl CameraPreset {
                 fov_y_deg: 20.0,
             },
             Self::Bottom => Camera {
-                eye: Vec3::new(0.0, 0.0, span * 2.6),
+                eye: Vec3::new(0.0, 0.0, span * 2.25),
                 target: Vec3::new(0.0, 0.0, z(l.coil_center)),
                 up: Vec3::Y,
                 fov_y_deg: 30.0,

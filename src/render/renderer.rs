@@ -197,7 +197,7 @@ fn material_table() -> [[f32; 4]; 2 * Material::COUNT] {
         t[2 * m as usize] = [color[0], color[1], color[2], 1.0];
         t[2 * m as usize + 1] = [metallic, roughness, 0.0, 0.0];
     };
-    set(Material::Aluminium, [0.78, 0.79, 0.81], 1.0, 0.40);
+    set(Material::Aluminium, [0.74, 0.75, 0.77], 1.0, 0.5);
     set(Material::Copper, [0.93, 0.50, 0.28], 1.0, 0.35);
     set(Material::Titanium, [0.50, 0.47, 0.43], 1.0, 0.45);
     set(Material::Steel, [0.62, 0.64, 0.67], 1.0, 0.28);
@@ -614,13 +614,17 @@ impl Renderer {
     }
 
     /// Angles of the four bodies for a sample: base, coil rotor, shaft, wings.
+    ///
+    /// The wings' unwrapped angle reaches hundreds of radians; GPU sin/cos lose accuracy there,
+    /// so it is reduced modulo 2π in f64 here, and the shaft keeps its offset θ_con from the
+    /// wings (reducing both separately could put a whole turn into the steel spring's twist).
     fn body_angles(s: &Sample) -> [f32; 4] {
-        [
-            0.0,
-            s.theta_coil as f32,
-            s.theta_shaft as f32,
-            s.theta_wing as f32,
-        ]
+        use std::f64::consts::{PI, TAU};
+        let wings = s.theta_wing.rem_euclid(TAU);
+        let shaft = wings + (s.theta_shaft - s.theta_wing);
+        let coil = s.theta_coil.rem_euclid(TAU);
+        let coil = if coil > PI { coil - TAU } else { coil };
+        [0.0, coil as f32, shaft as f32, wings as f32]
     }
 
     fn globals_for(&self, frame: &Frame) -> Globals {
@@ -667,7 +671,7 @@ impl Renderer {
             angles: Self::body_angles(s),
             ratchet: [p.r_hill, p.r_valley, p.teeth, p.steep],
             beam: [p.r_shaft, p.beam_length, p.lean, p.clearance],
-            key_light: light(-0.55 * right + 0.75 * up + 0.6 * back, 2.6),
+            key_light: light(-0.55 * right + 0.75 * up + 0.6 * back, 2.2),
             fill_light: light(0.85 * right + 0.05 * up + 0.5 * back, 0.9),
             rim_light: light(0.2 * right + 0.6 * up - 0.9 * back, 1.6),
             sky: Vec4::new(0.55, 0.60, 0.70, 1.0).to_array(),
@@ -799,7 +803,7 @@ impl Renderer {
     /// Draws labels, HUD, caption and timeline.
     fn draw_2d(&self, img: &mut RgbaImage, frame: &Frame) {
         let (w, h) = (img.width() as f32, img.height() as f32);
-        let px = (h / 40.0).clamp(9.0, 22.0);
+        let px = (h / 36.0).clamp(9.0, 22.0);
         if frame.view.labels {
             let items = self.label_anchors(frame);
             overlay::draw_labels(img, &items, px * 0.9);
