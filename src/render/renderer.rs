@@ -709,6 +709,8 @@ impl Renderer {
                         // Transparent: the background is composited on the CPU, where the
                         // robot's (MSAA-resolved) alpha is below 1.
                         load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        // Discarding the multisampled colour (only the resolve is read) measured
+                        // no faster on lavapipe (11–13 vs 11–14 fps), so it is simply stored.
                         store: wgpu::StoreOp::Store,
                     },
                 })],
