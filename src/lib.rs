@@ -7,7 +7,9 @@
 //! A run passes through these stages:
 //! [`params`] (robot files → checked [`params::Robot`]) → [`laws`] (aero, actuator, B(y),
 //! losses, ratchet; shared by both models) → a model ([`reduced`], the paper's ODE) → a
-//! [`trace::Trace`] and its [`trace::Metrics`] → [`output`] files and [`plot`]s.
+//! [`trace::Trace`] and its [`trace::Metrics`] → [`output`] files and [`plot`]s. For pictures,
+//! [`geometry::Scene`] builds every part's mesh from the robot file and [`render::Renderer`]
+//! draws trace samples off-screen with wgpu (Mesa's CPU drivers where there is no GPU).
 //!
 //! ## Units
 //! Everything inside is in the mm–mg–ms house system: millimetre, milligram, millisecond, radian;

@@ -457,3 +457,28 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
         "95 turns later the image differs (mean ΔE {mean})"
     );
 }
+
+#[test]
+fn render_vulkan_and_gl_agree() {
+    // Both Mesa CPU drivers are installed on CI; they differ by ±1 level in a few pixels.
+    let r = robot();
+    let mut images = Vec::new();
+    for backend in [Backend::Vulkan, Backend::Gl] {
+        let mut ren = Renderer::new(
+            &r.file,
+            &RenderOptions {
+                width: 256,
+                height: 144,
+                backend,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+        let f = frame(&ren, CameraPreset::SteelSpring, true, Overlay::all());
+        images.push(ren.render(&f).expect("renders"));
+    }
+    let (ok, mean, big) = within_tolerance(&delta_e(&images[0], &images[1]));
+    assert!(
+        ok && mean < 0.2,
+        "Vulkan vs GL: mean ΔE {mean}, {big} of pixels > 10"
+    );
+}
