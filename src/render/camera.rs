@@ -166,6 +166,7 @@ impl CameraPreset {
             hidden,
             explode,
             labels: explode,
+            spin_arrow: self == Self::Bottom,
         }
     }
 }
@@ -187,6 +188,9 @@ pub struct View {
     pub explode: bool,
     /// Label the parts.
     pub labels: bool,
+    /// Draw an arrow along the wings' path showing their drive sense (+θ, anticlockwise seen
+    /// from below).
+    pub spin_arrow: bool,
 }
 
 /// How far a part is lifted along the spin axis in the exploded view, mm (upwards).
@@ -204,5 +208,35 @@ pub fn explode_offset(part: Part) -> f32 {
         Part::SteelSpring | Part::SteelGlue => 13.5,
         Part::UpperRod => 16.0,
         Part::WingHub | Part::Wings => 17.5,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Robot;
+
+    /// Signed turn of three points at increasing θ on the wings' circle, as seen on screen
+    /// (normalised device coordinates, y up): > 0 is anticlockwise.
+    fn screen_turn(preset: CameraPreset) -> f32 {
+        let robot = Robot::load("calibrated", &[]).unwrap();
+        let l = crate::geometry::Scene::build(&robot.file).layout;
+        let m = preset.view(&l).camera.clip_from_world(16.0 / 9.0);
+        let p = |a: f32| {
+            let c = m * Vec3::new(10.0 * a.cos(), 10.0 * a.sin(), -l.wing_center).extend(1.0);
+            glam::Vec2::new(c.x / c.w, c.y / c.w)
+        };
+        let (a, b, c) = (p(0.0), p(0.5), p(1.0));
+        (b - a).perp_dot(c - b)
+    }
+
+    #[test]
+    fn positive_angles_turn_anticlockwise_seen_from_below() {
+        // §II: the flywheel always rotates anticlockwise seen from the bottom.
+        assert!(screen_turn(CameraPreset::Bottom) > 0.0);
+        assert!(
+            screen_turn(CameraPreset::Hero) < 0.0,
+            "seen from above it is clockwise"
+        );
     }
 }

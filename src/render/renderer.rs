@@ -810,6 +810,9 @@ impl Renderer {
             let items = self.label_anchors(frame);
             overlay::draw_labels(img, &items, px * 0.9);
         }
+        if frame.view.spin_arrow {
+            self.draw_spin_arrow(img, frame, px);
+        }
         if frame.overlay.hud {
             overlay::text_panel(
                 img,
@@ -832,6 +835,65 @@ impl Renderer {
         if let Some(tl) = &frame.overlay.timeline {
             tl.draw(img, (h * 0.12).clamp(24.0, 90.0) as u32);
         }
+    }
+
+    /// Draws an arc with an arrowhead at 0.6 R, from just ahead of the first wing
+    /// towards +θ: on screen it turns the way the wings do.
+    fn draw_spin_arrow(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let l = &self.scene.layout;
+        let r = l.wing_length * 0.6;
+        let a0 = Self::body_angles(&frame.sample)[3] + 0.35;
+        let project = |a: f32| {
+            let p = Vec3::new(r * a.cos(), r * a.sin(), -l.wing_center);
+            let c = clip_from_world * p.extend(1.0);
+            ((c.x / c.w * 0.5 + 0.5) * w, (0.5 - c.y / c.w * 0.5) * h)
+        };
+        let color = [255, 214, 60, 255];
+        let n = 48;
+        let pts: Vec<(f32, f32)> = (0..=n)
+            .map(|i| project(a0 + 1.6 * i as f32 / n as f32))
+            .collect();
+        for pair in pts.windows(2) {
+            for d in [-1.0, 0.0, 1.0] {
+                overlay::draw_line(
+                    img,
+                    (pair[0].0 + d, pair[0].1),
+                    (pair[1].0 + d, pair[1].1),
+                    color,
+                );
+                overlay::draw_line(
+                    img,
+                    (pair[0].0, pair[0].1 + d),
+                    (pair[1].0, pair[1].1 + d),
+                    color,
+                );
+            }
+        }
+        // Arrowhead: two strokes back from the tip, either side of the path.
+        let (tip, back) = (pts[n], pts[n - 4]);
+        let (dx, dy) = (tip.0 - back.0, tip.1 - back.1);
+        let len = (dx * dx + dy * dy).sqrt().max(1e-3);
+        let (ux, uy) = (dx / len, dy / len);
+        let s = px * 1.2;
+        for side in [-1.0f32, 1.0] {
+            let end = (
+                tip.0 - s * ux + side * 0.6 * s * uy,
+                tip.1 - s * uy - side * 0.6 * s * ux,
+            );
+            for d in [-1.0, 0.0, 1.0] {
+                overlay::draw_line(img, (tip.0 + d, tip.1), (end.0 + d, end.1), color);
+            }
+        }
+        let mid = pts[n / 2];
+        // Beside the middle of the arc, on its outer side (away from the hub).
+        let hub = project_center(&clip_from_world, l.wing_center, w, h);
+        let (ox, oy) = (mid.0 - hub.0, mid.1 - hub.1);
+        let on = (ox * ox + oy * oy).sqrt().max(1e-3);
+        let (lx, ly) = (mid.0 + ox / on * px * 1.2, mid.1 + oy / on * px * 1.2);
+        overlay::draw_text(img, lx - px, ly - px * 0.5, px, color, "ω_wing");
     }
 
     /// For each visible part with a label, the rightmost on-screen point of the part, in pixels.
@@ -948,6 +1010,12 @@ impl Renderer {
         });
         self.render_stream(frames, sink)
     }
+}
+
+/// Where the spin axis at height `h` lands on screen, pixels.
+fn project_center(clip_from_world: &glam::Mat4, h: f32, w: f32, ht: f32) -> (f32, f32) {
+    let c = *clip_from_world * Vec4::new(0.0, 0.0, -h, 1.0);
+    ((c.x / c.w * 0.5 + 0.5) * w, (0.5 - c.y / c.w * 0.5) * ht)
 }
 
 fn body_index(b: Body) -> f32 {
