@@ -308,6 +308,13 @@ struct Pending {
     frame: Frame,
 }
 
+/// A frame's pixels read back (rows unpadded), waiting for the CPU overlays.
+struct Readback {
+    index: usize,
+    pixels: Vec<u8>,
+    frame: Frame,
+}
+
 /// The off-screen renderer of one robot at one image size.
 pub struct Renderer {
     device: wgpu::Device,
@@ -768,8 +775,9 @@ impl Renderer {
         }
     }
 
-    /// Waits for a submitted frame, unpads its rows into an image and draws the 2-D overlays.
-    fn finish(&self, p: Pending) -> Result<RgbaImage, RenderError> {
+    /// Waits for a submitted frame and copies its rows, unpadded, out of the readback buffer
+    /// (which is unmapped again, free for the frame after next).
+    fn read_back(&self, p: Pending) -> Result<Readback, RenderError> {
         self.device
             .poll(wgpu::PollType::Wait {
                 submission_index: Some(p.submission),
@@ -795,10 +803,21 @@ impl Renderer {
             }
         }
         buf.unmap();
+        Ok(Readback {
+            index: p.index,
+            pixels,
+            frame: p.frame,
+        })
+    }
+
+    /// Puts the background under the robot and draws the 2-D overlays (CPU only).
+    fn post_process(&self, r: Readback) -> Result<RgbaImage, RenderError> {
+        let t = &self.targets;
+        let mut pixels = r.pixels;
         self.background.composite(&mut pixels, t.width as usize);
         let mut img = RgbaImage::from_raw(t.width, t.height, pixels)
             .ok_or_else(|| RenderError::Readback("image buffer size mismatch".into()))?;
-        self.draw_2d(&mut img, &p.frame);
+        self.draw_2d(&mut img, &r.frame);
         Ok(img)
     }
 
@@ -949,34 +968,73 @@ impl Renderer {
     /// Renders one frame and reads it back.
     pub fn render(&mut self, frame: &Frame) -> Result<RgbaImage, RenderError> {
         let p = self.submit(0, 0, frame.clone());
-        self.finish(p)
+        let r = self.read_back(p)?;
+        self.post_process(r)
     }
 
     /// Renders a sequence of frames, handing each image to `sink(index, image)` in order.
     ///
-    /// Readback is double-buffered: frame i+1 is submitted before frame i is read back and
-    /// given to `sink`, so the driver renders one frame while the caller encodes the previous
-    /// one (send the image to a worker thread in `sink` to overlap encoding too). Nothing is
+    /// Three stages overlap: the driver renders frame i+1 (on lavapipe the submit itself does
+    /// the rendering) while a post-processing thread composites the background and draws the
+    /// overlays of frame i, and `sink` consumes earlier frames (send the image to a worker
+    /// thread in `sink` to overlap encoding too). Readback is double-buffered. Nothing is
     /// re-created per frame; only the uniform block is written.
     pub fn render_stream<I, F>(&mut self, frames: I, mut sink: F) -> Result<(), RenderError>
     where
         I: IntoIterator<Item = Frame>,
         F: FnMut(usize, RgbaImage) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
     {
+        let this: &Self = self;
+        std::thread::scope(|scope| {
+            let (raw_tx, raw_rx) = mpsc::channel::<Readback>();
+            let (img_tx, img_rx) = mpsc::channel::<(usize, Result<RgbaImage, RenderError>)>();
+            scope.spawn(move || {
+                for r in raw_rx {
+                    let index = r.index;
+                    if img_tx.send((index, this.post_process(r))).is_err() {
+                        break;
+                    }
+                }
+            });
+            // On any error `raw_tx` is dropped with this call, so the thread ends and the scope
+            // joins it.
+            this.stream_frames(frames, &mut sink, raw_tx, &img_rx)
+        })
+    }
+
+    /// The submitting side of [`Renderer::render_stream`].
+    fn stream_frames<I, F>(
+        &self,
+        frames: I,
+        sink: &mut F,
+        raw_tx: mpsc::Sender<Readback>,
+        img_rx: &mpsc::Receiver<(usize, Result<RgbaImage, RenderError>)>,
+    ) -> Result<(), RenderError>
+    where
+        I: IntoIterator<Item = Frame>,
+        F: FnMut(usize, RgbaImage) -> Result<(), Box<dyn std::error::Error + Send + Sync>>,
+    {
+        let stopped = || RenderError::Readback("the post-processing thread stopped".into());
+        let mut deliver = |(index, img): (usize, Result<RgbaImage, RenderError>)| {
+            sink(index, img?).map_err(RenderError::Sink)
+        };
         let mut pending: Option<Pending> = None;
         for (i, frame) in frames.into_iter().enumerate() {
             let next = self.submit(i, i % 2, frame);
             if let Some(p) = pending.take() {
-                let index = p.index;
-                let img = self.finish(p)?;
-                sink(index, img).map_err(RenderError::Sink)?;
+                raw_tx.send(self.read_back(p)?).map_err(|_| stopped())?;
             }
             pending = Some(next);
+            while let Ok(done) = img_rx.try_recv() {
+                deliver(done)?;
+            }
         }
         if let Some(p) = pending {
-            let index = p.index;
-            let img = self.finish(p)?;
-            sink(index, img).map_err(RenderError::Sink)?;
+            raw_tx.send(self.read_back(p)?).map_err(|_| stopped())?;
+        }
+        drop(raw_tx);
+        for done in img_rx.iter() {
+            deliver(done)?;
         }
         Ok(())
     }
