@@ -482,3 +482,26 @@ fn render_vulkan_and_gl_agree() {
         "Vulkan vs GL: mean ΔE {mean}, {big} of pixels > 10"
     );
 }
+
+#[test]
+fn render_geometry_keys_are_range_checked() {
+    for (set, key) in [
+        (
+            "geometry.ring_tooth_tip_diameter_mm=2.0",
+            "geometry.ring_tooth_tip_diameter_mm",
+        ),
+        ("geometry.ring_teeth=2", "geometry.ring_teeth"),
+        (
+            "geometry.kapton_tube_inner_diameter_mm=0.2",
+            "geometry.kapton_tube_inner_diameter_mm",
+        ),
+        ("geometry.base_side_mm=-1", "geometry.base_side_mm"),
+        (
+            "geometry.wing_root_radius_mm=19.5",
+            "geometry.wing_root_radius_mm",
+        ),
+    ] {
+        let e = Robot::load("calibrated", &[set.to_string()]).expect_err(set);
+        assert!(e.to_string().contains(key), "{set}: {e}");
+    }
+}

@@ -124,28 +124,28 @@ impl Part {
         }
     }
 
-    /// The label drawn in the exploded view.
+    /// The part's name; [`super::Scene`] labels add the robot file's dimensions.
     #[must_use]
     pub fn label(self) -> &'static str {
         match self {
             Part::SupportBase => "support base (hollow Al box)",
             Part::MagnetHolder => "magnet holder",
-            Part::Magnet => "NdFeB magnet 1.6 x 1.6 mm",
-            Part::LowerRod => "CF rod 0.3 mm",
-            Part::TitaniumSpring => "titanium spring, 8 beams",
+            Part::Magnet => "NdFeB magnet",
+            Part::LowerRod => "CF rod",
+            Part::TitaniumSpring => "titanium spring",
             Part::Coil => "coil",
             Part::DeadCoil => "dead coil",
             Part::Arms => "arms",
             Part::Ring => "ratchet ring",
             Part::LowerTube => "Kapton tube",
-            Part::Shaft => "inner shaft 2.8 mm",
-            Part::KaptonBeams => "10 Kapton beams",
+            Part::Shaft => "inner shaft",
+            Part::KaptonBeams => "Kapton beams",
             Part::UpperTube => "Kapton tube",
-            Part::SteelSpring => "steel spring, 4 beams",
-            Part::SteelGlue => "2 beams glued",
-            Part::UpperRod => "CF rod 0.3 mm",
+            Part::SteelSpring => "steel spring",
+            Part::SteelGlue => "glued beams",
+            Part::UpperRod => "CF rod",
             Part::WingHub => "wing hub",
-            Part::Wings => "wings 20 x 5 mm at 30 deg",
+            Part::Wings => "wings",
         }
     }
 }

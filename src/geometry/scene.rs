@@ -587,6 +587,9 @@ impl Scene {
                     "magnet {} x {} mm",
                     f.magnet.diameter_mm, f.magnet.height_mm
                 ),
+                Part::LowerRod | Part::UpperRod => {
+                    format!("CF rod {} mm", g.cf_rod_diameter_mm)
+                }
                 other => other.label().to_string(),
             })
             .collect();
