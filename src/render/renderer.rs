@@ -330,6 +330,22 @@ pub struct Renderer {
     targets: Targets,
     scene: Scene,
     max_steel_deg: f32,
+    errors: DeviceErrors,
+}
+
+/// The first device error reported by wgpu, if any.
+type DeviceErrors = std::sync::Arc<std::sync::Mutex<Option<String>>>;
+
+/// Turns a recorded device error into a [`RenderError::Device`].
+fn check_errors(errors: &DeviceErrors) -> Result<(), RenderError> {
+    let first = errors
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+        .take();
+    match first {
+        Some(e) => Err(RenderError::Device(e)),
+        None => Ok(()),
+    }
 }
 
 impl std::fmt::Debug for Renderer {
@@ -417,6 +433,18 @@ impl Renderer {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
+        // wgpu's default handler panics on a device error (e.g. out of memory for a huge image);
+        // record the first one instead and report it as a RenderError.
+        let errors: DeviceErrors = Default::default();
+        let sink = errors.clone();
+        device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| {
+            let mut first = sink
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            if first.is_none() {
+                *first = Some(e.to_string());
+            }
+        }));
         let flags = adapter.get_texture_format_features(COLOR_FORMAT).flags;
         let depth_flags = adapter.get_texture_format_features(DEPTH_FORMAT).flags;
         let samples = if flags.sample_count_supported(SAMPLES)
@@ -520,6 +548,7 @@ impl Renderer {
             cache: None,
         });
         let targets = Self::make_targets(&device, opts.width, opts.height, samples);
+        check_errors(&errors)?;
         Ok(Self {
             device,
             queue,
@@ -534,6 +563,7 @@ impl Renderer {
             targets,
             scene,
             max_steel_deg: robot.steel_spring.max_rotation_deg as f32,
+            errors,
         })
     }
 
@@ -784,6 +814,7 @@ impl Renderer {
                 timeout: None,
             })
             .map_err(|e| RenderError::Device(e.to_string()))?;
+        check_errors(&self.errors)?;
         p.mapped
             .recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
