@@ -1,6 +1,19 @@
 //! Off-screen rendering of the robot with wgpu (Mesa's lavapipe/llvmpipe where there is no GPU):
 //! [`Renderer`] draws [`Frame`]s (a trace [`crate::trace::Sample`], a [`View`], [`Overlay`]s)
 //! into `image::RgbaImage`s, one at a time or as a double-buffered stream.
+//!
+//! ```no_run
+//! use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer};
+//! let robot = spinwing::params::Robot::load("calibrated", &[]).unwrap();
+//! let mut renderer = Renderer::new(&robot.file, &RenderOptions::default()).unwrap();
+//! let frame = Frame {
+//!     sample: Default::default(), // a trace's `Trace::at(t)`
+//!     view: CameraPreset::Ratchet.view(&renderer.scene().layout),
+//!     overlay: Overlay::all(),
+//! };
+//! let image = renderer.render(&frame).unwrap();
+//! image.save("ratchet.png").unwrap();
+//! ```
 
 mod camera;
 pub mod overlay;
