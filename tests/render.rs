@@ -434,7 +434,9 @@ fn render_cli_writes_a_png() {
 
 #[test]
 fn render_large_unwrapped_angles_draw_like_their_remainder() {
-    // After 2 s the wings' unwrapped angle is ~600 rad: it must draw exactly as its remainder.
+    // A 600 s run (the longest the robot file allows) at 47 rev/s leaves the wings' unwrapped
+    // angle at ~1.8e5 rad, where an f32 is only good to 0.016 rad: the angle must still draw
+    // as its remainder.
     let mut r = renderer(256, 144);
     let mut s = sample(true);
     let view = CameraPreset::Hero.view(&r.scene().layout);
@@ -447,14 +449,14 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
         .expect("renders")
     };
     let small = at(s);
-    let turns = std::f64::consts::TAU * 95.0;
+    let turns = std::f64::consts::TAU * 28_200.0;
     s.theta_wing += turns;
     s.theta_shaft += turns;
     let large = at(s);
     let (ok, mean, _) = within_tolerance(&delta_e(&small, &large));
     assert!(
         ok && mean < 0.05,
-        "95 turns later the image differs (mean ΔE {mean})"
+        "28 200 turns later the image differs (mean ΔE {mean})"
     );
 }
 

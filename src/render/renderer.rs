@@ -652,9 +652,10 @@ impl Renderer {
 
     /// Angles of the four bodies for a sample: base, coil rotor, shaft, wings.
     ///
-    /// The wings' unwrapped angle reaches hundreds of radians; GPU sin/cos lose accuracy there,
-    /// so it is reduced modulo 2π in f64 here, and the shaft keeps its offset θ_con from the
-    /// wings (reducing both separately could put a whole turn into the steel spring's twist).
+    /// The wings' unwrapped angle grows by ~300 rad/s (1.8e5 rad after a 600 s run, where an
+    /// f32 holds only 0.016 rad), so it is reduced modulo 2π in f64 before the cast, and the
+    /// shaft keeps its offset θ_con from the wings (reducing both separately could put a whole
+    /// turn into the steel spring's twist).
     fn body_angles(s: &Sample) -> [f32; 4] {
         use std::f64::consts::{PI, TAU};
         let wings = s.theta_wing.rem_euclid(TAU);
