@@ -8,7 +8,10 @@
 //! [`params`] (robot files → checked [`params::Robot`]) → [`laws`] (aero, actuator, B(y),
 //! losses, ratchet; shared by both models) → a model ([`reduced`], the paper's ODE, or
 //! [`rigid`], the same robot as rapier3d bodies and joints) → a
-//! [`trace::Trace`] and its [`trace::Metrics`] → [`output`] files and [`plot`]s.
+//! [`trace::Trace`] and its [`trace::Metrics`] → [`output`] files and [`plot`]s. For pictures,
+//! [`geometry::Scene`] builds every part's mesh from the robot file and [`render::Renderer`]
+//! draws trace samples off-screen with wgpu (Mesa's CPU drivers where there is no GPU); [`video`]
+//! turns streams of them into image sequences and videos.
 //!
 //! ## Units
 //! Everything inside is in the mm–mg–ms house system: millimetre, milligram, millisecond, radian;
@@ -26,12 +29,14 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod geometry;
 pub mod laws;
 pub mod output;
 pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod reduced;
+pub mod render;
 pub mod rigid;
 pub mod study;
 pub mod trace;

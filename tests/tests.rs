@@ -4,6 +4,7 @@ mod cli;
 mod laws;
 mod params;
 mod reduced;
+mod render;
 mod rigid;
 mod study;
 mod video;

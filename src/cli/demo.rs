@@ -4,7 +4,9 @@
 use super::common::RobotArgs;
 use super::plot::{run_paper, run_plot, PaperArgs, PlotArgs};
 use super::simulate::{metrics_of, metrics_table, simulate_model, write_run};
+use super::video::VideoArgs;
 use crate::output::{ensure_dir, write_bytes};
+use crate::render::CameraPreset;
 use crate::trace::ModelKind;
 use std::path::{Path, PathBuf};
 
@@ -25,6 +27,27 @@ pub struct Entry {
     pub path: PathBuf,
     /// What it shows.
     pub what: String,
+}
+
+/// The `video` command's defaults, for the robot `cal`.
+fn video_defaults(cal: &RobotArgs) -> VideoArgs {
+    VideoArgs {
+        robot: cal.clone(),
+        model: ModelKind::Reduced,
+        camera: CameraPreset::Hero,
+        from: 0.0,
+        to: 0.0,
+        fps: 30.0,
+        slowmo: 200.0,
+        strobe: None,
+        debug: false,
+        overlay: false,
+        format: crate::video::Format::Auto,
+        width: 1280,
+        height: 720,
+        backend: crate::render::Backend::Auto,
+        out: PathBuf::new(),
+    }
 }
 
 fn rel(out: &Path, p: &Path) -> String {
@@ -124,6 +147,80 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
             path: p,
             what: what.into(),
         });
+    }
+
+    eprintln!("[demo] snapshots like the paper's figures …");
+    let snaps = super::render::run_snapshots(&super::render::SnapshotsArgs {
+        robot: cal.clone(),
+        out: a.out.join("snapshots"),
+        model: ModelKind::Reduced,
+        width: 1280,
+        height: 720,
+        frames: 8,
+        backend: crate::render::Backend::Auto,
+    })?;
+    for p in snaps {
+        let name = p
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let what = match name.as_str() {
+            "hero.png" => "hero still, three-quarter view like Fig. 1".to_string(),
+            "bottom.png" => {
+                "view along the spin axis from below: the wings turn anticlockwise".to_string()
+            }
+            "side.png" => "side view".to_string(),
+            "exploded.png" => "exploded view with part labels, like Fig. 2".to_string(),
+            "ratchet-engaged.png" => {
+                "ratchet close-up (like Fig. 4) while engaged: ring tinted green".to_string()
+            }
+            "ratchet-free.png" => "ratchet close-up while free: ring tinted red".to_string(),
+            "steel-spring.png" => {
+                "steel spring close-up, coloured by its deflection θ_con".to_string()
+            }
+            "cycle-sheet.png" => {
+                "one coil cycle in 8 labelled frames, engaged and free (like Fig. 7)".to_string()
+            }
+            n => format!("frame {n} of the coil-cycle strip"),
+        };
+        entries.push(Entry { path: p, what });
+    }
+
+    let end = a.duration;
+    let period = 2.0 / cal.load(&[])?.file.drive.frequency_hz;
+    for (name, what, args) in [
+        (
+            "slowmo",
+            "slow motion (200×) of the last 3 coil cycles, hero view",
+            VideoArgs { from: (end - 3.0 * period).max(0.0), to: end, slowmo: 200.0, camera: CameraPreset::Hero, ..video_defaults(&cal) },
+        ),
+        (
+            "strobe-spinup",
+            "stroboscopic spin-up from rest: one frame per coil cycle at 90°, bottom view with overlays",
+            VideoArgs {
+                from: 0.0,
+                to: end,
+                strobe: Some(90.0),
+                camera: CameraPreset::Bottom,
+                overlay: true,
+                width: 960,
+                height: 540,
+                ..video_defaults(&cal)
+            },
+        ),
+        (
+            "ratchet-debug",
+            "ratchet debug video: close-up with engaged/free tint beside live θ_con, engaged, θ_coil, f_wing",
+            VideoArgs { from: (end - 2.0 * period).max(0.0), to: end, slowmo: 300.0, debug: true, ..video_defaults(&cal) },
+        ),
+    ] {
+        eprintln!("[demo] video: {what} …");
+        let w = super::video::render_video(&VideoArgs { out: a.out.join("video").join(name), ..args })?;
+        let note = match w.format {
+            crate::video::Format::Gif => " (GIF: ffmpeg not installed)",
+            _ => "",
+        };
+        entries.push(Entry { path: w.path, what: format!("{what}, {} frames{note}", w.frames) });
     }
 
     eprintln!("[demo] the paper's numbers …");

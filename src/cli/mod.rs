@@ -7,8 +7,10 @@ mod common;
 mod compare;
 mod demo;
 mod plot;
+mod render;
 mod simulate;
 mod study;
+pub(crate) mod video;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -46,6 +48,14 @@ pub enum Command {
     Scale(study::ScaleArgs),
     /// The paper's robot end to end: simulations, plots, tables (and renders) into one folder.
     Demo(demo::DemoArgs),
+    /// Render one still of the robot at time T from a camera preset into a PNG.
+    Render(render::RenderArgs),
+    /// Render the paper's figures: hero, exploded, ratchet close-ups and a strip across one coil
+    /// cycle (frames plus a contact sheet).
+    Snapshots(render::SnapshotsArgs),
+    /// Render a simulation as a video or image sequence: slow motion, stroboscopic, or the ratchet
+    /// debug view (3D close-up beside live plots).
+    Video(video::VideoArgs),
 }
 
 /// Parses the command line and runs the command.
@@ -68,6 +78,9 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::SweepMerge(a) => study::run_merge(&a)?,
         Command::Calibrate(a) => study::run_calibrate(&a)?,
         Command::Scale(a) => study::run_scale(&a)?,
+        Command::Render(a) => render::run_render(&a)?,
+        Command::Snapshots(a) => drop(render::run_snapshots(&a)?),
+        Command::Video(a) => video::run(&a)?,
     };
     Ok(ExitCode::SUCCESS)
 }
@@ -83,6 +96,8 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
             || c.is::<crate::study::sweep::SweepError>()
             || c.is::<crate::study::calibrate::CalibrateError>()
             || c.is::<crate::rigid::RigidError>()
+            || c.downcast_ref::<crate::render::RenderError>()
+                .is_some_and(crate::render::RenderError::is_input_error)
     });
     if bad_input {
         2

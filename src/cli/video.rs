@@ -63,7 +63,12 @@ pub struct VideoArgs {
 }
 
 /// Simulates far enough, at a sample rate fine enough for smooth poses, for a video to `to_s`.
-fn trace_for(robot_args: &RobotArgs, model: ModelKind, to_s: f64, dt_frame_ms: f64) -> anyhow::Result<(Robot, Trace)> {
+fn trace_for(
+    robot_args: &RobotArgs,
+    model: ModelKind,
+    to_s: f64,
+    dt_frame_ms: f64,
+) -> anyhow::Result<(Robot, Trace)> {
     // Poses are interpolated linearly between samples: keep samples ≤ 20 µs apart (θ_coil within
     // ~0.005°) or finer than the frame spacing, whichever is finer, capped at 200 kHz.
     let rate = (1000.0 / dt_frame_ms.min(0.02)).min(200_000.0);
@@ -78,14 +83,23 @@ fn trace_for(robot_args: &RobotArgs, model: ModelKind, to_s: f64, dt_frame_ms: f
 /// Renders a video; returns what was written.
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     if !(16..=8192).contains(&a.width) || !(16..=8192).contains(&a.height) {
-        anyhow::bail!(BadInput(format!("--width {} --height {}: each must be 16 to 8192 pixels", a.width, a.height)));
+        anyhow::bail!(BadInput(format!(
+            "--width {} --height {}: each must be 16 to 8192 pixels",
+            a.width, a.height
+        )));
     }
     let (from_ms, to_ms) = (a.from * 1000.0, a.to * 1000.0);
     let probe = a.robot.load(&[])?;
     let coil_period_ms = 2000.0 / probe.file.drive.frequency_hz;
     let timing = match a.strobe {
-        Some(phase_deg) => Timing::Strobe { phase_deg, coil_period_ms },
-        None => Timing::SlowMotion { fps: a.fps, slowmo: a.slowmo },
+        Some(phase_deg) => Timing::Strobe {
+            phase_deg,
+            coil_period_ms,
+        },
+        None => Timing::SlowMotion {
+            fps: a.fps,
+            slowmo: a.slowmo,
+        },
     };
     let times = frame_times(timing, from_ms, to_ms).map_err(BadInput)?;
     if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
@@ -94,14 +108,31 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         ensure_dir(dir)?;
     }
-    let dt = if times.len() > 1 { times[1] - times[0] } else { 1.0 };
+    let dt = if times.len() > 1 {
+        times[1] - times[0]
+    } else {
+        1.0
+    };
     let (robot, trace) = trace_for(&a.robot, a.model, a.to, dt)?;
     let view_w = if a.debug { a.width / 2 } else { a.width };
-    let mut renderer = open_renderer(&robot, &RenderOptions { width: view_w, height: a.height, backend: a.backend })?;
+    let mut renderer = open_renderer(
+        &robot,
+        &RenderOptions {
+            width: view_w,
+            height: a.height,
+            backend: a.backend,
+        },
+    )?;
     let layout = renderer.scene().layout;
-    let camera = if a.debug { CameraPreset::Ratchet } else { a.camera };
+    let camera = if a.debug {
+        CameraPreset::Ratchet
+    } else {
+        a.camera
+    };
     let view = camera.view(&layout);
-    let panel = a.debug.then(|| DebugPanel::new(&trace, from_ms, to_ms, a.width - view_w, a.height));
+    let panel = a
+        .debug
+        .then(|| DebugPanel::new(&trace, from_ms, to_ms, a.width - view_w, a.height));
     let sink = VideoSink::create(&a.out, a.format, a.width, a.height, a.fps)?;
     let mut stream = StreamSink::spawn(sink, 3);
     let pb = progress_bar(times.len() as u64, "render");
@@ -109,11 +140,18 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let frames = times.iter().map(|&t| {
         let sample = trace.at(t);
         let overlay = if show_overlay {
-            Overlay { timeline: (!a.debug).then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)), ..Overlay::all() }
+            Overlay {
+                timeline: (!a.debug).then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)),
+                ..Overlay::all()
+            }
         } else {
             Overlay::default()
         };
-        Frame { sample, view: view.clone(), overlay }
+        Frame {
+            sample,
+            view: view.clone(),
+            overlay,
+        }
     });
     renderer
         .render_stream(frames, |i, img| {

@@ -3,6 +3,7 @@
 //! streamed through a bounded queue to an encoder thread so rendering and encoding overlap and
 //! memory stays bounded.
 
+pub mod debug_panel;
 pub mod sink;
 pub mod timing;
 
