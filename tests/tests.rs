@@ -1,6 +1,7 @@
 //! spinwing's integration tests: one binary, a module per area.
 
 mod cli;
+mod demo;
 mod laws;
 mod params;
 mod reduced;

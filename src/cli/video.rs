@@ -168,18 +168,28 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     stream.finish()
 }
 
+/// The peak resident memory of this process so far, MiB (Linux; `None` elsewhere).
+#[must_use]
+pub fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
 /// Runs `video`.
 pub fn run(a: &VideoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let w = render_video(a)?;
     println!(
-        "wrote {} ({:?}, {} frames, {}×{}) in {:.1} s",
+        "wrote {} ({:?}, {} frames, {}×{}) in {:.1} s, peak memory {} MiB",
         w.path.display(),
         w.format,
         w.frames,
         a.width,
         a.height,
-        started.elapsed().as_secs_f64()
+        started.elapsed().as_secs_f64(),
+        peak_memory_mib().map_or("?".into(), |m| format!("{m:.0}"))
     );
     Ok(())
 }
