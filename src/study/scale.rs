@@ -16,6 +16,7 @@
 //! | loss reference speed | 1/s | wings turn at the scaled frequency ratio |
 //! | B(y) | recomputed from the scaled geometry, same fitted factor | same magnet grade |
 //! | air density, C_L, C_D, p̂, α, A_r, remanence | 1 | same air, same shapes |
+//! | drawing dimensions (`[geometry]`, `[rigid]` lengths) | s | geometric similarity |
 
 use crate::params::{BScale, Robot};
 
@@ -92,6 +93,36 @@ pub fn scale_robot(
     f.structure.total_mass_mg *= s3;
     if f.rigid.shaft_inertia_mg_mm2 > 0.0 {
         f.rigid.shaft_inertia_mg_mm2 *= s5;
+    }
+    f.rigid.shaft_length_mm *= s;
+    f.rigid.ring_height_mm *= s;
+    // Drawing dimensions: every length ×s (counts, fractions and angles stay).
+    let g = &mut f.geometry;
+    for len in [
+        &mut g.ring_outer_diameter_mm,
+        &mut g.ring_tooth_tip_diameter_mm,
+        &mut g.ring_tooth_root_diameter_mm,
+        &mut g.ring_height_mm,
+        &mut g.shaft_height_mm,
+        &mut g.kapton_beam_height_mm,
+        &mut g.cf_rod_diameter_mm,
+        &mut g.kapton_tube_length_mm,
+        &mut g.kapton_tube_inner_diameter_mm,
+        &mut g.kapton_tube_outer_diameter_mm,
+        &mut g.base_side_mm,
+        &mut g.base_height_mm,
+        &mut g.base_wall_thickness_mm,
+        &mut g.titanium_beam_radius_mm,
+        &mut g.steel_beam_radius_mm,
+        &mut g.spring_plate_thickness_mm,
+        &mut g.arm_width_mm,
+        &mut g.arm_thickness_mm,
+        &mut g.magnet_holder_diameter_mm,
+        &mut g.wing_hub_diameter_mm,
+        &mut g.wing_hub_height_mm,
+        &mut g.wing_root_radius_mm,
+    ] {
+        *len *= s;
     }
     Robot::from_file(&format!("{} scaled ×{mass_factor}", base.origin), f)
 }
