@@ -35,10 +35,16 @@ pub struct Written {
     pub frames: usize,
 }
 
-/// Whether the `ffmpeg` program runs.
+/// The ffmpeg program: `$SPINWING_FFMPEG` if set (a path, or a name on PATH), else `ffmpeg`.
+#[must_use]
+pub fn ffmpeg_program() -> std::ffi::OsString {
+    std::env::var_os("SPINWING_FFMPEG").unwrap_or_else(|| "ffmpeg".into())
+}
+
+/// Whether the ffmpeg program runs.
 #[must_use]
 pub fn ffmpeg_available() -> bool {
-    Command::new("ffmpeg")
+    Command::new(ffmpeg_program())
         .arg("-version")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -101,7 +107,7 @@ impl VideoSink {
         let inner = match format {
             Format::Mp4 => {
                 let tmp = temp_path(&path).with_extension("partial.mp4");
-                let child = Command::new("ffmpeg")
+                let child = Command::new(ffmpeg_program())
                     .args([
                         "-y",
                         "-loglevel",
