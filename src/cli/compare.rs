@@ -126,9 +126,8 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
         extra.push(format!("simulation.duration_s={d}"));
     }
     let robot = a.robot.load(&extra)?;
+    super::simulate::check_model(&robot, ModelKind::Rigid)?;
     ensure_dir(&a.out)?;
-    // Check the rigid settings before spending time on the reduced run.
-    crate::rigid::check(&robot, &crate::rigid::RigidSettings::from_robot(&robot))?;
     let reduced = simulate_model(&robot, ModelKind::Reduced)?;
     let rigid = simulate_model(&robot, ModelKind::Rigid)?;
     let (ma, mb) = (metrics_of(&robot, &reduced), metrics_of(&robot, &rigid));

@@ -22,6 +22,15 @@ pub struct SimulateArgs {
     pub out: PathBuf,
 }
 
+/// Checks, before any file is touched, that `model` accepts the robot (the rigid model's step and
+/// ratchet settings; the reduced model needs nothing beyond the robot file's own checks).
+pub fn check_model(robot: &Robot, model: ModelKind) -> anyhow::Result<()> {
+    if model == ModelKind::Rigid {
+        crate::rigid::check(robot, &crate::rigid::RigidSettings::from_robot(robot))?;
+    }
+    Ok(())
+}
+
 /// Runs a model on a robot with a progress bar.
 pub fn simulate_model(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> {
     let pb = progress_bar(1000, &format!("{model}"));
@@ -102,6 +111,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     }
     let robot = a.robot.load(&extra)?;
     // Check the output folder before the work, so a bad --out fails fast.
+    check_model(&robot, a.model)?;
     ensure_dir(&a.out)?;
     let trace = simulate_model(&robot, a.model)?;
     let m = metrics_of(&robot, &trace);

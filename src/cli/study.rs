@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub fn run_quiet(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> {
     match model {
         ModelKind::Reduced => Ok(crate::reduced::simulate(robot)?),
-        ModelKind::Rigid => super::simulate::simulate_model(robot, ModelKind::Rigid),
+        ModelKind::Rigid => Ok(crate::rigid::simulate(robot)?),
     }
 }
 
