@@ -253,36 +253,6 @@ fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
     }
 }
 
-/// Blends two samples (continuous channels linearly; discrete ones from the later sample).
-fn lerp(a: &Sample, b: &Sample, u: f64) -> Sample {
-    let l = |x: f64, y: f64| x + (y - x) * u;
-    Sample {
-        t: l(a.t, b.t),
-        theta_coil: l(a.theta_coil, b.theta_coil),
-        omega_coil: l(a.omega_coil, b.omega_coil),
-        theta_con: l(a.theta_con, b.theta_con),
-        theta_shaft: l(a.theta_shaft, b.theta_shaft),
-        theta_wing: l(a.theta_wing, b.theta_wing),
-        omega_wing: l(a.omega_wing, b.omega_wing),
-        v_emf: l(a.v_emf, b.v_emf),
-        current: l(a.current, b.current),
-        p_mech: l(a.p_mech, b.p_mech),
-        p_heat: l(a.p_heat, b.p_heat),
-        p_net: l(a.p_net, b.p_net),
-        lift: l(a.lift, b.lift),
-        drag_torque: l(a.drag_torque, b.drag_torque),
-        ratchet_torque: l(a.ratchet_torque, b.ratchet_torque),
-        e_in: l(a.e_in, b.e_in),
-        e_heat: l(a.e_heat, b.e_heat),
-        e_aero: l(a.e_aero, b.e_aero),
-        e_loss: l(a.e_loss, b.e_loss),
-        e_kinetic: l(a.e_kinetic, b.e_kinetic),
-        e_spring: l(a.e_spring, b.e_spring),
-        t_engaged: l(a.t_engaged, b.t_engaged),
-        ..*b
-    }
-}
-
 /// The spin angle of a rotation about z, in (−2π, 2π] (unwrap it against the last value).
 #[inline]
 fn spin_angle(q: DQuat) -> f64 {
@@ -498,8 +468,13 @@ pub fn simulate_with(
                     break;
                 }
                 let u = ((t_s - t0) / dt).clamp(0.0, 1.0);
-                let mut x = lerp(&a, &b, u);
-                x.t = t_s;
+                // Discrete channels from the step's end: the state the step ended in.
+                let x = Sample {
+                    t: t_s,
+                    engaged: b.engaged,
+                    v_s: b.v_s,
+                    ..Sample::lerp(&a, &b, u)
+                };
                 samples.push(x);
                 next_sample += 1;
             }

@@ -57,6 +57,42 @@ pub struct Sample {
     pub t_engaged: f64,
 }
 
+impl Sample {
+    /// Blends two samples at fraction `u` ∈ [0, 1]: continuous channels linearly (angles are
+    /// unwrapped, so this is exact for them to first order), the discrete ones (`engaged`, `v_s`)
+    /// taken from `a` so a blend never mixes two ratchet states.
+    #[must_use]
+    pub fn lerp(a: &Sample, b: &Sample, u: f64) -> Sample {
+        let l = |x: f64, y: f64| x + (y - x) * u;
+        Sample {
+            t: l(a.t, b.t),
+            theta_coil: l(a.theta_coil, b.theta_coil),
+            omega_coil: l(a.omega_coil, b.omega_coil),
+            theta_con: l(a.theta_con, b.theta_con),
+            theta_shaft: l(a.theta_shaft, b.theta_shaft),
+            theta_wing: l(a.theta_wing, b.theta_wing),
+            omega_wing: l(a.omega_wing, b.omega_wing),
+            engaged: a.engaged,
+            v_s: a.v_s,
+            v_emf: l(a.v_emf, b.v_emf),
+            current: l(a.current, b.current),
+            p_mech: l(a.p_mech, b.p_mech),
+            p_heat: l(a.p_heat, b.p_heat),
+            p_net: l(a.p_net, b.p_net),
+            lift: l(a.lift, b.lift),
+            drag_torque: l(a.drag_torque, b.drag_torque),
+            ratchet_torque: l(a.ratchet_torque, b.ratchet_torque),
+            e_in: l(a.e_in, b.e_in),
+            e_heat: l(a.e_heat, b.e_heat),
+            e_aero: l(a.e_aero, b.e_aero),
+            e_loss: l(a.e_loss, b.e_loss),
+            e_kinetic: l(a.e_kinetic, b.e_kinetic),
+            e_spring: l(a.e_spring, b.e_spring),
+            t_engaged: l(a.t_engaged, b.t_engaged),
+        }
+    }
+}
+
 /// A column of the CSV: header (name with unit) and how to read it from a [`Sample`].
 pub struct Column {
     /// Header text, `name_unit`.

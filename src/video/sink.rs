@@ -204,7 +204,7 @@ impl VideoSink {
             }
             Inner::Png { dir } => {
                 let p = dir.join(format!("frame_{:05}.png", self.frames));
-                let bytes = encode_png(img)?;
+                let bytes = crate::render::encode_png(img)?;
                 write_bytes(&p, &bytes)?;
             }
             Inner::Done => bail!("video already finished"),
@@ -259,24 +259,6 @@ impl Drop for VideoSink {
             _ => {}
         }
     }
-}
-
-/// Encodes an image as PNG with fast compression and adaptive filters (DESIGN.md §7).
-pub fn encode_png(img: &RgbaImage) -> anyhow::Result<Vec<u8>> {
-    use image::ImageEncoder;
-    let mut out = Vec::with_capacity(img.as_raw().len() / 4);
-    image::codecs::png::PngEncoder::new_with_quality(
-        &mut out,
-        image::codecs::png::CompressionType::Fast,
-        image::codecs::png::FilterType::Adaptive,
-    )
-    .write_image(
-        img.as_raw(),
-        img.width(),
-        img.height(),
-        image::ExtendedColorType::Rgba8,
-    )?;
-    Ok(out)
 }
 
 /// A [`VideoSink`] on its own thread behind a bounded queue: `push` blocks only when the encoder
