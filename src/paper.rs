@@ -225,6 +225,39 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
     );
     row("coupling κ = B·l·n peak", "§II-B", "(FEA, not printed)".into(), format!("{:.3} N/A at |y| = {:.2} mm (geometric)", l.geometric_peak.1, l.geometric_peak.0), Verdict::Match,
         "the paper's l_coil = 2π·2.2 mm exceeds the mean turn π·2.175 mm; the fitted scale absorbs it");
+    let swing = m.theta_coil_max_deg.max(m.theta_coil_min_deg.abs());
+    row(
+        "titanium spring: max rotation before failure",
+        "Table I",
+        "36°".into(),
+        format!("{swing:.2}° reached (model)"),
+        if swing < f.titanium_spring.max_rotation_deg {
+            Verdict::Match
+        } else {
+            Verdict::Differs
+        },
+        "the coil's largest swing stays inside the fatigue limit",
+    );
+    row(
+        "steel spring: max rotation before failure",
+        "Table II",
+        "48°".into(),
+        format!("{:.2}° reached (model)", m.theta_con_max_deg),
+        if m.theta_con_max_deg < f.steel_spring.max_rotation_deg {
+            Verdict::Match
+        } else {
+            Verdict::Differs
+        },
+        "",
+    );
+    row(
+        "wing span",
+        "abstract",
+        "4 cm".into(),
+        format!("{:.0} mm (2R)", 2.0 * f.aero.wing_length_mm),
+        judge(40.0, 2.0 * f.aero.wing_length_mm, 0.5),
+        "",
+    );
     row(
         "k_con after gluing",
         "§II-F",
