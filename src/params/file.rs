@@ -280,6 +280,32 @@ pub struct SimulationParams {
     pub rigid_step_us: f64,
 }
 
+impl SimulationParams {
+    /// Simulated time in house units, ms.
+    #[must_use]
+    pub fn duration_ms(&self) -> f64 {
+        self.duration_s * 1000.0
+    }
+
+    /// Interval between trace samples, ms.
+    #[must_use]
+    pub fn sample_interval_ms(&self) -> f64 {
+        1000.0 / self.output_rate_hz
+    }
+
+    /// Initial coil angle, rad.
+    #[must_use]
+    pub fn initial_coil_angle(&self) -> f64 {
+        self.initial_coil_angle_deg.to_radians()
+    }
+
+    /// Rigid-body time step, ms.
+    #[must_use]
+    pub fn rigid_step_ms(&self) -> f64 {
+        self.rigid_step_us / 1000.0
+    }
+}
+
 /// Settings of the rigid-body model that the reduced model does not need (issue 3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -89,10 +89,10 @@ impl ReducedSettings {
     pub fn from_robot(robot: &Robot) -> Self {
         let s = &robot.file.simulation;
         Self {
-            duration_ms: s.duration_s * 1000.0,
+            duration_ms: s.duration_ms(),
             rtol: s.rtol,
-            sample_interval_ms: 1000.0 / s.output_rate_hz,
-            initial_coil_angle: s.initial_coil_angle_deg.to_radians(),
+            sample_interval_ms: s.sample_interval_ms(),
+            initial_coil_angle: s.initial_coil_angle(),
         }
     }
 }

@@ -97,10 +97,10 @@ impl RigidSettings {
     pub fn from_robot(robot: &Robot) -> Self {
         let s = &robot.file.simulation;
         Self {
-            duration_ms: s.duration_s * 1000.0,
-            dt_ms: s.rigid_step_us / 1000.0,
-            sample_interval_ms: 1000.0 / s.output_rate_hz,
-            initial_coil_angle: s.initial_coil_angle_deg.to_radians(),
+            duration_ms: s.duration_ms(),
+            dt_ms: s.rigid_step_ms(),
+            sample_interval_ms: s.sample_interval_ms(),
+            initial_coil_angle: s.initial_coil_angle(),
             drive: true,
             ratchet: true,
         }
