@@ -2,32 +2,13 @@
 //! strobe phase, bounded memory, a killed render leaves nothing under the final name, and
 //! `spinwing demo` writes every file its index lists.
 
+use crate::video::ffprobe;
 use spinwing::params::Robot;
 use spinwing::video::{frame_times, Timing};
-use std::path::Path;
 use std::process::{Command, Stdio};
 
 fn spinwing() -> Command {
     Command::new(env!("CARGO_BIN_EXE_spinwing"))
-}
-
-fn probe(path: &Path, entries: &str) -> String {
-    let o = Command::new("ffprobe")
-        .args([
-            "-v",
-            "error",
-            "-select_streams",
-            "v:0",
-            "-count_frames",
-            "-show_entries",
-            entries,
-            "-of",
-            "csv=p=0",
-        ])
-        .arg(path)
-        .output()
-        .expect("ffprobe (apt-get install -y ffmpeg)");
-    String::from_utf8_lossy(&o.stdout).trim().to_string()
 }
 
 fn peak_mib(stdout: &str) -> f64 {
@@ -53,9 +34,9 @@ fn slow_motion_mp4_has_the_expected_frames() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(probe(&out, "stream=nb_read_frames"), "11");
-    assert_eq!(probe(&out, "stream=width,height"), "320,180");
-    let d: f64 = probe(&out, "stream=duration").parse().unwrap();
+    assert_eq!(ffprobe(&out, "stream=nb_read_frames"), "11");
+    assert_eq!(ffprobe(&out, "stream=width,height"), "320,180");
+    let d: f64 = ffprobe(&out, "stream=duration").parse().unwrap();
     assert!((d - 0.44).abs() < 0.045, "duration {d}");
 }
 

@@ -16,7 +16,8 @@ fn frame(k: u32, w: u32, h: u32) -> RgbaImage {
     })
 }
 
-fn ffprobe(path: &std::path::Path, entries: &str) -> String {
+/// Reads `entries` of the first video stream with ffprobe (frames counted by decoding).
+pub(crate) fn ffprobe(path: &std::path::Path, entries: &str) -> String {
     let o = Command::new("ffprobe")
         .args([
             "-v",
