@@ -6,7 +6,7 @@ pub mod scale;
 pub mod sweep;
 
 use crate::params::Robot;
-use crate::trace::{Metrics, Trace};
+use crate::trace::{Metrics, Sample, Trace};
 
 /// Runs one model on one robot (the CLI passes the reduced or the rigid model).
 pub type Runner<'a> = dyn Fn(&Robot) -> anyhow::Result<Trace> + Sync + 'a;
@@ -57,15 +57,25 @@ pub fn metric_value(m: &Metrics, name: &str) -> Option<f64> {
 /// The names of all metrics, for error messages.
 #[must_use]
 pub fn metric_names() -> Vec<String> {
-    let r = Robot::load("calibrated", &["simulation.duration_s=0.01".into()]);
-    match r.and_then(|r| {
-        crate::reduced::simulate(&r)
-            .map(|t| t.metrics(1, 30.0))
-            .map_err(|e| crate::params::ParamError::Fit(e.to_string()))
-    }) {
-        Ok(m) => flatten_metrics(&m).into_iter().map(|(k, _)| k).collect(),
-        Err(_) => Vec::new(),
-    }
+    // The columns depend only on the `Metrics` type: take them from a trivial two-sample trace
+    // rather than running a model.
+    let samples = vec![
+        Sample::default(),
+        Sample {
+            t: 1.0,
+            ..Sample::default()
+        },
+    ];
+    let trace = Trace {
+        model: crate::trace::ModelKind::Reduced,
+        robot: String::new(),
+        drive_frequency_hz: 500.0,
+        samples,
+    };
+    flatten_metrics(&trace.metrics(1, 30.0))
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect()
 }
 
 /// Reads the current value of a robot-file key as text (for reports).
