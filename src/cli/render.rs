@@ -89,7 +89,8 @@ fn write_png(path: &Path, img: &RgbaImage) -> anyhow::Result<()> {
     write_bytes(path, &bytes)
 }
 
-fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
+/// Checks an image size given on the command line (bad input: exit code 2).
+pub(super) fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
     if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
         anyhow::bail!(BadInput(format!(
             "--width {width} --height {height}: each must be 16 to 8192 pixels"

@@ -2,7 +2,7 @@
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
 use super::common::{progress_bar, BadInput, RobotArgs};
-use super::render::open_renderer;
+use super::render::{check_size, open_renderer};
 use super::simulate::simulate_model;
 use crate::output::ensure_dir;
 use crate::params::Robot;
@@ -82,12 +82,7 @@ fn trace_for(
 
 /// Renders a video; returns what was written.
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
-    if !(16..=8192).contains(&a.width) || !(16..=8192).contains(&a.height) {
-        anyhow::bail!(BadInput(format!(
-            "--width {} --height {}: each must be 16 to 8192 pixels",
-            a.width, a.height
-        )));
-    }
+    check_size(a.width, a.height)?;
     let (from_ms, to_ms) = (a.from * 1000.0, a.to * 1000.0);
     let probe = a.robot.load(&[])?;
     let coil_period_ms = 2000.0 / probe.file.drive.frequency_hz;
