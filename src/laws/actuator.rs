@@ -44,6 +44,12 @@ pub struct CoilElectrical {
 }
 
 impl Actuator {
+    /// The largest coil angle the B(y) table covers, rad: beyond it the models stop with an error.
+    #[must_use]
+    pub fn max_coil_angle(&self) -> f64 {
+        self.coupling.half_range() / self.arm_radius
+    }
+
     /// The half-period of the square wave, ms: its edges fall at whole multiples of this.
     #[must_use]
     pub fn half_period(&self) -> f64 {

@@ -220,7 +220,7 @@ pub fn simulate_with(
     let act = &l.actuator;
     let half = act.half_period();
     let t_end = set.duration_ms;
-    let limit = act.coupling.half_range() / act.arm_radius;
+    let limit = act.max_coil_angle();
     // Long enough to let the tolerance choose the step, short enough that no event function can
     // cross zero twice within one step (16 steps per coil cycle at least).
     let h_max = (2.0 * half / 16.0).min(half);

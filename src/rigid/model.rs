@@ -276,7 +276,7 @@ pub fn simulate_with(
     let act = &l.actuator;
     let dt = set.dt_ms;
     let izz = inertias.izz;
-    let limit = act.coupling.half_range() / act.arm_radius;
+    let limit = act.max_coil_angle();
 
     let mut world = PhysicsWorld::new();
     world.gravity = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_MM_PER_MS2);
