@@ -7,7 +7,8 @@
 //! centres of mass lie on it, so it loads the joints and never the spin.
 //!
 //! Per step (symplectic Euler, `num_solver_iterations = 1`, DESIGN §7):
-//! 1. read angles (`2·atan2(q.z, q.w)`, unwrapped) and speeds (`angvel().z`);
+//! 1. read angles (`2·atan2(q.z, q.w)`, unwrapped, accumulated step by step with
+//!    [`spin_increment`]) and speeds (`angvel().z`);
 //! 2. move the ratchet's limit (see [`super::ratchet`]);
 //! 3. apply user torques from the state at the step's start: titanium spring −k_coil·θ_coil and
 //!    the Lorentz torque on the rotor (its reaction on the fixed base needs no body), the steel
@@ -30,7 +31,7 @@
 //! 0.05 → −0.06 %); the Table III shaft (6.86 mg·mm²) rings at ≈ 745 Hz and costs ≈ 20 %.
 
 use super::bodies::BodyInertias;
-use super::ratchet::{wrap, RatchetLimit};
+use super::ratchet::RatchetLimit;
 use crate::laws::Laws;
 use crate::params::{RatchetKind, Robot};
 use crate::trace::{ModelKind, Sample, Trace};
@@ -253,10 +254,91 @@ fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
     }
 }
 
-/// The spin angle of a rotation about z, in (−2π, 2π] (unwrap it against the last value).
+/// The change of spin angle about z from rotation `a` to rotation `b`, rad, in (−π, π]: the
+/// angle of (b.w + i·b.z)·conj(a.w + i·a.z), doubled, i.e. `2·atan2(b.z, b.w) − 2·atan2(a.z,
+/// a.w)` wrapped (q and −q are the same rotation, so the product's sign is free). A step turns a
+/// body by a few mrad at most, so the series of atan to x⁷ (error below x⁹/9 < 1e-19 for
+/// |x| < 0.01) stands in for libm's atan2, which cost a tenth of the step.
 #[inline]
-fn spin_angle(q: DQuat) -> f64 {
-    2.0 * q.z.atan2(q.w)
+fn spin_increment(a: DQuat, b: DQuat) -> f64 {
+    let mut dz = a.w * b.z - a.z * b.w;
+    let mut dw = a.w * b.w + a.z * b.z;
+    if dw < 0.0 {
+        dz = -dz;
+        dw = -dw;
+    }
+    if dz.abs() < 0.01 * dw {
+        let x = dz / dw;
+        let x2 = x * x;
+        2.0 * x * (1.0 - x2 * (1.0 / 3.0 - x2 * (0.2 - x2 / 7.0)))
+    } else {
+        2.0 * dz.atan2(dw)
+    }
+}
+
+/// The rapier scene of the robot, before any step: a fixed support base, the three moving bodies
+/// on revolute joints about z, and the ratchet's limit joint between ring and shaft.
+pub struct Scene {
+    /// The world, with the integration parameters the model needs.
+    pub world: PhysicsWorld,
+    /// Rotor (coil, dead coil and ring), ratchet shaft, wing assembly.
+    pub bodies: [RigidBodyHandle; 3],
+    /// The ring→shaft limit joint (absent when `RigidSettings::ratchet` is off).
+    pub ratchet: Option<ImpulseJointHandle>,
+}
+
+impl Scene {
+    /// Builds the scene with the rotor at `set.initial_coil_angle` and the ratchet in contact.
+    #[must_use]
+    pub fn new(inertias: &BodyInertias, set: &RigidSettings, ratchet: &RatchetLimit) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_MM_PER_MS2);
+        let ip = &mut world.integration_parameters;
+        ip.dt = set.dt_ms;
+        // Symplectic Euler: the only setting in which user-torque springs conserve energy
+        // (DESIGN §7).
+        ip.num_solver_iterations = 1;
+        ip.length_unit = 1.0;
+        // No colliders, so nothing for CCD to do; 0 also skips its per-body fast-motion checks.
+        ip.max_ccd_substeps = 0;
+
+        let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
+        let dynamic = |mp: MassProperties, angle: f64| {
+            RigidBodyBuilder::dynamic()
+                .rotation(DVec3::new(0.0, 0.0, angle))
+                .additional_mass_properties(mp)
+                .can_sleep(false)
+                .build()
+        };
+        let bodies = [
+            world
+                .bodies
+                .insert(dynamic(inertias.rotor, set.initial_coil_angle)),
+            world.bodies.insert(dynamic(inertias.shaft, 0.0)),
+            world.bodies.insert(dynamic(inertias.wings, 0.0)),
+        ];
+        for &b in &bodies {
+            let joint = RevoluteJointBuilder::new(DVec3::Z).build();
+            world.impulse_joints.insert(base, b, joint, true);
+        }
+        // Ring (on the rotor) → shaft: only the spin axis is constrained, by the moving limit;
+        // the base revolutes hold the rest, so the loop has no redundant rows.
+        let ratchet = set.ratchet.then(|| {
+            let joint = GenericJointBuilder::new(JointAxesMask::empty())
+                .local_axis1(DVec3::Z)
+                .local_axis2(DVec3::Z)
+                .limits(JointAxis::AngX, ratchet.joint_limits())
+                .build();
+            world
+                .impulse_joints
+                .insert(bodies[ROTOR], bodies[SHAFT], joint, true)
+        });
+        Self {
+            world,
+            bodies,
+            ratchet,
+        }
+    }
 }
 
 /// Simulates the robot with the settings of its file.
@@ -278,43 +360,13 @@ pub fn simulate_with(
     let izz = inertias.izz;
     let limit = act.max_coil_angle();
 
-    let mut world = PhysicsWorld::new();
-    world.gravity = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_MM_PER_MS2);
-    let ip = &mut world.integration_parameters;
-    ip.dt = dt;
-    // Symplectic Euler: the only setting in which user-torque springs conserve energy (DESIGN §7).
-    ip.num_solver_iterations = 1;
-    ip.length_unit = 1.0;
-
-    let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
-    let dynamic = |mp: MassProperties, angle: f64| {
-        RigidBodyBuilder::dynamic()
-            .rotation(DVec3::new(0.0, 0.0, angle))
-            .additional_mass_properties(mp)
-            .can_sleep(false)
-            .build()
-    };
     let theta0 = set.initial_coil_angle;
-    let h = [
-        world.bodies.insert(dynamic(inertias.rotor, theta0)),
-        world.bodies.insert(dynamic(inertias.shaft, 0.0)),
-        world.bodies.insert(dynamic(inertias.wings, 0.0)),
-    ];
-    for &b in &h {
-        let joint = RevoluteJointBuilder::new(DVec3::Z).build();
-        world.impulse_joints.insert(base, b, joint, true);
-    }
-    // Ring (on the rotor) → shaft: only the spin axis is constrained, by the moving limit; the
-    // base revolutes hold the rest, so the loop has no redundant rows.
     let mut ratchet = RatchetLimit::new(f.ratchet.kind, f.ratchet.teeth, -theta0);
-    let ratchet_joint = set.ratchet.then(|| {
-        let joint = GenericJointBuilder::new(JointAxesMask::empty())
-            .local_axis1(DVec3::Z)
-            .local_axis2(DVec3::Z)
-            .limits(JointAxis::AngX, ratchet.joint_limits())
-            .build();
-        world.impulse_joints.insert(h[ROTOR], h[SHAFT], joint, true)
-    });
+    let Scene {
+        mut world,
+        bodies: h,
+        ratchet: ratchet_joint,
+    } = Scene::new(&inertias, set, &ratchet);
     let n_steps = (set.duration_ms / dt).round().max(1.0) as u64;
     let t_end = n_steps as f64 * dt;
     let n_samples = (t_end / set.sample_interval_ms + 1e-9).floor() as usize + 1;
@@ -325,7 +377,13 @@ pub fn simulate_with(
         v_s: act.supply(0.5 * dt),
         ..State::default()
     };
-    let mut raw = [theta0, 0.0, 0.0];
+    let mut last_q = h.map(|b| {
+        world
+            .bodies
+            .get(b)
+            .map_or(DQuat::IDENTITY, |rb| rb.position().rotation)
+    });
+    let (mut max_tilt_sq, mut max_off_axis_sq) = (0.0_f64, 0.0_f64);
     let mut stuck = true;
     let mut diag = RigidDiagnostics {
         izz,
@@ -344,18 +402,6 @@ pub fn simulate_with(
         };
         let [tc, ts, tw] = s.theta;
         let [wc, _, ww] = s.omega;
-        if let Some(j) = ratchet_joint {
-            let before = ratchet.lower();
-            // Touch the joint only when its limit moves: every `get_mut` makes rapier rebuild
-            // its joint solver layout for the step.
-            if ratchet.update(ts - tc) != before {
-                if let Some(joint) = world.impulse_joints.get_mut(j, false) {
-                    joint
-                        .data
-                        .set_limits(JointAxis::AngX, ratchet.joint_limits());
-                }
-            }
-        }
         let e = if set.drive {
             act.electrical(tc, wc, v_s)
         } else {
@@ -376,6 +422,18 @@ pub fn simulate_with(
             -tau_loss * applied.signum()
         };
         let torques = [-l.k_coil * tc + e.torque, -tau_con, applied + friction];
+        if let Some(j) = ratchet_joint {
+            let before = ratchet.lower();
+            // Touch the joint only when its limit moves. (rapier re-lays out its joints after
+            // any change to a jointed body, which the torques below make every step anyway.)
+            if ratchet.update(ts - tc) != before {
+                if let Some(joint) = world.impulse_joints.get_mut(j, false) {
+                    joint
+                        .data
+                        .set_limits(JointAxis::AngX, ratchet.joint_limits());
+                }
+            }
+        }
         for i in 0..3 {
             if let Some(rb) = world.bodies.get_mut(h[i]) {
                 rb.reset_torques(false);
@@ -390,16 +448,13 @@ pub fn simulate_with(
             let Some(rb) = world.bodies.get(h[i]) else {
                 continue;
             };
-            let pos = rb.position();
-            let q = pos.rotation;
-            let a = spin_angle(q);
-            theta[i] = s.theta[i] + wrap(a - raw[i]);
-            raw[i] = a;
+            let q = rb.position().rotation;
+            theta[i] = s.theta[i] + spin_increment(last_q[i], q);
+            last_q[i] = q;
             omega[i] = rb.angvel().z;
-            let tilt = 2.0 * (q.x * q.x + q.y * q.y).sqrt().min(1.0).asin();
             let com = rb.center_of_mass();
-            diag.max_tilt_rad = diag.max_tilt_rad.max(tilt);
-            diag.max_off_axis_mm = diag.max_off_axis_mm.max(com.x.hypot(com.y));
+            max_tilt_sq = max_tilt_sq.max(q.x * q.x + q.y * q.y);
+            max_off_axis_sq = max_off_axis_sq.max(com.x * com.x + com.y * com.y);
             diag.max_axial_mm = diag.max_axial_mm.max(com.z.abs());
         }
         if !stuck && ww > 0.0 && omega[WINGS] <= 0.0 {
@@ -484,6 +539,8 @@ pub fn simulate_with(
             progress(n as f64 / n_steps as f64);
         }
     }
+    diag.max_tilt_rad = 2.0 * max_tilt_sq.sqrt().min(1.0).asin();
+    diag.max_off_axis_mm = max_off_axis_sq.sqrt();
     progress(1.0);
     Ok(RigidRun {
         trace: Trace {
@@ -494,4 +551,36 @@ pub fn simulate_with(
         },
         diagnostics: diag,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn spin_increment_is_the_wrapped_difference_of_atan2_angles() {
+        let reference = |a: f64, b: f64| {
+            let d = (b - a).rem_euclid(TAU);
+            if d > PI {
+                d - TAU
+            } else {
+                d
+            }
+        };
+        for &a in &[0.0, 0.3, -2.9, 3.1, 40.0] {
+            // Step sizes from rounding level to the series' limit, and large ones for the
+            // atan2 fall-back; both signs.
+            for &d in &[1e-12, 3e-4, 8.6e-3, 0.0199, 0.021, 0.5, 3.0] {
+                for d in [d, -d] {
+                    let (qa, qb) = (DQuat::from_rotation_z(a), DQuat::from_rotation_z(a + d));
+                    let got = spin_increment(qa, qb);
+                    let want = reference(a, a + d);
+                    assert!((got - want).abs() < 1e-15 * (1.0 + want.abs()), "{a} {d}");
+                    // q and −q are one rotation: the increment ignores the sign.
+                    assert!((spin_increment(qa, -qb) - want).abs() < 1e-15 * (1.0 + want.abs()));
+                }
+            }
+        }
+    }
 }
