@@ -339,9 +339,11 @@ fn rigid_rejects_bad_input_before_running() {
     //! A step too large for the stiffest spring mode, or a toothless toothed ratchet, is a clear
     //! error naming the key, with exit code 2, before any step is taken.
     let robot = Robot::load("calibrated", &["simulation.rigid_step_us=20".into()]).unwrap();
-    let t = std::time::Instant::now();
-    let e = rigid::simulate(&robot).unwrap_err();
-    assert!(t.elapsed().as_secs_f64() < 0.1, "refused before running");
+    // "Before running": the run reports progress from its first step on; a refusal reports none.
+    let mut progress_calls = 0;
+    let set = RigidSettings::from_robot(&robot);
+    let e = rigid::simulate_with(&robot, &set, &mut |_| progress_calls += 1).unwrap_err();
+    assert_eq!(progress_calls, 0, "refused before running");
     let text = e.to_string();
     println!("{text}");
     assert!(matches!(e, RigidError::Invalid { .. }));
