@@ -370,3 +370,39 @@ fn rigid_rejects_bad_input_before_running() {
     assert!(e.to_string().contains("ratchet.teeth"), "{e}");
     assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(e)), 2);
 }
+
+#[test]
+fn both_models_stop_alike_when_the_coil_leaves_the_field_table() {
+    //! A B(y) table that ends at 2 mm (28.6° on the 4 mm arm) is passed by the calibrated coil
+    //! (θ_min ≈ −33°): both models stop with the one shared error, naming the key, exit code 2.
+    let robot = Robot::load(
+        "calibrated",
+        &[
+            "field_fit.table_half_range_mm=2.0".into(),
+            "simulation.duration_s=0.6".into(),
+        ],
+    )
+    .unwrap();
+    let reduced = spinwing::reduced::simulate(&robot).unwrap_err();
+    let rigid = rigid::simulate(&robot).unwrap_err();
+    for (what, text) in [
+        ("reduced", reduced.to_string()),
+        ("rigid", rigid.to_string()),
+    ] {
+        println!("{what}: {text}");
+        assert!(
+            text.contains("field_fit.table_half_range_mm") && text.contains("±28.6°"),
+            "{what}: {text}"
+        );
+    }
+    let (spinwing::reduced::SimError::CoilOutOfRange(a), RigidError::CoilOutOfRange(b)) =
+        (&reduced, &rigid)
+    else {
+        panic!("both must be CoilOutOfRange: {reduced:?} / {rigid:?}");
+    };
+    // The same swing trips both, within a step or two of the rigid model.
+    assert!(a.angle_deg.abs() > 28.6 && b.angle_deg.abs() > 28.6);
+    assert!((a.t_ms - b.t_ms).abs() < 1.0, "{} vs {} ms", a.t_ms, b.t_ms);
+    assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(reduced)), 2);
+    assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(rigid)), 2);
+}

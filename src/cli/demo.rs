@@ -3,6 +3,7 @@
 
 use super::common::RobotArgs;
 use super::plot::{run_paper, run_plot, PaperArgs, PlotArgs};
+use super::render::ImageArgs;
 use super::simulate::{metrics_of, metrics_table, simulate_model, write_run};
 use super::video::VideoArgs;
 use crate::output::{ensure_dir, write_bytes};
@@ -43,9 +44,7 @@ fn video_defaults(cal: &RobotArgs) -> VideoArgs {
         debug: false,
         overlay: false,
         format: crate::video::Format::Auto,
-        width: 1280,
-        height: 720,
-        backend: crate::render::Backend::Auto,
+        image: ImageArgs::default(),
         out: PathBuf::new(),
     }
 }
@@ -154,10 +153,8 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         robot: cal.clone(),
         out: a.out.join("snapshots"),
         model: ModelKind::Reduced,
-        width: 1280,
-        height: 720,
+        image: ImageArgs::default(),
         frames: 8,
-        backend: crate::render::Backend::Auto,
     })?;
     for p in snaps {
         let name = p
@@ -203,8 +200,11 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
                 strobe: Some(90.0),
                 camera: CameraPreset::Bottom,
                 overlay: true,
-                width: 960,
-                height: 540,
+                image: ImageArgs {
+                    width: 960,
+                    height: 540,
+                    ..ImageArgs::default()
+                },
                 ..video_defaults(&cal)
             },
         ),

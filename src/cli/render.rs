@@ -31,18 +31,35 @@ pub struct RenderArgs {
     /// Which model.
     #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
     pub model: ModelKind,
-    /// Image width, pixels.
+    #[command(flatten)]
+    pub image: ImageArgs,
+    /// Debug overlays: ratchet engaged/free tint, steel spring coloured by θ_con, HUD, timeline.
+    #[arg(long)]
+    pub overlay: bool,
+}
+
+/// Image size and graphics API, shared by `render`, `snapshots` and `video`.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct ImageArgs {
+    /// Image width, pixels (a video's `--debug` view gives the 3D view the left half).
     #[arg(long, default_value_t = 1280)]
     pub width: u32,
     /// Image height, pixels.
     #[arg(long, default_value_t = 720)]
     pub height: u32,
-    /// Debug overlays: ratchet engaged/free tint, steel spring coloured by θ_con, HUD, timeline.
-    #[arg(long)]
-    pub overlay: bool,
     /// Graphics API (`auto` honours WGPU_BACKEND).
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
+}
+
+impl Default for ImageArgs {
+    fn default() -> Self {
+        Self {
+            width: 1280,
+            height: 720,
+            backend: Backend::Auto,
+        }
+    }
 }
 
 /// Arguments of `snapshots`.
@@ -56,18 +73,11 @@ pub struct SnapshotsArgs {
     /// Which model.
     #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
     pub model: ModelKind,
-    /// Image width, pixels.
-    #[arg(long, default_value_t = 1280)]
-    pub width: u32,
-    /// Image height, pixels.
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
+    #[command(flatten)]
+    pub image: ImageArgs,
     /// Frames in the strip across one coil cycle (2 to 24).
     #[arg(long, default_value_t = 8)]
     pub frames: u32,
-    /// Graphics API (`auto` honours WGPU_BACKEND).
-    #[arg(long, value_enum, default_value_t = Backend::Auto)]
-    pub backend: Backend,
 }
 
 /// Opens the renderer, turning the user-caused failures (no adapter, bad backend or size) into
@@ -107,7 +117,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
             a.at
         )));
     }
-    check_size(a.width, a.height)?;
+    check_size(a.image.width, a.image.height)?;
     if a.out.extension().and_then(|e| e.to_str()) != Some("png") {
         anyhow::bail!(BadInput(format!(
             "--out {}: expected a .png file",
@@ -130,9 +140,9 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let mut renderer = open_renderer(
         &robot,
         &RenderOptions {
-            width: a.width,
-            height: a.height,
-            backend: a.backend,
+            width: a.image.width,
+            height: a.image.height,
+            backend: a.image.backend,
         },
     )?;
     let overlay = if a.overlay {
@@ -154,8 +164,8 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     println!(
         "wrote {} ({}×{}, camera {}, t = {:.4} s, {})",
         a.out.display(),
-        a.width,
-        a.height,
+        a.image.width,
+        a.image.height,
         a.camera,
         a.at,
         renderer.adapter_name()
@@ -221,7 +231,7 @@ fn time_with_wing_angle(trace: &Trace, t0: f64, t1: f64, angle: f64) -> f64 {
 
 /// Runs `snapshots`; returns the files written.
 pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
-    check_size(a.width, a.height)?;
+    check_size(a.image.width, a.image.height)?;
     if !(2..=24).contains(&a.frames) {
         anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
     }
@@ -231,9 +241,9 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let mut renderer = open_renderer(
         &robot,
         &RenderOptions {
-            width: a.width,
-            height: a.height,
-            backend: a.backend,
+            width: a.image.width,
+            height: a.image.height,
+            backend: a.image.backend,
         },
     )?;
     let layout = renderer.scene().layout;

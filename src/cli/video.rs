@@ -2,11 +2,11 @@
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
 use super::common::{progress_bar, BadInput, RobotArgs};
-use super::render::{check_size, open_renderer};
+use super::render::{check_size, open_renderer, ImageArgs};
 use super::simulate::simulate_model;
 use crate::output::ensure_dir;
 use crate::params::Robot;
-use crate::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Timeline};
+use crate::render::{CameraPreset, Frame, Overlay, RenderOptions, Timeline};
 use crate::trace::{ModelKind, Trace};
 use crate::video::debug_panel::{side_by_side, DebugPanel};
 use crate::video::{frame_times, Format, StreamSink, Timing, VideoSink, Written};
@@ -48,15 +48,8 @@ pub struct VideoArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Auto)]
     pub format: Format,
-    /// Frame width, pixels (the debug view puts the 3D view in the left half).
-    #[arg(long, default_value_t = 1280)]
-    pub width: u32,
-    /// Frame height, pixels.
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
-    /// Graphics API (`auto` honours WGPU_BACKEND).
-    #[arg(long, value_enum, default_value_t = Backend::Auto)]
-    pub backend: Backend,
+    #[command(flatten)]
+    pub image: ImageArgs,
     /// Output file (extension set by the format) or, for `--format png`, folder.
     #[arg(long, default_value = "renders/video/slowmo.mp4")]
     pub out: PathBuf,
@@ -82,7 +75,7 @@ fn trace_for(
 
 /// Renders a video; returns what was written.
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
-    check_size(a.width, a.height)?;
+    check_size(a.image.width, a.image.height)?;
     let (from_ms, to_ms) = (a.from * 1000.0, a.to * 1000.0);
     let probe = a.robot.load(&[])?;
     let coil_period_ms = 2000.0 / probe.file.drive.frequency_hz;
@@ -109,13 +102,17 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         1.0
     };
     let (robot, trace) = trace_for(&a.robot, a.model, a.to, dt)?;
-    let view_w = if a.debug { a.width / 2 } else { a.width };
+    let view_w = if a.debug {
+        a.image.width / 2
+    } else {
+        a.image.width
+    };
     let mut renderer = open_renderer(
         &robot,
         &RenderOptions {
             width: view_w,
-            height: a.height,
-            backend: a.backend,
+            height: a.image.height,
+            backend: a.image.backend,
         },
     )?;
     let layout = renderer.scene().layout;
@@ -125,10 +122,16 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         a.camera
     };
     let view = camera.view(&layout);
-    let panel = a
-        .debug
-        .then(|| DebugPanel::new(&trace, from_ms, to_ms, a.width - view_w, a.height));
-    let sink = VideoSink::create(&a.out, a.format, a.width, a.height, a.fps)?;
+    let panel = a.debug.then(|| {
+        DebugPanel::new(
+            &trace,
+            from_ms,
+            to_ms,
+            a.image.width - view_w,
+            a.image.height,
+        )
+    });
+    let sink = VideoSink::create(&a.out, a.format, a.image.width, a.image.height, a.fps)?;
     let mut stream = StreamSink::spawn(sink, 3);
     let pb = progress_bar(times.len() as u64, "render");
     let show_overlay = a.overlay || a.debug;
@@ -181,8 +184,8 @@ pub fn run(a: &VideoArgs) -> anyhow::Result<()> {
         w.path.display(),
         w.format,
         w.frames,
-        a.width,
-        a.height,
+        a.image.width,
+        a.image.height,
         started.elapsed().as_secs_f64(),
         peak_memory_mib().map_or("?".into(), |m| format!("{m:.0}"))
     );

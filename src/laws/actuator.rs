@@ -43,11 +43,43 @@ pub struct CoilElectrical {
     pub p_net: f64,
 }
 
+/// The coil swung past the end of the B(y) table ([`Actuator::max_coil_angle`]): no physical
+/// robot gets there, and both models stop with this error.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error(
+    "the coil swung to {angle_deg:.1}° at t = {t_ms:.3} ms, past the ±{limit_deg:.1}° that \
+     field_fit.table_half_range_mm covers (the titanium spring fails at \
+     titanium_spring.max_rotation_deg); lower drive.voltage_v or check the springs"
+)]
+pub struct CoilOutOfRange {
+    /// When, ms.
+    pub t_ms: f64,
+    /// The angle reached, degrees.
+    pub angle_deg: f64,
+    /// The table's limit, degrees.
+    pub limit_deg: f64,
+}
+
 impl Actuator {
     /// The largest coil angle the B(y) table covers, rad: beyond it the models stop with an error.
     #[must_use]
     pub fn max_coil_angle(&self) -> f64 {
         self.coupling.half_range() / self.arm_radius
+    }
+
+    /// Checks the coil angle `theta` (rad) reached at time `t_ms` against
+    /// [`Self::max_coil_angle`].
+    pub fn check_coil_angle(&self, t_ms: f64, theta: f64) -> Result<(), CoilOutOfRange> {
+        let limit = self.max_coil_angle();
+        if theta.abs() > limit {
+            Err(CoilOutOfRange {
+                t_ms,
+                angle_deg: theta.to_degrees(),
+                limit_deg: limit.to_degrees(),
+            })
+        } else {
+            Ok(())
+        }
     }
 
     /// The half-period of the square wave, ms: its edges fall at whole multiples of this.

@@ -9,7 +9,7 @@ pub mod field;
 mod losses;
 mod ratchet;
 
-pub use self::actuator::{Actuator, CoilElectrical};
+pub use self::actuator::{Actuator, CoilElectrical, CoilOutOfRange};
 pub use self::aero::Aero;
 pub use self::field::{CouplingTable, WindingGeometry};
 pub use self::losses::Losses;

@@ -13,7 +13,7 @@
 //! | stuck, engaged  | k_con·θ_con − τ_losses ↑ 0 | the spring breaks the wheel free    |
 
 use super::dopri;
-use crate::laws::{Laws, RatchetState};
+use crate::laws::{CoilOutOfRange, Laws, RatchetState};
 use crate::params::Robot;
 use crate::trace::{ModelKind, Sample, Trace};
 
@@ -36,20 +36,9 @@ const SCALE: [f64; 5] = [1.0, 1.0, 1.0, 1.0, 1.0];
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
-    /// The coil swung past the end of the B(y) table: no physical robot gets there.
-    #[error(
-        "the coil swung to {angle_deg:.1}° at t = {t_ms:.3} ms, past the ±{limit_deg:.1}° that \
-         field_fit.table_half_range_mm covers (the titanium spring fails at \
-         titanium_spring.max_rotation_deg); lower drive.voltage_v or check the springs"
-    )]
-    CoilOutOfRange {
-        /// When.
-        t_ms: f64,
-        /// The angle reached.
-        angle_deg: f64,
-        /// The table's limit.
-        limit_deg: f64,
-    },
+    /// The coil swung past the end of the B(y) table.
+    #[error(transparent)]
+    CoilOutOfRange(#[from] CoilOutOfRange),
     /// The integrator could not keep the error in bounds.
     #[error("the integrator's step fell below {h_ms:e} ms at t = {t_ms:.6} ms (a stiff or non-finite state); loosen simulation.rtol or check the parameters")]
     StepUnderflow {
@@ -220,7 +209,6 @@ pub fn simulate_with(
     let act = &l.actuator;
     let half = act.half_period();
     let t_end = set.duration_ms;
-    let limit = act.max_coil_angle();
     // Long enough to let the tolerance choose the step, short enough that no event function can
     // cross zero twice within one step (16 steps per coil cycle at least).
     let h_max = (2.0 * half / 16.0).min(half);
@@ -363,13 +351,7 @@ pub fn simulate_with(
             v_s = act.supply_in_half_period(k_half);
             changed = true;
         }
-        if y[TC].abs() > limit {
-            return Err(SimError::CoilOutOfRange {
-                t_ms: t,
-                angle_deg: y[TC].to_degrees(),
-                limit_deg: limit.to_degrees(),
-            });
-        }
+        l.actuator.check_coil_angle(t, y[TC])?;
         f = if changed { rhs(l, mode, v_s, &y) } else { f1 };
         let grow = if err > 0.0 {
             (0.9 * err.powf(-0.2)).min(5.0)

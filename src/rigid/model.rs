@@ -32,7 +32,7 @@
 
 use super::bodies::BodyInertias;
 use super::ratchet::RatchetLimit;
-use crate::laws::Laws;
+use crate::laws::{CoilOutOfRange, Laws};
 use crate::params::{RatchetKind, Robot};
 use crate::trace::{ModelKind, Sample, Trace};
 use crate::units::STANDARD_GRAVITY_MM_PER_MS2;
@@ -55,18 +55,8 @@ pub enum RigidError {
         reason: String,
     },
     /// The coil swung past the end of the B(y) table.
-    #[error(
-        "the coil swung to {angle_deg:.1}° at t = {t_ms:.3} ms, past the ±{limit_deg:.1}° that \
-         field_fit.table_half_range_mm covers; lower drive.voltage_v or check the springs"
-    )]
-    CoilOutOfRange {
-        /// When.
-        t_ms: f64,
-        /// The angle reached.
-        angle_deg: f64,
-        /// The table's limit.
-        limit_deg: f64,
-    },
+    #[error(transparent)]
+    CoilOutOfRange(#[from] CoilOutOfRange),
     /// The state became non-finite (a step far too large for the parameters).
     #[error("the rigid-body state became non-finite at t = {t_ms:.3} ms; lower simulation.rigid_step_us")]
     NonFinite {
@@ -358,7 +348,6 @@ pub fn simulate_with(
     let act = &l.actuator;
     let dt = set.dt_ms;
     let izz = inertias.izz;
-    let limit = act.max_coil_angle();
 
     let theta0 = set.initial_coil_angle;
     let mut ratchet = RatchetLimit::new(f.ratchet.kind, f.ratchet.teeth, -theta0);
@@ -507,13 +496,7 @@ pub fn simulate_with(
         if !(theta.iter().chain(&omega).all(|x| x.is_finite())) {
             return Err(RigidError::NonFinite { t_ms: s.t });
         }
-        if theta[ROTOR].abs() > limit {
-            return Err(RigidError::CoilOutOfRange {
-                t_ms: s.t,
-                angle_deg: theta[ROTOR].to_degrees(),
-                limit_deg: limit.to_degrees(),
-            });
-        }
+        act.check_coil_angle(s.t, theta[ROTOR])?;
         if next_sample < n_samples && next_sample as f64 * set.sample_interval_ms <= s.t + 1e-9 * dt
         {
             let (a, b) = (sample(l, &izz, &prev), sample(l, &izz, &s));
