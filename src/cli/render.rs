@@ -52,6 +52,18 @@ pub struct ImageArgs {
     pub backend: Backend,
 }
 
+impl ImageArgs {
+    /// The renderer's options for these flags.
+    #[must_use]
+    pub fn render_options(&self) -> RenderOptions {
+        RenderOptions {
+            width: self.width,
+            height: self.height,
+            backend: self.backend,
+        }
+    }
+}
+
 impl Default for ImageArgs {
     fn default() -> Self {
         Self {
@@ -137,14 +149,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     ensure_dir(dir)?;
     let trace = simulate_model(&robot, a.model)?;
     let t = a.at * 1000.0;
-    let mut renderer = open_renderer(
-        &robot,
-        &RenderOptions {
-            width: a.image.width,
-            height: a.image.height,
-            backend: a.image.backend,
-        },
-    )?;
+    let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let overlay = if a.overlay {
         let p = trace.coil_period_ms();
         Overlay {
@@ -238,14 +243,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let robot = a.robot.load(&[])?;
     ensure_dir(&a.out)?;
     let trace = simulate_model(&robot, a.model)?;
-    let mut renderer = open_renderer(
-        &robot,
-        &RenderOptions {
-            width: a.image.width,
-            height: a.image.height,
-            backend: a.image.backend,
-        },
-    )?;
+    let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let layout = renderer.scene().layout;
     let p = trace.coil_period_ms();
     let t0 = last_cycle_start(&trace);

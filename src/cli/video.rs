@@ -111,8 +111,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         &robot,
         &RenderOptions {
             width: view_w,
-            height: a.image.height,
-            backend: a.image.backend,
+            ..a.image.render_options()
         },
     )?;
     let layout = renderer.scene().layout;
