@@ -391,6 +391,18 @@ pub fn simulate_with(
         };
         let [tc, ts, tw] = s.theta;
         let [wc, _, ww] = s.omega;
+        if let Some(j) = ratchet_joint {
+            let before = ratchet.lower();
+            // Touch the joint only when its limit moves. (rapier re-lays out its joints after
+            // any change to a jointed body, which the torques below make every step anyway.)
+            if ratchet.update(ts - tc) != before {
+                if let Some(joint) = world.impulse_joints.get_mut(j, false) {
+                    joint
+                        .data
+                        .set_limits(JointAxis::AngX, ratchet.joint_limits());
+                }
+            }
+        }
         let e = if set.drive {
             act.electrical(tc, wc, v_s)
         } else {
@@ -411,18 +423,6 @@ pub fn simulate_with(
             -tau_loss * applied.signum()
         };
         let torques = [-l.k_coil * tc + e.torque, -tau_con, applied + friction];
-        if let Some(j) = ratchet_joint {
-            let before = ratchet.lower();
-            // Touch the joint only when its limit moves. (rapier re-lays out its joints after
-            // any change to a jointed body, which the torques below make every step anyway.)
-            if ratchet.update(ts - tc) != before {
-                if let Some(joint) = world.impulse_joints.get_mut(j, false) {
-                    joint
-                        .data
-                        .set_limits(JointAxis::AngX, ratchet.joint_limits());
-                }
-            }
-        }
         for i in 0..3 {
             if let Some(rb) = world.bodies.get_mut(h[i]) {
                 rb.reset_torques(false);
