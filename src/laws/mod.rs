@@ -54,6 +54,28 @@ pub struct Laws {
 }
 
 impl Laws {
+    /// Fills the channels of a trace sample that follow from its state through the laws —
+    /// back-emf, current and the three coil powers, lift, drag torque and the springs' energy —
+    /// from `theta_coil`, `omega_coil`, `v_s`, `omega_wing` and `theta_con`. Both models build
+    /// their samples with this, so a channel cannot mean one thing in one model and another in
+    /// the other.
+    #[must_use]
+    pub fn with_law_channels(&self, s: crate::trace::Sample) -> crate::trace::Sample {
+        let e = self.actuator.electrical(s.theta_coil, s.omega_coil, s.v_s);
+        crate::trace::Sample {
+            v_emf: e.v_emf,
+            current: e.current,
+            p_mech: e.p_mech,
+            p_heat: e.p_heat,
+            p_net: e.p_net,
+            lift: self.aero.lift(s.omega_wing),
+            drag_torque: self.aero.drag_torque(s.omega_wing),
+            e_spring: 0.5 * self.k_coil * s.theta_coil * s.theta_coil
+                + 0.5 * self.k_con * s.theta_con * s.theta_con,
+            ..s
+        }
+    }
+
     /// Builds the laws from a validated file, fitting the B(y) scale if `field_fit.b_scale = "fit"`.
     pub fn new(f: &RobotFile) -> Result<Self, ParamError> {
         let geometry = WindingGeometry {

@@ -162,11 +162,10 @@ fn active_events(mode: Mode) -> ([Event; 2], usize) {
 
 /// Builds the trace sample for state `y` at time `t`.
 fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) -> Sample {
-    let e = l.actuator.electrical(y[TC], y[WC], v_s);
     let engaged = mode.ratchet == RatchetState::Engaged;
     let ww = if mode.stuck { 0.0 } else { y[WW] };
     let theta_con = if engaged { y[TCON].max(0.0) } else { 0.0 };
-    Sample {
+    l.with_law_channels(Sample {
         t,
         theta_coil: y[TC],
         omega_coil: y[WC],
@@ -176,22 +175,15 @@ fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) 
         omega_wing: ww,
         engaged: mode.ratchet.as_f64(),
         v_s,
-        v_emf: e.v_emf,
-        current: e.current,
-        p_mech: e.p_mech,
-        p_heat: e.p_heat,
-        p_net: e.p_net,
-        lift: l.aero.lift(ww),
-        drag_torque: l.aero.drag_torque(ww),
         ratchet_torque: if engaged { l.k_con * theta_con } else { 0.0 },
         e_in: y[EIN],
         e_heat: y[EHEAT],
         e_aero: y[EAERO],
         e_loss: y[ELOSS],
         e_kinetic: 0.5 * l.i_coil * y[WC] * y[WC] + 0.5 * l.i_wing * ww * ww,
-        e_spring: 0.5 * l.k_coil * y[TC] * y[TC] + 0.5 * l.k_con * theta_con * theta_con,
         t_engaged,
-    }
+        ..Sample::default()
+    })
 }
 
 /// Simulates the robot with the settings of its file.

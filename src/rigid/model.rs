@@ -212,36 +212,26 @@ const SHAFT: usize = 1;
 const WINGS: usize = 2;
 
 fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
-    let e = l.actuator.electrical(s.theta[ROTOR], s.omega[ROTOR], s.v_s);
     let theta_con = s.theta[SHAFT] - s.theta[WINGS];
-    let ww = s.omega[WINGS];
-    Sample {
+    l.with_law_channels(Sample {
         t: s.t,
         theta_coil: s.theta[ROTOR],
         omega_coil: s.omega[ROTOR],
         theta_con,
         theta_shaft: s.theta[SHAFT],
         theta_wing: s.theta[WINGS],
-        omega_wing: ww,
+        omega_wing: s.omega[WINGS],
         engaged: if s.engaged { 1.0 } else { 0.0 },
         v_s: s.v_s,
-        v_emf: e.v_emf,
-        current: e.current,
-        p_mech: e.p_mech,
-        p_heat: e.p_heat,
-        p_net: e.p_net,
-        lift: l.aero.lift(ww),
-        drag_torque: l.aero.drag_torque(ww),
         ratchet_torque: s.ratchet_torque,
         e_in: s.e_in,
         e_heat: s.e_heat,
         e_aero: s.e_aero,
         e_loss: s.e_loss,
         e_kinetic: (0..3).map(|i| 0.5 * izz[i] * s.omega[i] * s.omega[i]).sum(),
-        e_spring: 0.5 * l.k_coil * s.theta[ROTOR] * s.theta[ROTOR]
-            + 0.5 * l.k_con * theta_con * theta_con,
         t_engaged: s.t_engaged,
-    }
+        ..Sample::default()
+    })
 }
 
 /// The change of spin angle about z from rotation `a` to rotation `b`, rad, in (−π, π]: the
