@@ -2,12 +2,16 @@
 //! check (rtol of the robot file, 10 kHz trace). Target ≤ 5 ms (issue 2).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use spinwing::params::Robot;
+use spinwing::robot::Robot;
 
 fn bench(c: &mut Criterion) {
     let robot = Robot::load("calibrated", &["simulation.duration_s=1".into()]).unwrap();
     c.bench_function("reduced: 1 s of the calibrated robot (incl. trace)", |b| {
-        b.iter(|| spinwing::reduced::simulate(&robot).unwrap())
+        b.iter(|| {
+            robot
+                .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+                .unwrap()
+        })
     });
 }
 

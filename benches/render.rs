@@ -2,8 +2,8 @@
 //! encoding, through the double-buffered frame stream with PNG encoding on a worker thread.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use spinwing::params::Robot;
 use spinwing::render::{encode_png, Backend, CameraPreset, Overlay, RenderOptions, Renderer};
+use spinwing::robot::Robot;
 use spinwing::trace::Sample;
 use std::sync::mpsc;
 use std::time::Instant;

@@ -11,9 +11,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
-use spinwing::params::Robot;
 use spinwing::rigid::ratchet::RatchetLimit;
-use spinwing::rigid::{check, RigidSettings, Scene};
+use spinwing::rigid::{check, Scene};
+use spinwing::robot::Robot;
 
 fn robot() -> Robot {
     Robot::load(
@@ -32,10 +32,14 @@ fn rigid_one_second(c: &mut Criterion) {
     let mut g = c.benchmark_group("rigid");
     g.sample_size(10);
     g.bench_function("calibrated_1s_at_10us", |b| {
-        b.iter(|| spinwing::rigid::simulate(&robot).expect("the rigid model runs"))
+        b.iter(|| {
+            robot
+                .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+                .expect("the rigid model runs")
+        })
     });
-    let set = RigidSettings::from_robot(&robot);
-    let inertias = check(&robot, &set).expect("valid settings");
+    let set = robot.rigid_settings();
+    let inertias = check(&robot.file, &robot.laws, &set).expect("valid settings");
     let f = &robot.file;
     let ratchet = RatchetLimit::new(f.ratchet.kind, f.ratchet.teeth, -set.initial_coil_angle);
     let n_steps = (set.duration_ms / set.dt_ms).round() as usize;

@@ -2,7 +2,7 @@
 //! Target ≤ 1 s wall on 2 cores (issue 6).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use spinwing::params::Robot;
+use spinwing::robot::Robot;
 use spinwing::study::sweep::{run, Shard, Vary};
 
 fn bench(c: &mut Criterion) {
@@ -11,8 +11,8 @@ fn bench(c: &mut Criterion) {
         Vary::parse("drive.voltage_v=2.0:3.5:8").unwrap(),
         Vary::parse("drive.frequency_hz=496:504:8").unwrap(),
     ];
-    let runner = |r: &Robot| -> anyhow::Result<spinwing::trace::Trace> {
-        Ok(spinwing::reduced::simulate(r)?)
+    let runner = |r: &Robot| -> Result<spinwing::trace::Trace, spinwing::robot::SimError> {
+        r.simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
     };
     c.bench_function("sweep: 64 points × 2 s, reduced", |b| {
         b.iter(|| run(&base, &vary, Shard::all(), &runner, &|| {}).unwrap())

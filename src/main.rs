@@ -1,5 +1,7 @@
 //! The `spinwing` command line: see `spinwing --help` and the README.
 
+mod cli;
+
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -26,11 +28,11 @@ fn main() -> ExitCode {
             std::env::set_var("XDG_RUNTIME_DIR", &dir);
         }
     }
-    match spinwing::cli::run() {
+    match cli::run() {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::from(spinwing::cli::exit_code(&e))
+            ExitCode::from(cli::exit_code(&e))
         }
     }
 }

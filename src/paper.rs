@@ -1,7 +1,7 @@
 //! Every number in the paper's text beside what spinwing computes, with a verdict and notes
 //! wherever the paper is internally inconsistent (`spinwing paper`).
 
-use crate::params::Robot;
+use crate::robot::Robot;
 use crate::trace::Metrics;
 use crate::units::{grams_per_watt, rad_per_ms_from_rev_per_s};
 

@@ -3,7 +3,7 @@
 //! `spinwing demo` writes every file its index lists.
 
 use crate::video::ffprobe;
-use spinwing::params::Robot;
+use spinwing::robot::Robot;
 use spinwing::video::{frame_times, Timing};
 use std::process::{Command, Stdio};
 
@@ -52,7 +52,9 @@ fn strobe_frames_sit_at_the_requested_phase() {
         ],
     )
     .unwrap();
-    let trace = spinwing::reduced::simulate(&r).unwrap();
+    let trace = r
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap();
     for phase in [0.0, 90.0, 200.0] {
         let times = frame_times(
             Timing::Strobe {

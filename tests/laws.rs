@@ -1,6 +1,6 @@
 //! The shared laws against the paper's own numbers (§II-A, §II-B, §II-D).
 
-use spinwing::params::Robot;
+use spinwing::robot::Robot;
 use spinwing::units::rad_per_ms_from_rev_per_s;
 
 fn robot() -> Robot {

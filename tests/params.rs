@@ -1,7 +1,8 @@
 //! Robot files: both presets load, they differ only where calibration requires, and bad input is
 //! rejected with the key named.
 
-use spinwing::params::{ParamError, Robot, CALIBRATED_TOML, PRINTED_TOML};
+use spinwing::params::{ParamError, CALIBRATED_TOML, PRINTED_TOML};
+use spinwing::robot::{Robot, RobotError};
 
 fn err(text: &str, set: &[&str]) -> String {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
@@ -90,6 +91,6 @@ fn bad_input_names_the_key() {
     }
     assert!(matches!(
         Robot::load("/nonexistent/robot.toml", &[]),
-        Err(ParamError::Io { .. })
+        Err(RobotError::Param(ParamError::Io { .. }))
     ));
 }

@@ -1,12 +1,14 @@
 //! The reduced model (Eq. 10–13) against the paper's §II-F results.
 
-use spinwing::params::Robot;
+use spinwing::robot::Robot;
 use spinwing::trace::Metrics;
 
 fn run(robot: &str, set: &[&str]) -> Metrics {
     let set: Vec<String> = set.iter().map(|s| s.to_string()).collect();
     let r = Robot::load(robot, &set).unwrap();
-    let t = spinwing::reduced::simulate(&r).unwrap();
+    let t = r
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap();
     t.metrics(
         r.file.simulation.steady_cycles,
         r.file.structure.max_coil_angle_deg,
@@ -108,7 +110,9 @@ fn theta_con_never_negative_and_engagement_follows_eq_13() {
     //! Eq. (13): θ_con ≥ 0 always, θ_con = 0 whenever the ratchet is free, and the ring never runs
     //! ahead of the shaft while free.
     let r = Robot::load("calibrated", &["simulation.duration_s=0.5".into()]).unwrap();
-    let t = spinwing::reduced::simulate(&r).unwrap();
+    let t = r
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap();
     for s in &t.samples {
         assert!(s.theta_con >= 0.0, "θ_con {} at {}", s.theta_con, s.t);
         if s.engaged == 0.0 {
@@ -141,7 +145,11 @@ fn from_exact_rest_nothing_moves() {
 fn determinism() {
     //! Same input, identical trace (bit for bit).
     let r = Robot::load("calibrated", &["simulation.duration_s=0.3".into()]).unwrap();
-    let a = spinwing::reduced::simulate(&r).unwrap();
-    let b = spinwing::reduced::simulate(&r).unwrap();
+    let a = r
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap();
+    let b = r
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap();
     assert_eq!(a.samples, b.samples);
 }

@@ -8,11 +8,12 @@
 use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
-use spinwing::params::Robot;
 use spinwing::render::{
     Backend, CameraPreset, Frame, Overlay, RenderError, RenderOptions, Renderer, View,
 };
+use spinwing::robot::Robot;
 use spinwing::trace::Sample;
+use spinwing::InputError as _;
 
 fn robot() -> Robot {
     Robot::load("calibrated", &[]).expect("the calibrated robot loads")

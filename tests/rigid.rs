@@ -2,8 +2,8 @@
 //!
 //! The calibrated robot's rigid and reduced runs are shared by several tests (computed once).
 
-use spinwing::params::Robot;
-use spinwing::rigid::{self, RigidError, RigidRun, RigidSettings};
+use spinwing::rigid::{RigidError, RigidRun, RigidSettings};
+use spinwing::robot::Robot;
 use spinwing::trace::{Metrics, Trace};
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
@@ -27,10 +27,12 @@ struct Pair {
 fn pair(overrides: &[&str]) -> Pair {
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let robot = Robot::load("calibrated", &o).unwrap();
-    let reduced = spinwing::reduced::simulate(&robot).unwrap();
-    let mut set = RigidSettings::from_robot(&robot);
+    let reduced = robot
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap();
+    let mut set = robot.rigid_settings();
     set.sample_interval_ms = set.dt_ms;
-    let run = rigid::simulate_with(&robot, &set, &mut |_| {}).unwrap();
+    let run = robot.run_rigid(&set, &mut |_| {}).unwrap();
     Pair {
         reduced: metrics(&robot, &reduced),
         rigid: metrics(&robot, &run.trace),
@@ -167,7 +169,7 @@ fn rigid_free_coil_keeps_period_and_amplitude() {
         drive: false,
         ratchet: false,
     };
-    let run = rigid::simulate_with(&robot, &set, &mut |_| {}).unwrap();
+    let run = robot.run_rigid(&set, &mut |_| {}).unwrap();
     let s = &run.trace.samples;
     let mut ups = Vec::new();
     let mut peaks = Vec::new();
@@ -235,10 +237,16 @@ fn rigid_table_iii_shaft_is_slower() {
         ],
     )
     .unwrap();
-    let run =
-        rigid::simulate_with(&robot, &RigidSettings::from_robot(&robot), &mut |_| {}).unwrap();
+    let run = robot
+        .run_rigid(&robot.rigid_settings(), &mut |_| {})
+        .unwrap();
     assert!((run.diagnostics.izz[1] - 6.86).abs() < 1e-9);
-    let reduced = metrics(&robot, &spinwing::reduced::simulate(&robot).unwrap());
+    let reduced = metrics(
+        &robot,
+        &robot
+            .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+            .unwrap(),
+    );
     let m = metrics(&robot, &run.trace);
     let drop = 1.0 - m.f_wing_rev_s / reduced.f_wing_rev_s;
     println!(
@@ -264,7 +272,13 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
     //! vanishes and f_wing tends to the ideal clutch's.
     let ideal = {
         let robot = Robot::load("calibrated", &["simulation.duration_s=1".into()]).unwrap();
-        metrics(&robot, &rigid::simulate(&robot).unwrap()).f_wing_rev_s
+        metrics(
+            &robot,
+            &robot
+                .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+                .unwrap(),
+        )
+        .f_wing_rev_s
     };
     let mut f = Vec::new();
     for n in [10u32, 20, 40, 80] {
@@ -277,7 +291,12 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
             ],
         )
         .unwrap();
-        let m = metrics(&robot, &rigid::simulate(&robot).unwrap());
+        let m = metrics(
+            &robot,
+            &robot
+                .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+                .unwrap(),
+        );
         println!(
             "teeth {n:>3}: f_wing {:.3} rev/s (ideal {ideal:.3})",
             m.f_wing_rev_s
@@ -328,8 +347,12 @@ fn rigid_spin_axis_stays_put() {
 fn rigid_is_deterministic() {
     //! The same input gives the identical trace (every sample, bit for bit).
     let robot = Robot::load("calibrated", &["simulation.duration_s=0.2".into()]).unwrap();
-    let a = rigid::simulate(&robot).unwrap();
-    let b = rigid::simulate(&robot).unwrap();
+    let a = robot
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .unwrap();
+    let b = robot
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .unwrap();
     assert_eq!(a.samples.len(), b.samples.len());
     assert!(a.samples == b.samples);
 }
@@ -341,14 +364,16 @@ fn rigid_rejects_bad_input_before_running() {
     let robot = Robot::load("calibrated", &["simulation.rigid_step_us=20".into()]).unwrap();
     // "Before running": the run reports progress from its first step on; a refusal reports none.
     let mut progress_calls = 0;
-    let set = RigidSettings::from_robot(&robot);
-    let e = rigid::simulate_with(&robot, &set, &mut |_| progress_calls += 1).unwrap_err();
+    let set = robot.rigid_settings();
+    let e = robot
+        .run_rigid(&set, &mut |_| progress_calls += 1)
+        .unwrap_err();
     assert_eq!(progress_calls, 0, "refused before running");
     let text = e.to_string();
     println!("{text}");
     assert!(matches!(e, RigidError::Invalid { .. }));
     assert!(text.contains("simulation.rigid_step_us") && text.contains("steel spring"));
-    assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(e)), 2);
+    assert!(spinwing::InputError::is_input_error(&e));
 
     // The titanium spring limits the step too (shaft from its shape: the steel mode is slow).
     let robot = Robot::load(
@@ -359,7 +384,10 @@ fn rigid_rejects_bad_input_before_running() {
         ],
     )
     .unwrap();
-    let text = rigid::simulate(&robot).unwrap_err().to_string();
+    let text = robot
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .unwrap_err()
+        .to_string();
     assert!(text.contains("titanium spring"), "{text}");
 
     let e = Robot::load(
@@ -368,7 +396,7 @@ fn rigid_rejects_bad_input_before_running() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("ratchet.teeth"), "{e}");
-    assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(e)), 2);
+    assert!(spinwing::InputError::is_input_error(&e));
 }
 
 #[test]
@@ -383,8 +411,12 @@ fn both_models_stop_alike_when_the_coil_leaves_the_field_table() {
         ],
     )
     .unwrap();
-    let reduced = spinwing::reduced::simulate(&robot).unwrap_err();
-    let rigid = rigid::simulate(&robot).unwrap_err();
+    let reduced = robot
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .unwrap_err();
+    let rigid = robot
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .unwrap_err();
     for (what, text) in [
         ("reduced", reduced.to_string()),
         ("rigid", rigid.to_string()),
@@ -395,14 +427,18 @@ fn both_models_stop_alike_when_the_coil_leaves_the_field_table() {
             "{what}: {text}"
         );
     }
-    let (spinwing::reduced::SimError::CoilOutOfRange(a), RigidError::CoilOutOfRange(b)) =
-        (&reduced, &rigid)
+    use spinwing::reduced::ReducedError;
+    use spinwing::robot::SimError;
+    let (
+        SimError::Reduced(ReducedError::CoilOutOfRange(a)),
+        SimError::Rigid(RigidError::CoilOutOfRange(b)),
+    ) = (&reduced, &rigid)
     else {
         panic!("both must be CoilOutOfRange: {reduced:?} / {rigid:?}");
     };
     // The same swing trips both, within a step or two of the rigid model.
     assert!(a.angle_deg.abs() > 28.6 && b.angle_deg.abs() > 28.6);
     assert!((a.t_ms - b.t_ms).abs() < 1.0, "{} vs {} ms", a.t_ms, b.t_ms);
-    assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(reduced)), 2);
-    assert_eq!(spinwing::cli::exit_code(&anyhow::Error::new(rigid)), 2);
+    assert!(spinwing::InputError::is_input_error(&reduced));
+    assert!(spinwing::InputError::is_input_error(&rigid));
 }

@@ -1,7 +1,7 @@
 //! Design studies: sweeps (equal to single runs, shards merge to the whole), calibration and
 //! scaling.
 
-use spinwing::params::Robot;
+use spinwing::robot::Robot;
 use spinwing::study::calibrate::{calibrate, FitParam, Target};
 use spinwing::study::sweep::{self, Shard, Vary};
 use std::process::Command;
@@ -10,8 +10,8 @@ fn spinwing() -> Command {
     Command::new(env!("CARGO_BIN_EXE_spinwing"))
 }
 
-fn quiet(r: &Robot) -> anyhow::Result<spinwing::trace::Trace> {
-    Ok(spinwing::reduced::simulate(r)?)
+fn quiet(r: &Robot) -> Result<spinwing::trace::Trace, spinwing::robot::SimError> {
+    r.simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
 }
 
 #[test]

@@ -1,10 +1,10 @@
 //! `spinwing compare`: the reduced and the rigid-body model on one robot, side by side.
 
-use super::common::RobotArgs;
-use super::simulate::{metrics_of, simulate_model, write_run};
-use crate::output::{ensure_dir, write_atomic, write_bytes};
-use crate::plot::{compare_overlay_png, OverlayStyle};
-use crate::trace::{Metrics, ModelKind};
+use super::args::{simulate, RobotArgs};
+use super::simulate::write_run;
+use spinwing::output::{ensure_dir, write_atomic, write_bytes};
+use spinwing::plot::{compare_overlay_png, OverlayStyle};
+use spinwing::trace::{Metrics, ModelKind};
 use std::path::PathBuf;
 
 /// Arguments of `compare`.
@@ -121,16 +121,12 @@ fn fmt_relative(x: f64) -> String {
 
 /// Runs `compare`.
 pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
-    let mut extra = Vec::new();
-    if let Some(d) = a.duration {
-        extra.push(format!("simulation.duration_s={d}"));
-    }
-    let robot = a.robot.load(&extra)?;
-    super::simulate::check_model(&robot, ModelKind::Rigid)?;
+    let robot = a.robot.load(a.duration, &[])?;
+    robot.check(ModelKind::Rigid)?;
     ensure_dir(&a.out)?;
-    let reduced = simulate_model(&robot, ModelKind::Reduced)?;
-    let rigid = simulate_model(&robot, ModelKind::Rigid)?;
-    let (ma, mb) = (metrics_of(&robot, &reduced), metrics_of(&robot, &rigid));
+    let reduced = simulate(&robot, ModelKind::Reduced)?;
+    let rigid = simulate(&robot, ModelKind::Rigid)?;
+    let (ma, mb) = (robot.metrics(&reduced), robot.metrics(&rigid));
     let rows = rows(&ma, &mb);
     write_run(&a.out.join("reduced"), &reduced, &ma)?;
     write_run(&a.out.join("rigid"), &rigid, &mb)?;

@@ -1,14 +1,12 @@
 //! `spinwing demo`: the paper's robot end to end into one folder, with an index (README.md) that
 //! lists and shows every output.
 
-use super::common::RobotArgs;
+use super::args::{simulate, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs, RunArgs};
 use super::plot::{run_paper, run_plot, PaperArgs, PlotArgs};
-use super::render::ImageArgs;
-use super::simulate::{metrics_of, metrics_table, simulate_model, write_run};
+use super::simulate::{metrics_table, write_run};
 use super::video::VideoArgs;
-use crate::output::{ensure_dir, write_bytes};
-use crate::render::CameraPreset;
-use crate::trace::ModelKind;
+use spinwing::output::{ensure_dir, write_bytes};
+use spinwing::trace::ModelKind;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `demo`.
@@ -34,8 +32,8 @@ pub struct Entry {
 fn video_defaults(cal: &RobotArgs) -> VideoArgs {
     VideoArgs {
         robot: cal.clone(),
-        model: ModelKind::Reduced,
-        camera: CameraPreset::Hero,
+        model: ModelArg::Reduced,
+        camera: CameraArg::Hero,
         from: 0.0,
         to: 0.0,
         fps: 30.0,
@@ -43,7 +41,7 @@ fn video_defaults(cal: &RobotArgs) -> VideoArgs {
         strobe: None,
         debug: false,
         overlay: false,
-        format: crate::video::Format::Auto,
+        format: FormatArg::Auto,
         image: ImageArgs::default(),
         out: PathBuf::new(),
     }
@@ -66,6 +64,11 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         robot: "printed".into(),
         set: dur.clone(),
     };
+    let run = |robot: &RobotArgs| RunArgs {
+        robot: robot.clone(),
+        model: ModelArg::Reduced,
+        duration: Some(a.duration),
+    };
     let mut entries: Vec<Entry> = Vec::new();
     let mut summary = String::new();
 
@@ -78,9 +81,9 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         ),
     ] {
         eprintln!("[demo] simulating the {what} …");
-        let robot = args.load(&[])?;
-        let trace = simulate_model(&robot, ModelKind::Reduced)?;
-        let m = metrics_of(&robot, &trace);
+        let robot = args.load(None, &[])?;
+        let trace = simulate(&robot, ModelKind::Reduced)?;
+        let m = robot.metrics(&trace);
         let dir = a.out.join(name);
         write_run(&dir, &trace, &m)?;
         summary.push_str(&format!(
@@ -131,9 +134,7 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
 
     eprintln!("[demo] plotting …");
     let plots = run_plot(&PlotArgs {
-        robot: cal.clone(),
-        model: ModelKind::Reduced,
-        duration: Some(a.duration),
+        run: run(&cal),
         out: a.out.join("plots"),
     })?;
     for p in plots {
@@ -150,9 +151,8 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
 
     eprintln!("[demo] snapshots like the paper's figures …");
     let snaps = super::render::run_snapshots(&super::render::SnapshotsArgs {
-        robot: cal.clone(),
+        run: run(&cal),
         out: a.out.join("snapshots"),
-        model: ModelKind::Reduced,
         image: ImageArgs::default(),
         frames: 8,
     })?;
@@ -184,12 +184,12 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     }
 
     let end = a.duration;
-    let period = 2.0 / cal.load(&[])?.file.drive.frequency_hz;
+    let period = 2.0 / cal.load(None, &[])?.file.drive.frequency_hz;
     for (name, what, args) in [
         (
             "slowmo",
             "slow motion (200×) of the last 3 coil cycles, hero view",
-            VideoArgs { from: (end - 3.0 * period).max(0.0), to: end, slowmo: 200.0, camera: CameraPreset::Hero, ..video_defaults(&cal) },
+            VideoArgs { from: (end - 3.0 * period).max(0.0), to: end, slowmo: 200.0, camera: CameraArg::Hero, ..video_defaults(&cal) },
         ),
         (
             "strobe-spinup",
@@ -198,7 +198,7 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
                 from: 0.0,
                 to: end,
                 strobe: Some(90.0),
-                camera: CameraPreset::Bottom,
+                camera: CameraArg::Bottom,
                 overlay: true,
                 image: ImageArgs {
                     width: 960,
@@ -217,7 +217,7 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         eprintln!("[demo] video: {what} …");
         let w = super::video::render_video(&VideoArgs { out: a.out.join("video").join(name), ..args })?;
         let note = match w.format {
-            crate::video::Format::Gif => " (GIF: ffmpeg not installed)",
+            spinwing::video::Format::Gif => " (GIF: ffmpeg not installed)",
             _ => "",
         };
         entries.push(Entry { path: w.path, what: format!("{what}, {} frames{note}", w.frames) });

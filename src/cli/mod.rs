@@ -1,21 +1,23 @@
-//! The `spinwing` command line: raw arguments (clap) → validated values → one function per command.
+//! The `spinwing` command line: raw arguments (clap) → a checked [`spinwing::robot::Robot`] and
+//! plain library values → one function per command. The only place that knows clap or anyhow.
 //!
 //! Exit codes: 0 success, 2 bad input (robot file, flags, parameters, output folder, no GPU
 //! adapter), 1 anything else.
 
-mod common;
+mod args;
 mod compare;
 mod demo;
 mod plot;
 mod render;
 mod simulate;
 mod study;
-pub(crate) mod video;
+mod video;
 
 use clap::{Parser, Subcommand};
+use spinwing::InputError;
 use std::process::ExitCode;
 
-pub use self::common::{BadInput, RobotArgs};
+pub use self::args::BadInput;
 
 /// Headless simulator of the Bhushan & Tomlin insect-scale spinning-wing robot.
 #[derive(Debug, Parser)]
@@ -85,21 +87,40 @@ pub fn run() -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Whether one error of a chain was caused by the user's input: each library error type answers
+/// for itself ([`spinwing::InputError`]); this only finds them.
+fn is_input(e: &(dyn std::error::Error + 'static)) -> bool {
+    macro_rules! classify {
+        ($($t:ty),* $(,)?) => {
+            $(if let Some(x) = e.downcast_ref::<$t>() {
+                return x.is_input_error();
+            })*
+        };
+    }
+    if e.is::<BadInput>() {
+        return true;
+    }
+    classify!(
+        spinwing::robot::RobotError,
+        spinwing::robot::SimError,
+        spinwing::params::ParamError,
+        spinwing::laws::LawError,
+        spinwing::reduced::ReducedError,
+        spinwing::rigid::RigidError,
+        spinwing::output::OutputError,
+        spinwing::plot::PlotError,
+        spinwing::render::RenderError,
+        spinwing::video::VideoError,
+        spinwing::study::sweep::SweepError,
+        spinwing::study::calibrate::CalibrateError,
+    );
+    false
+}
+
 /// The exit code for an error: 2 when the input was at fault, else 1.
 #[must_use]
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    let bad_input = e.chain().any(|c| {
-        c.is::<BadInput>()
-            || c.is::<crate::params::ParamError>()
-            || c.is::<crate::reduced::SimError>()
-            || c.is::<crate::output::UnwritableDir>()
-            || c.is::<crate::study::sweep::SweepError>()
-            || c.is::<crate::study::calibrate::CalibrateError>()
-            || c.is::<crate::rigid::RigidError>()
-            || c.downcast_ref::<crate::render::RenderError>()
-                .is_some_and(crate::render::RenderError::is_input_error)
-    });
-    if bad_input {
+    if e.chain().any(is_input) {
         2
     } else {
         1

@@ -6,31 +6,28 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use image::RgbaImage;
 
-use super::common::{progress_bar, BadInput, RobotArgs};
-use super::simulate::simulate_model;
-use crate::output::{ensure_dir, write_bytes};
-use crate::render::{
-    encode_png, overlay, Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline,
-};
-use crate::trace::{ModelKind, Sample, Trace};
+use super::args::{progress_bar, simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs};
+use spinwing::output::{ensure_dir, ensure_parent, write_bytes, OutputError};
+use spinwing::render::{overlay, CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
+use spinwing::trace::{Sample, Trace};
 
 /// Arguments of `render`.
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
+    /// Which model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Reduced)]
+    pub model: ModelArg,
     /// Time to show, seconds (the model is simulated up to it).
     #[arg(long)]
     pub at: f64,
     /// Camera preset.
-    #[arg(long, value_enum, default_value_t = CameraPreset::Hero)]
-    pub camera: CameraPreset,
+    #[arg(long, value_enum, default_value_t = CameraArg::Hero)]
+    pub camera: CameraArg,
     /// Output PNG file.
     #[arg(long)]
     pub out: PathBuf,
-    /// Which model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
-    pub model: ModelKind,
     #[command(flatten)]
     pub image: ImageArgs,
     /// Debug overlays: ratchet engaged/free tint, steel spring coloured by θ_con, HUD, timeline.
@@ -38,53 +35,14 @@ pub struct RenderArgs {
     pub overlay: bool,
 }
 
-/// Image size and graphics API, shared by `render`, `snapshots` and `video`.
-#[derive(Debug, Clone, Copy, clap::Args)]
-pub struct ImageArgs {
-    /// Image width, pixels (a video's `--debug` view gives the 3D view the left half).
-    #[arg(long, default_value_t = 1280)]
-    pub width: u32,
-    /// Image height, pixels.
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
-    /// Graphics API (`auto` honours WGPU_BACKEND).
-    #[arg(long, value_enum, default_value_t = Backend::Auto)]
-    pub backend: Backend,
-}
-
-impl ImageArgs {
-    /// The renderer's options for these flags.
-    #[must_use]
-    pub fn render_options(&self) -> RenderOptions {
-        RenderOptions {
-            width: self.width,
-            height: self.height,
-            backend: self.backend,
-        }
-    }
-}
-
-impl Default for ImageArgs {
-    fn default() -> Self {
-        Self {
-            width: 1280,
-            height: 720,
-            backend: Backend::Auto,
-        }
-    }
-}
-
 /// Arguments of `snapshots`.
 #[derive(Debug, clap::Args)]
 pub struct SnapshotsArgs {
     #[command(flatten)]
-    pub robot: RobotArgs,
+    pub run: super::args::RunArgs,
     /// Output folder.
     #[arg(long, default_value = "renders")]
     pub out: PathBuf,
-    /// Which model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
-    pub model: ModelKind,
     #[command(flatten)]
     pub image: ImageArgs,
     /// Frames in the strip across one coil cycle (2 to 24).
@@ -92,23 +50,20 @@ pub struct SnapshotsArgs {
     pub frames: u32,
 }
 
-/// Opens the renderer, turning the user-caused failures (no adapter, bad backend or size) into
-/// [`BadInput`] so the exit code is 2.
+/// Opens the renderer for `robot`.
 pub(super) fn open_renderer(
-    robot: &crate::params::Robot,
+    robot: &spinwing::robot::Robot,
     opts: &RenderOptions,
 ) -> anyhow::Result<Renderer> {
-    Renderer::new(&robot.file, opts).map_err(|e| match e {
-        crate::render::RenderError::Device(_) | crate::render::RenderError::Readback(_) => {
-            anyhow::Error::new(e).context("starting the renderer")
-        }
-        other => anyhow::Error::new(BadInput(other.to_string())),
-    })
+    Ok(Renderer::new(&robot.file, opts)?)
 }
 
 fn write_png(path: &Path, img: &RgbaImage) -> anyhow::Result<()> {
-    let bytes = encode_png(img).with_context(|| format!("encoding {}", path.display()))?;
-    write_bytes(path, &bytes)
+    let bytes = spinwing::output::png::encode_rgba(img).map_err(|source| OutputError::Encode {
+        what: path.display().to_string(),
+        source,
+    })?;
+    Ok(write_bytes(path, &bytes)?)
 }
 
 /// Checks an image size given on the command line (bad input: exit code 2).
@@ -138,16 +93,11 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     }
     // Simulate a little past T so the sample at T is interior.
     let duration_s = a.at.max(0.001) + 0.001;
-    let robot = a
-        .robot
-        .load(&[format!("simulation.duration_s={duration_s}")])?;
-    let dir = a
-        .out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    ensure_dir(dir)?;
-    let trace = simulate_model(&robot, a.model)?;
+    let robot = a.robot.load(Some(duration_s), &[])?;
+    let model: spinwing::trace::ModelKind = a.model.into();
+    robot.check(model)?;
+    ensure_parent(&a.out)?;
+    let trace = simulate(&robot, model)?;
     let t = a.at * 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let overlay = if a.overlay {
@@ -159,9 +109,10 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     } else {
         Overlay::default()
     };
+    let camera = CameraPreset::from(a.camera);
     let frame = Frame {
         sample: trace.at(t),
-        view: a.camera.view(&renderer.scene().layout),
+        view: camera.view(&renderer.scene().layout),
         overlay,
     };
     let img = renderer.render(&frame).context("rendering")?;
@@ -171,7 +122,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         a.out.display(),
         a.image.width,
         a.image.height,
-        a.camera,
+        camera,
         a.at,
         renderer.adapter_name()
     );
@@ -240,9 +191,10 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     if !(2..=24).contains(&a.frames) {
         anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
     }
-    let robot = a.robot.load(&[])?;
+    let robot = a.run.load(&[])?;
+    robot.check(a.run.model())?;
     ensure_dir(&a.out)?;
-    let trace = simulate_model(&robot, a.model)?;
+    let trace = simulate(&robot, a.run.model())?;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let layout = renderer.scene().layout;
     let p = trace.coil_period_ms();

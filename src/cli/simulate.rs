@@ -1,63 +1,18 @@
 //! `spinwing simulate`: one model, one robot → trace.csv + metrics.json + a printed table.
 
-use super::common::{progress_bar, RobotArgs};
-use crate::output::{ensure_dir, write_atomic};
-use crate::params::Robot;
-use crate::trace::{Metrics, ModelKind, Trace};
+use super::args::{simulate, RunArgs};
+use spinwing::output::{ensure_dir, write_atomic, write_json};
+use spinwing::trace::{Metrics, Trace};
 use std::path::PathBuf;
 
 /// Arguments of `simulate`.
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
     #[command(flatten)]
-    pub robot: RobotArgs,
-    /// Which model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
-    pub model: ModelKind,
-    /// Simulated time, seconds (default: the robot file's simulation.duration_s).
-    #[arg(long, allow_negative_numbers = true)]
-    pub duration: Option<f64>,
+    pub run: RunArgs,
     /// Output folder.
     #[arg(long, default_value = "renders/simulate")]
     pub out: PathBuf,
-}
-
-/// Checks, before any file is touched, that `model` accepts the robot (the rigid model's step and
-/// ratchet settings; the reduced model needs nothing beyond the robot file's own checks).
-pub fn check_model(robot: &Robot, model: ModelKind) -> anyhow::Result<()> {
-    if model == ModelKind::Rigid {
-        crate::rigid::check(robot, &crate::rigid::RigidSettings::from_robot(robot))?;
-    }
-    Ok(())
-}
-
-/// Runs a model on a robot with a progress bar.
-pub fn simulate_model(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> {
-    let pb = progress_bar(1000, &format!("{model}"));
-    let trace = match model {
-        ModelKind::Reduced => {
-            let set = crate::reduced::ReducedSettings::from_robot(robot);
-            crate::reduced::simulate_with(robot, &set, &mut |f| {
-                pb.set_position((f * 1000.0) as u64)
-            })?
-        }
-        ModelKind::Rigid => {
-            let set = crate::rigid::RigidSettings::from_robot(robot);
-            crate::rigid::simulate_with(robot, &set, &mut |f| pb.set_position((f * 1000.0) as u64))?
-                .trace
-        }
-    };
-    pb.finish_and_clear();
-    Ok(trace)
-}
-
-/// The metrics of a trace with the robot's window settings.
-#[must_use]
-pub fn metrics_of(robot: &Robot, trace: &Trace) -> Metrics {
-    trace.metrics(
-        robot.file.simulation.steady_cycles,
-        robot.file.structure.max_coil_angle_deg,
-    )
 }
 
 /// Formats the metrics as an aligned text table.
@@ -95,30 +50,24 @@ pub fn metrics_table(m: &Metrics) -> String {
 /// Writes trace.csv and metrics.json into `out`.
 pub fn write_run(out: &std::path::Path, trace: &Trace, m: &Metrics) -> anyhow::Result<()> {
     ensure_dir(out)?;
-    write_atomic(&out.join("trace.csv"), |w| Ok(trace.write_csv(w)?))?;
-    write_atomic(&out.join("metrics.json"), |w| {
-        serde_json::to_writer_pretty(&mut *w, m)?;
-        Ok(writeln!(w)?)
-    })?;
+    write_atomic(&out.join("trace.csv"), |w| trace.write_csv(w))?;
+    write_json(&out.join("metrics.json"), m)?;
     Ok(())
 }
 
 /// Runs `simulate`.
 pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
-    let mut extra = Vec::new();
-    if let Some(d) = a.duration {
-        extra.push(format!("simulation.duration_s={d}"));
-    }
-    let robot = a.robot.load(&extra)?;
-    // Check the output folder before the work, so a bad --out fails fast.
-    check_model(&robot, a.model)?;
+    let robot = a.run.load(&[])?;
+    let model = a.run.model();
+    // Check the model's settings and the output folder before the work, so bad input fails fast.
+    robot.check(model)?;
     ensure_dir(&a.out)?;
-    let trace = simulate_model(&robot, a.model)?;
-    let m = metrics_of(&robot, &trace);
+    let trace = simulate(&robot, model)?;
+    let m = robot.metrics(&trace);
     write_run(&a.out, &trace, &m)?;
     println!(
         "{} model, robot `{}` ({}), {:.3} s:",
-        a.model,
+        model,
         robot.file.name,
         robot.origin,
         trace.end_time() / 1000.0

@@ -1,37 +1,21 @@
 //! `spinwing sweep`, `sweep-merge`, `calibrate` and `scale`: design studies.
 
-use super::common::{progress_bar, RobotArgs};
-use super::simulate::{metrics_of, metrics_table};
-use crate::output::{ensure_dir, write_atomic, write_bytes};
-use crate::params::Robot;
-use crate::study::calibrate::{calibrate, FitParam, Target};
-use crate::study::sweep::{self, Row, Shard, Vary};
-use crate::trace::{ModelKind, Trace};
+use super::args::{progress_bar, RobotArgs, RunArgs};
+use super::simulate::metrics_table;
+use spinwing::output::{ensure_dir, ensure_parent, write_atomic, write_bytes};
+use spinwing::study::calibrate::{calibrate, FitParam, Target};
+use spinwing::study::sweep::{self, Row, Shard, Vary};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
-
-/// Runs a model without a progress bar of its own (studies show one bar for all runs).
-pub fn run_quiet(robot: &Robot, model: ModelKind) -> anyhow::Result<Trace> {
-    match model {
-        ModelKind::Reduced => Ok(crate::reduced::simulate(robot)?),
-        ModelKind::Rigid => Ok(crate::rigid::simulate(robot)?),
-    }
-}
 
 /// Arguments of `sweep`.
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
     #[command(flatten)]
-    pub robot: RobotArgs,
+    pub run: RunArgs,
     /// A swept key: `key=a:b:n` (n values from a to b) or `key=v1,v2,…`; repeat for a full grid.
     #[arg(long, required = true, value_name = "KEY=SPEC")]
     pub vary: Vec<String>,
-    /// Which model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
-    pub model: ModelKind,
-    /// Simulated time per point, seconds (default: the robot file's).
-    #[arg(long, allow_negative_numbers = true)]
-    pub duration: Option<f64>,
     /// Run only the deterministic slice `i/n` of the grid (points whose index ≡ i mod n).
     #[arg(long)]
     pub shard: Option<String>,
@@ -64,12 +48,9 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         .map(Shard::parse)
         .transpose()?
         .unwrap_or_else(Shard::all);
-    let extra: Vec<String> = a
-        .duration
-        .map(|d| format!("simulation.duration_s={d}"))
-        .into_iter()
-        .collect();
-    let base = a.robot.load(&extra)?;
+    let base = a.run.load(&[])?;
+    let model = a.run.model();
+    base.check(model)?;
     ensure_dir(&a.out)?;
     let n_points = sweep::grid(&varies)
         .iter()
@@ -77,11 +58,16 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         .count();
     let pb = progress_bar(n_points as u64, "sweep");
     let done = AtomicU64::new(0);
-    let model = a.model;
     let started = std::time::Instant::now();
-    let rows = sweep::run(&base, &varies, shard, &|r| run_quiet(r, model), &|| {
-        pb.set_position(done.fetch_add(1, Ordering::Relaxed) + 1);
-    })?;
+    let rows = sweep::run(
+        &base,
+        &varies,
+        shard,
+        &|r| r.simulate(model, &mut |_| {}),
+        &|| {
+            pb.set_position(done.fetch_add(1, Ordering::Relaxed) + 1);
+        },
+    )?;
     pb.finish_and_clear();
     let name = if shard.count == 1 {
         "sweep.csv".to_string()
@@ -89,7 +75,7 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         format!("sweep-shard-{}-of-{}.csv", shard.index, shard.count)
     };
     let csv = a.out.join(&name);
-    write_atomic(&csv, |w| Ok(sweep::write_csv(&varies, &rows, w)?))?;
+    write_atomic(&csv, |w| sweep::write_csv(&varies, &rows, w))?;
     let mut written = vec![csv];
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     println!(
@@ -155,14 +141,15 @@ fn sweep_plots(
         ("f-wing", format!("Wing speed against {key}"))
     };
     written.extend(
-        crate::plot::sweep::curve(&title, key, "f_wing (rev/s)", lines).write(&out.join(stem))?,
+        spinwing::plot::sweep::curve(&title, key, "f_wing (rev/s)", lines)
+            .write(&out.join(stem))?,
     );
     let pts: Vec<(f64, f64)> = p_net
         .iter()
         .zip(&lift)
         .filter_map(|(p, l)| Some(((*p)?, (*l)?)))
         .collect();
-    written.extend(crate::plot::sweep::lift_vs_power(&pts).write(&out.join("lift-vs-power"))?);
+    written.extend(spinwing::plot::sweep::lift_vs_power(&pts).write(&out.join("lift-vs-power"))?);
     if varies.len() == 2 {
         let xs: Vec<f64> = varies[1].values.iter().filter_map(|v| num(v)).collect();
         let ys: Vec<f64> = varies[0].values.iter().filter_map(|v| num(v)).collect();
@@ -179,7 +166,7 @@ fn sweep_plots(
                 let grid: Vec<Vec<Option<f64>>> = (0..ys.len())
                     .map(|iy| (0..xs.len()).map(|ix| col[iy * xs.len() + ix]).collect())
                     .collect();
-                let png = crate::plot::sweep::heatmap_png(
+                let png = spinwing::plot::sweep::heatmap_png(
                     title,
                     &xs,
                     &ys,
@@ -218,9 +205,7 @@ pub fn run_merge(a: &MergeArgs) -> anyhow::Result<()> {
         files.push((p.display().to_string(), text));
     }
     let merged = sweep::merge(&files)?;
-    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        ensure_dir(dir)?;
-    }
+    ensure_parent(&a.out)?;
     write_bytes(&a.out, merged.as_bytes())?;
     println!(
         "merged {} shards ({} rows) into {}",
@@ -235,16 +220,13 @@ pub fn run_merge(a: &MergeArgs) -> anyhow::Result<()> {
 #[derive(Debug, clap::Args)]
 pub struct CalibrateArgs {
     #[command(flatten)]
-    pub robot: RobotArgs,
+    pub run: RunArgs,
     /// A parameter to fit within bounds: `key=lo:hi` (repeatable).
     #[arg(long = "fit", required = true, value_name = "KEY=LO:HI")]
     pub fit: Vec<String>,
     /// A measured value: `metric=value`, metric as in metrics.json (repeatable).
     #[arg(long = "target", required = true, value_name = "METRIC=VALUE")]
     pub target: Vec<String>,
-    /// Which model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
-    pub model: ModelKind,
     /// Grid points per parameter in the initial scan.
     #[arg(long, default_value_t = 21)]
     pub grid: usize,
@@ -265,18 +247,17 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         .iter()
         .map(|t| Target::parse(t))
         .collect::<Result<_, _>>()?;
-    let base = a.robot.load(&[])?;
-    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        ensure_dir(dir)?;
-    }
+    let base = a.run.load(&[])?;
+    let model = a.run.model();
+    base.check(model)?;
+    ensure_parent(&a.out)?;
     let pb = progress_bar(0, "calibrate");
     pb.set_length(a.grid.pow(params.len() as u32) as u64 + 40);
-    let model = a.model;
     let fit = calibrate(
         &base,
         &params,
         &targets,
-        &|r| run_quiet(r, model),
+        &|r| r.simulate(model, &mut |_| {}),
         a.grid,
         &|| pb.inc(1),
     )?;
@@ -286,7 +267,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         fit.evaluations, fit.cost
     );
     for (k, v, e) in &fit.params {
-        let start = crate::study::metric_value_of_key(&base, k)
+        let start = spinwing::study::metric_value_of_key(&base, k)
             .map(|s| format!(" (was {s})"))
             .unwrap_or_default();
         match e {
@@ -305,7 +286,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
     }
     let mut text = format!(
         "# Written by `spinwing calibrate` from `{}`: fitted {} to {}.\n",
-        a.robot.robot,
+        a.run.robot.robot,
         fit.params
             .iter()
             .map(|(k, v, _)| format!("{k} = {v:.6}"))
@@ -317,7 +298,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    text.push_str(&fit.robot.to_toml());
+    text.push_str(&fit.robot.to_toml()?);
     write_bytes(&a.out, text.as_bytes())?;
     println!("wrote {}", a.out.display());
     Ok(())
@@ -341,11 +322,12 @@ pub struct ScaleArgs {
 
 /// Runs `scale`.
 pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
-    let base = a.robot.load(&[])?;
-    let scaled = crate::study::scale::scale_robot(&base, a.mass_factor, a.voltage_exponent)?;
+    let base = a.robot.load(None, &[])?;
+    let scaled = spinwing::study::scale::scale_robot(&base, a.mass_factor, a.voltage_exponent)?;
     ensure_dir(&a.out)?;
-    let mb = metrics_of(&base, &crate::reduced::simulate(&base)?);
-    let ms = metrics_of(&scaled, &crate::reduced::simulate(&scaled)?);
+    let reduced = spinwing::trace::ModelKind::Reduced;
+    let mb = base.metrics(&base.simulate(reduced, &mut |_| {})?);
+    let ms = scaled.metrics(&scaled.simulate(reduced, &mut |_| {})?);
     let claim = mb.lift_to_power_g_per_w * (a.mass_factor * a.mass_factor).cbrt();
     let mut md = format!(
         "# Scaling the robot ×{} in mass (s = {:.4})\n\nScaling laws: see `src/study/scale.rs` (lengths s, masses s³, inertias s⁵, \
@@ -354,7 +336,7 @@ pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
         a.mass_factor.cbrt(),
         a.voltage_exponent
     );
-    type Get = fn(&crate::trace::Metrics, &Robot) -> f64;
+    type Get = fn(&spinwing::trace::Metrics, &spinwing::robot::Robot) -> f64;
     let rows: [(&str, Get); 8] = [
         ("total mass (mg)", |_, r| r.file.structure.total_mass_mg),
         ("drive frequency (Hz)", |_, r| r.file.drive.frequency_hz),
@@ -382,7 +364,7 @@ pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
     write_bytes(&a.out.join("scale.md"), md.as_bytes())?;
     write_bytes(
         &a.out.join("scaled-robot.toml"),
-        scaled.to_toml().as_bytes(),
+        scaled.to_toml()?.as_bytes(),
     )?;
     println!(
         "wrote {} and {}",

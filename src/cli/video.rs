@@ -1,16 +1,17 @@
 //! `spinwing video`: a simulation as an image sequence or video — slow motion or stroboscopic,
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
-use super::common::{progress_bar, BadInput, RobotArgs};
-use super::render::{check_size, open_renderer, ImageArgs};
-use super::simulate::simulate_model;
-use crate::output::ensure_dir;
-use crate::params::Robot;
-use crate::render::{CameraPreset, Frame, Overlay, RenderOptions, Timeline};
-use crate::trace::{ModelKind, Trace};
-use crate::video::debug_panel::{side_by_side, DebugPanel};
-use crate::video::{frame_times, Format, StreamSink, Timing, VideoSink, Written};
+use super::args::{
+    progress_bar, simulate, BadInput, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs,
+};
+use super::render::{check_size, open_renderer};
 use anyhow::Context;
+use spinwing::output::ensure_parent;
+use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Timeline};
+use spinwing::robot::Robot;
+use spinwing::trace::{ModelKind, Trace};
+use spinwing::video::debug_panel::{side_by_side, DebugPanel};
+use spinwing::video::{frame_times, StreamSink, Timing, VideoSink, Written};
 use std::path::PathBuf;
 
 /// Arguments of `video`.
@@ -19,11 +20,11 @@ pub struct VideoArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Which model.
-    #[arg(long, value_enum, default_value_t = ModelKind::Reduced)]
-    pub model: ModelKind,
+    #[arg(long, value_enum, default_value_t = ModelArg::Reduced)]
+    pub model: ModelArg,
     /// Camera preset (the debug view always shows the ratchet close-up).
-    #[arg(long, value_enum, default_value_t = CameraPreset::Hero)]
-    pub camera: CameraPreset,
+    #[arg(long, value_enum, default_value_t = CameraArg::Hero)]
+    pub camera: CameraArg,
     /// Start of the window, seconds of simulated time.
     #[arg(long, default_value_t = 1.9)]
     pub from: f64,
@@ -46,8 +47,8 @@ pub struct VideoArgs {
     #[arg(long)]
     pub overlay: bool,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Auto)]
-    pub format: Format,
+    #[arg(long, value_enum, default_value_t = FormatArg::Auto)]
+    pub format: FormatArg,
     #[command(flatten)]
     pub image: ImageArgs,
     /// Output file (extension set by the format) or, for `--format png`, folder.
@@ -65,11 +66,12 @@ fn trace_for(
     // Poses are interpolated linearly between samples: keep samples ≤ 20 µs apart (θ_coil within
     // ~0.005°) or finer than the frame spacing, whichever is finer, capped at 200 kHz.
     let rate = (1000.0 / dt_frame_ms.min(0.02)).min(200_000.0);
-    let robot = robot_args.load(&[
-        format!("simulation.duration_s={}", to_s + 0.0005),
-        format!("simulation.output_rate_hz={rate}"),
-    ])?;
-    let trace = simulate_model(&robot, model)?;
+    let robot = robot_args.load(
+        Some(to_s + 0.0005),
+        &[format!("simulation.output_rate_hz={rate}")],
+    )?;
+    robot.check(model)?;
+    let trace = simulate(&robot, model)?;
     Ok((robot, trace))
 }
 
@@ -77,7 +79,7 @@ fn trace_for(
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     check_size(a.image.width, a.image.height)?;
     let (from_ms, to_ms) = (a.from * 1000.0, a.to * 1000.0);
-    let probe = a.robot.load(&[])?;
+    let probe = a.robot.load(None, &[])?;
     let coil_period_ms = 2000.0 / probe.file.drive.frequency_hz;
     let timing = match a.strobe {
         Some(phase_deg) => Timing::Strobe {
@@ -93,15 +95,13 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
         anyhow::bail!(BadInput(format!("--fps {}: need 0 < fps ≤ 240", a.fps)));
     }
-    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        ensure_dir(dir)?;
-    }
+    ensure_parent(&a.out)?;
     let dt = if times.len() > 1 {
         times[1] - times[0]
     } else {
         1.0
     };
-    let (robot, trace) = trace_for(&a.robot, a.model, a.to, dt)?;
+    let (robot, trace) = trace_for(&a.robot, a.model.into(), a.to, dt)?;
     let view_w = if a.debug {
         a.image.width / 2
     } else {
@@ -118,7 +118,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let camera = if a.debug {
         CameraPreset::Ratchet
     } else {
-        a.camera
+        a.camera.into()
     };
     let view = camera.view(&layout);
     let panel = a.debug.then(|| {
@@ -130,7 +130,13 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
             a.image.height,
         )
     });
-    let sink = VideoSink::create(&a.out, a.format, a.image.width, a.image.height, a.fps)?;
+    let sink = VideoSink::create(
+        &a.out,
+        a.format.into(),
+        a.image.width,
+        a.image.height,
+        a.fps,
+    )?;
     let mut stream = StreamSink::spawn(sink, 3);
     let pb = progress_bar(times.len() as u64, "render");
     let show_overlay = a.overlay || a.debug;
@@ -162,7 +168,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         })
         .context("rendering frames")?;
     pb.finish_and_clear();
-    stream.finish()
+    Ok(stream.finish()?)
 }
 
 /// The peak resident memory of this process so far, MiB (Linux; `None` elsewhere).

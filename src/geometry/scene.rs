@@ -623,7 +623,7 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Robot;
+    use crate::robot::Robot;
 
     fn scene() -> Scene {
         let robot = Robot::load("calibrated", &[]).unwrap();

@@ -26,12 +26,18 @@ pub struct Aero {
 }
 
 impl Aero {
-    /// Builds the aero law from the robot file's `[aero]` table.
-    #[must_use]
-    pub fn new(p: &AeroParams) -> Self {
+    /// Builds the aero law from the robot file's `[aero]` table; C_D must be positive.
+    pub fn new(p: &AeroParams) -> Result<Self, super::LawError> {
         let alpha = p.angle_of_attack_deg.to_radians();
         let c_l = p.lift_coefficient_amplitude * (2.0 * alpha).sin();
         let c_d = p.drag_coefficient_offset - p.drag_coefficient_amplitude * (2.0 * alpha).cos();
+        if c_d.is_nan() || c_d <= 0.0 {
+            return Err(super::LawError::DragCoefficient {
+                offset: p.drag_coefficient_offset,
+                c_d,
+                alpha_deg: p.angle_of_attack_deg,
+            });
+        }
         let wing_area = p.wing_length_mm * p.wing_length_mm / p.aspect_ratio;
         let pressure_radius = p.center_of_pressure * p.wing_length_mm;
         let q = f64::from(p.wing_count)
@@ -40,7 +46,7 @@ impl Aero {
             * wing_area
             * pressure_radius
             * pressure_radius;
-        Self {
+        Ok(Self {
             lift_factor: q * c_l,
             drag_force_factor: q * c_d,
             b: q * c_d * pressure_radius,
@@ -48,7 +54,7 @@ impl Aero {
             c_l,
             c_d,
             wing_area,
-        }
+        })
     }
 
     /// Computes the total lift F_L of the wings, mN, at wing speed `omega` (rad/ms).

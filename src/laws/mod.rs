@@ -15,9 +15,46 @@ pub use self::field::{CouplingTable, WindingGeometry};
 pub use self::losses::Losses;
 pub use self::ratchet::RatchetState;
 
-use crate::params::{BScale, ParamError, RobotFile};
+use crate::params::{BScale, RobotFile};
 use crate::units::{per_ms_from_hz, rad_per_ms_from_rev_per_s};
 use std::sync::Arc;
+
+/// Why the laws cannot be built from a (range-checked) robot file: the physics the numbers imply
+/// is impossible.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LawError {
+    /// No B(y) scale factor reaches the target mechanical power of the prescribed kinematics.
+    #[error(
+        "key `field_fit.p_mech_mw` = {target_mw}: no B(y) scale gives this P_mech under the \
+         prescribed kinematics (the most any scale gives is {max_mw:.3} mW)"
+    )]
+    FieldFit {
+        /// The target, mW.
+        target_mw: f64,
+        /// The largest P_mech any scale gives, mW.
+        max_mw: f64,
+    },
+    /// The drag coefficient C_D = offset − amplitude·cos 2α (Eq. 2) is not positive.
+    #[error(
+        "key `aero.drag_coefficient_offset` = {offset}: C_D = offset − amplitude·cos 2α must be \
+         > 0 (got {c_d} at α = {alpha_deg}°)"
+    )]
+    DragCoefficient {
+        /// The offset in the file.
+        offset: f64,
+        /// The C_D it gives.
+        c_d: f64,
+        /// The angle of attack, degrees.
+        alpha_deg: f64,
+    },
+}
+
+impl crate::InputError for LawError {
+    fn is_input_error(&self) -> bool {
+        true
+    }
+}
 
 /// Mean powers of the coil under prescribed sinusoidal kinematics (§II-B), mW.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -77,7 +114,7 @@ impl Laws {
     }
 
     /// Builds the laws from a validated file, fitting the B(y) scale if `field_fit.b_scale = "fit"`.
-    pub fn new(f: &RobotFile) -> Result<Self, ParamError> {
+    pub fn new(f: &RobotFile) -> Result<Self, LawError> {
         let geometry = WindingGeometry {
             magnet_radius: 0.5 * f.magnet.diameter_mm,
             magnet_height: f.magnet.height_mm,
@@ -108,12 +145,10 @@ impl Laws {
                 // paper's numbers lie on: heat ≫ mechanical power).
                 let disc = a * a - 4.0 * b * fit.p_mech_mw;
                 if disc < 0.0 || b <= 0.0 {
-                    return Err(ParamError::Fit(format!(
-                        "no B(y) scale gives P_mech = {} mW under the prescribed kinematics \
-                         (the most any scale gives is {:.3} mW)",
-                        fit.p_mech_mw,
-                        a * a / (4.0 * b)
-                    )));
+                    return Err(LawError::FieldFit {
+                        target_mw: fit.p_mech_mw,
+                        max_mw: a * a / (4.0 * b),
+                    });
                 }
                 (a - disc.sqrt()) / (2.0 * b)
             }
@@ -133,7 +168,7 @@ impl Laws {
             fit.voltage_v,
         );
         Ok(Self {
-            aero: Aero::new(&f.aero),
+            aero: Aero::new(&f.aero)?,
             actuator,
             losses: Losses::from_power(
                 f.losses.power_mw,

@@ -1,7 +1,8 @@
 //! The robot file as written: serde structs mirroring `assets/*.toml`, unknown keys rejected.
 //!
 //! Every field is in the house units of DESIGN.md §1 unless its name carries a unit. These structs are
-//! only *read*; [`crate::params::Robot`] is what the models use, after [`RobotFile::validate`].
+//! only *read*; they are checked by [`RobotFile::validate`] and composed with the laws built from
+//! them into a [`crate::robot::Robot`].
 
 use serde::{Deserialize, Serialize};
 

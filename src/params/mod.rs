@@ -1,12 +1,17 @@
-//! The robot as data: robot files (`assets/*.toml`) → overrides → validation → a checked [`Robot`].
+//! The robot as data: robot files (`assets/*.toml`) → overrides → a checked [`RobotFile`].
+//!
+//! This layer knows the file and the range of every value, nothing of the physics built from
+//! them ([`crate::laws`]) or of the checked robot that composes both ([`crate::robot::Robot`]).
 //!
 //! ```
-//! let robot = spinwing::params::Robot::load("calibrated", &["drive.voltage_v=2.5".into()]).unwrap();
-//! assert_eq!(robot.file.drive.voltage_v, 2.5);
+//! use spinwing::params::{read_robot, RobotFile};
+//! let (origin, text) = read_robot("calibrated").unwrap();
+//! let file = RobotFile::from_toml(&origin, &text, &["drive.voltage_v=2.5".into()]).unwrap();
+//! assert_eq!(file.drive.voltage_v, 2.5);
 //! ```
 
 mod file;
-mod robot;
+mod load;
 mod validate;
 
 pub use self::file::{
@@ -14,9 +19,9 @@ pub use self::file::{
     GeometryParams, LossParams, MagnetParams, RatchetKind, RatchetParams, RigidParams, RobotFile,
     SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams,
 };
-pub use self::robot::{apply_override, Robot, CALIBRATED_TOML, PRINTED_TOML};
+pub use self::load::{apply_override, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML};
 
-/// Why a robot file could not become a [`Robot`].
+/// Why a robot file could not become a checked [`RobotFile`].
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ParamError {
@@ -64,7 +69,14 @@ pub enum ParamError {
         /// What is wrong.
         message: String,
     },
-    /// The B(y) calibration cannot reach its target.
-    #[error("key `field_fit.p_mech_mw`: {0}")]
-    Fit(String),
+    /// The parameters could not be written back as TOML.
+    #[error("cannot write the robot file as TOML: {0}")]
+    Serialize(String),
+}
+
+impl crate::InputError for ParamError {
+    fn is_input_error(&self) -> bool {
+        // Every one names a file, key or override the user gave (a preset cannot fail to parse).
+        !matches!(self, Self::Serialize(_))
+    }
 }

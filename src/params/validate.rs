@@ -71,15 +71,7 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
         a.drag_coefficient_amplitude,
     );
     c.at_least("aero.wing_count", a.wing_count, 1);
-    let cd = a.drag_coefficient_offset
-        - a.drag_coefficient_amplitude * (2.0 * a.angle_of_attack_deg.to_radians()).cos();
-    if cd <= 0.0 && c.error.is_none() {
-        c.fail(
-            "aero.drag_coefficient_offset",
-            a.drag_coefficient_offset.to_string(),
-            "C_D = offset − amplitude·cos 2α > 0",
-        );
-    }
+    // C_D > 0 at the file's angle of attack is the aero law's check (`laws::Aero::new`).
 
     let k = &f.coil;
     c.at_least("coil.turns_axial", k.turns_axial, 1);

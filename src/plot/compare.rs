@@ -77,7 +77,10 @@ const CHANNELS: [Channel; 4] = [
 const COLOURS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
 
 /// Renders the overlay of `traces` (labelled by their model) as PNG bytes.
-pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::Result<Vec<u8>> {
+pub fn compare_overlay_png(
+    traces: &[&Trace],
+    style: &OverlayStyle,
+) -> Result<Vec<u8>, super::PlotError> {
     super::register_font();
     let (w, h) = (style.width, style.height);
     let mut rgb = vec![255u8; (w as usize) * (h as usize) * 3];
@@ -185,15 +188,7 @@ pub fn compare_overlay_png(traces: &[&Trace], style: &OverlayStyle) -> anyhow::R
         }
         root.present().map_err(plot_err)?;
     }
-    let mut png = Vec::new();
-    use image::ImageEncoder;
-    image::codecs::png::PngEncoder::new(&mut png).write_image(
-        &rgb,
-        w,
-        h,
-        image::ExtendedColorType::Rgb8,
-    )?;
-    Ok(png)
+    super::png_of_rgb(w, h, rgb)
 }
 
 /// The channel condensed per coil cycle, at each cycle's middle (ms): one line (mean) or two
@@ -231,6 +226,6 @@ fn per_cycle(tr: &Trace, ch: &Channel, period: f64) -> Vec<Vec<(f64, f64)>> {
     }
 }
 
-fn plot_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
-    anyhow::anyhow!("drawing the overlay plot: {e}")
+fn plot_err<E: std::fmt::Debug>(e: E) -> super::PlotError {
+    super::PlotError::draw("the overlay plot", e)
 }

@@ -8,13 +8,60 @@ pub mod sweep;
 pub use self::compare::{compare_overlay_png, OverlayStyle};
 pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
 
-use anyhow::{anyhow, Context};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
-/// The bundled font (no system font lookup).
-pub static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+use crate::output::OutputError;
+
+/// Why a plot could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// plotters failed to draw.
+    #[error("drawing {what}: {message}")]
+    Draw {
+        /// Which plot.
+        what: String,
+        /// plotters' message.
+        message: String,
+    },
+    /// Writing the file failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl crate::InputError for PlotError {
+    fn is_input_error(&self) -> bool {
+        match self {
+            Self::Draw { .. } => false,
+            Self::Output(e) => e.is_input_error(),
+        }
+    }
+}
+
+impl PlotError {
+    /// A drawing error of plot `what`.
+    pub(crate) fn draw(what: &str, e: impl std::fmt::Debug) -> Self {
+        Self::Draw {
+            what: what.to_string(),
+            message: format!("{e:?}"),
+        }
+    }
+}
+
+/// Encodes an RGB plot buffer as PNG.
+pub(crate) fn png_of_rgb(width: u32, height: u32, rgb: Vec<u8>) -> Result<Vec<u8>, PlotError> {
+    let img = image::RgbImage::from_raw(width, height, rgb)
+        .ok_or_else(|| PlotError::draw("a plot", "buffer size mismatch"))?;
+    crate::output::png::encode_rgb(&img).map_err(|source| {
+        OutputError::Encode {
+            what: "a plot".into(),
+            source,
+        }
+        .into()
+    })
+}
 
 /// Registers the bundled font as plotters' `sans-serif` (once per process).
 pub fn register_font() {
@@ -27,7 +74,7 @@ pub fn register_font() {
             FontStyle::Oblique,
         ] {
             // The font is embedded at compile time and known good: failure is a build defect.
-            plotters::style::register_font("sans-serif", style, FONT)
+            plotters::style::register_font("sans-serif", style, crate::font::DEJAVU_SANS)
                 .unwrap_or_else(|_| panic!("bundled font assets/fonts/DejaVuSans.ttf is invalid"));
         }
     });
@@ -170,11 +217,11 @@ fn range_of(panel: &Panel) -> ((f64, f64), (f64, f64)) {
 fn draw<DB: DrawingBackend>(
     fig: &Figure,
     root: DrawingArea<DB, plotters::coord::Shift>,
-) -> anyhow::Result<()>
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing plot: {e:?}");
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError::draw(&fig.title, e);
     root.fill(&WHITE).map_err(err)?;
     let root = root
         .titled(&fig.title, ("sans-serif", 22).into_font())
@@ -252,7 +299,7 @@ where
 
 impl Figure {
     /// Renders the figure to PNG bytes.
-    pub fn to_png(&self) -> anyhow::Result<Vec<u8>> {
+    pub fn to_png(&self) -> Result<Vec<u8>, PlotError> {
         register_font();
         let mut buf = vec![0u8; (self.width * self.height * 3) as usize];
         {
@@ -260,22 +307,11 @@ impl Figure {
                 BitMapBackend::with_buffer(&mut buf, (self.width, self.height)).into_drawing_area();
             draw(self, root)?;
         }
-        let img = image::RgbImage::from_raw(self.width, self.height, buf)
-            .ok_or_else(|| anyhow!("plot buffer size mismatch"))?;
-        let mut out = Vec::new();
-        image::codecs::png::PngEncoder::new(&mut out)
-            .write_image(
-                &img,
-                self.width,
-                self.height,
-                image::ExtendedColorType::Rgb8,
-            )
-            .context("encoding plot PNG")?;
-        Ok(out)
+        png_of_rgb(self.width, self.height, buf)
     }
 
     /// Renders the figure to SVG text.
-    pub fn to_svg(&self) -> anyhow::Result<String> {
+    pub fn to_svg(&self) -> Result<String, PlotError> {
         register_font();
         let mut s = String::new();
         {
@@ -287,7 +323,7 @@ impl Figure {
     }
 
     /// Writes `stem.png` and `stem.svg` atomically; returns the paths written.
-    pub fn write(&self, stem: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    pub fn write(&self, stem: &Path) -> Result<Vec<PathBuf>, PlotError> {
         let png = stem.with_extension("png");
         let svg = stem.with_extension("svg");
         crate::output::write_bytes(&png, &self.to_png()?)?;
@@ -295,5 +331,3 @@ impl Figure {
         Ok(vec![png, svg])
     }
 }
-
-use image::ImageEncoder as _;

@@ -1,7 +1,7 @@
 //! The paper's figures: Fig. 5 (the MATLAB simulation) and Fig. 3 (back-emf and current).
 
 use super::{colors, envelope, Figure, Panel, Series};
-use crate::params::Robot;
+use crate::robot::Robot;
 use crate::trace::Trace;
 use crate::units::rev_per_s_from_rad_per_ms;
 

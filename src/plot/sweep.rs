@@ -1,7 +1,6 @@
 //! Plots of a sweep: resonance curve, lift against power with g/W iso-lines, and a heatmap.
 
-use super::{colors, register_font, Figure, Panel, Series};
-use anyhow::anyhow;
+use super::{colors, register_font, Figure, Panel, PlotError, Series};
 use plotters::prelude::*;
 
 const PALETTE: [RGBColor; 10] = [
@@ -111,13 +110,13 @@ pub fn heatmap_png(
     x_label: &str,
     y_label: &str,
     values: &[Vec<Option<f64>>],
-) -> anyhow::Result<Vec<u8>> {
+) -> Result<Vec<u8>, PlotError> {
     register_font();
     let (w, h) = (1000u32, 750u32);
     let mut buf = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let err = |e: DrawingAreaErrorKind<_>| anyhow!("drawing heatmap: {e:?}");
+        let err = |e: DrawingAreaErrorKind<_>| PlotError::draw(title, e);
         root.fill(&WHITE).map_err(err)?;
         let (root, bar) = root.split_horizontally(w - 130);
         let vmin = values
@@ -219,14 +218,5 @@ pub fn heatmap_png(
         .map_err(err)?;
         root.present().map_err(err)?;
     }
-    let img = image::RgbImage::from_raw(w, h, buf).ok_or_else(|| anyhow!("heatmap buffer"))?;
-    let mut out = Vec::new();
-    image::ImageEncoder::write_image(
-        image::codecs::png::PngEncoder::new(&mut out),
-        &img,
-        w,
-        h,
-        image::ExtendedColorType::Rgb8,
-    )?;
-    Ok(out)
+    super::png_of_rgb(w, h, buf)
 }

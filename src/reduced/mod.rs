@@ -3,4 +3,4 @@
 mod dopri;
 mod model;
 
-pub use self::model::{simulate, simulate_with, ReducedSettings, SimError};
+pub use self::model::{simulate, ReducedError, ReducedSettings};

@@ -14,7 +14,7 @@
 
 use super::dopri;
 use crate::laws::{CoilOutOfRange, Laws, RatchetState};
-use crate::params::Robot;
+use crate::params::RobotFile;
 use crate::trace::{ModelKind, Sample, Trace};
 
 const TC: usize = 0;
@@ -32,10 +32,10 @@ const N: usize = 9;
 /// is rtol·(scale_i + |y_i|). Energy quadratures follow the mechanics and are not controlled.
 const SCALE: [f64; 5] = [1.0, 1.0, 1.0, 1.0, 1.0];
 
-/// Why a simulation stopped without a trace.
+/// Why the reduced model stopped without a trace.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum SimError {
+pub enum ReducedError {
     /// The coil swung past the end of the B(y) table.
     #[error(transparent)]
     CoilOutOfRange(#[from] CoilOutOfRange),
@@ -47,9 +47,14 @@ pub enum SimError {
         /// The step.
         h_ms: f64,
     },
-    /// A parameter makes the model unusable (rigid model settings and the like).
-    #[error("{0}")]
-    Invalid(String),
+}
+
+impl crate::InputError for ReducedError {
+    fn is_input_error(&self) -> bool {
+        // Both follow from the robot's parameters (a drive too strong for the springs, a
+        // tolerance the state cannot meet).
+        true
+    }
 }
 
 /// The discrete state of the hybrid system.
@@ -73,10 +78,10 @@ pub struct ReducedSettings {
 }
 
 impl ReducedSettings {
-    /// The settings the robot file asks for.
+    /// The settings the robot file's `[simulation]` asks for.
     #[must_use]
-    pub fn from_robot(robot: &Robot) -> Self {
-        let s = &robot.file.simulation;
+    pub fn from_file(file: &RobotFile) -> Self {
+        let s = &file.simulation;
         Self {
             duration_ms: s.duration_ms(),
             rtol: s.rtol,
@@ -186,18 +191,13 @@ fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) 
     })
 }
 
-/// Simulates the robot with the settings of its file.
-pub fn simulate(robot: &Robot) -> Result<Trace, SimError> {
-    simulate_with(robot, &ReducedSettings::from_robot(robot), &mut |_| {})
-}
-
-/// Simulates with explicit settings, calling `progress` with the fraction done now and then.
-pub fn simulate_with(
-    robot: &Robot,
+/// Simulates the laws `l` with `set`, calling `progress` with the fraction done now and then.
+/// The trace's `robot` name is left empty for the caller ([`crate::robot::Robot`]) to fill.
+pub fn simulate(
+    l: &Laws,
     set: &ReducedSettings,
     progress: &mut dyn FnMut(f64),
-) -> Result<Trace, SimError> {
-    let l: &Laws = &robot.laws;
+) -> Result<Trace, ReducedError> {
     let act = &l.actuator;
     let half = act.half_period();
     let t_end = set.duration_ms;
@@ -246,7 +246,7 @@ pub fn simulate_with(
                     0.1
                 };
             if h < 1e-12 {
-                return Err(SimError::StepUnderflow { t_ms: t, h_ms: h });
+                return Err(ReducedError::StepUnderflow { t_ms: t, h_ms: h });
             }
             continue;
         }
@@ -359,7 +359,7 @@ pub fn simulate_with(
     progress(1.0);
     Ok(Trace {
         model: ModelKind::Reduced,
-        robot: robot.file.name.clone(),
+        robot: String::new(),
         drive_frequency_hz: act.drive_frequency * 1000.0,
         samples,
     })

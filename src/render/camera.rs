@@ -46,7 +46,7 @@ impl Camera {
 }
 
 /// The named camera presets.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CameraPreset {
     /// Three-quarter view of the whole robot from above, like the paper's Fig. 1.
     Hero,
@@ -214,7 +214,7 @@ pub fn explode_offset(part: Part) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Robot;
+    use crate::robot::Robot;
 
     /// Signed turn of three points at increasing θ on the wings' circle, as seen on screen
     /// (normalised device coordinates, y up): > 0 is anticlockwise.

@@ -4,7 +4,7 @@
 //!
 //! ```no_run
 //! use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer};
-//! let robot = spinwing::params::Robot::load("calibrated", &[]).unwrap();
+//! let robot = spinwing::robot::Robot::load("calibrated", &[]).unwrap();
 //! let mut renderer = Renderer::new(&robot.file, &RenderOptions::default()).unwrap();
 //! let frame = Frame {
 //!     sample: Default::default(), // a trace's `Trace::at(t)`

@@ -1,20 +1,12 @@
 //! 2-D overlays drawn into a rendered image on the CPU: the HUD, captions, part labels and the
 //! timeline strip of the ratchet's engaged channel (text by `ab_glyph` with the embedded DejaVu Sans).
 
-use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
+use ab_glyph::{Font, PxScale, ScaleFont};
 use image::RgbaImage;
 
 use crate::trace::Sample;
 
-/// DejaVu Sans, embedded: no system font lookup.
-const FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-
-/// The embedded font.
-#[must_use]
-pub fn font() -> FontRef<'static> {
-    // The bytes are a font file checked into the repository; failing to parse it is a build bug.
-    FontRef::try_from_slice(FONT_BYTES).expect("assets/fonts/DejaVuSans.ttf parses")
-}
+use crate::font::dejavu_sans as font;
 
 /// Blends `c` (straight alpha, 0–1 coverage multiplied in) over the pixel at (x, y), if inside.
 fn blend(img: &mut RgbaImage, x: i32, y: i32, c: [u8; 4], coverage: f32) {

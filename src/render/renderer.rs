@@ -14,7 +14,7 @@ use crate::params::RobotFile;
 use crate::trace::Sample;
 
 /// Which graphics API to render with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Backend {
     /// `WGPU_BACKEND` if set, else every available one; a GPU is preferred over a CPU driver.
     Auto,
@@ -86,11 +86,10 @@ pub enum RenderError {
     Sink(Box<dyn std::error::Error + Send + Sync>),
 }
 
-impl RenderError {
-    /// Whether the user's input caused this (no adapter for the asked backend, an unknown
-    /// backend, a bad size): exit code 2.
-    #[must_use]
-    pub fn is_input_error(&self) -> bool {
+impl crate::InputError for RenderError {
+    /// The user's input caused this when there is no adapter for the asked backend, the backend
+    /// is unknown, or the size is out of range.
+    fn is_input_error(&self) -> bool {
         matches!(
             self,
             Self::NoAdapter { .. } | Self::UnknownBackend(_) | Self::BadSize { .. }

@@ -153,7 +153,7 @@ impl BodyInertias {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Robot;
+    use crate::robot::Robot;
 
     #[test]
     fn inertias_match_the_reduced_model_and_shapes() {

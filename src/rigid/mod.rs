@@ -15,5 +15,5 @@ pub mod ratchet;
 
 pub use self::bodies::BodyInertias;
 pub use self::model::{
-    check, simulate, simulate_with, RigidDiagnostics, RigidError, RigidRun, RigidSettings, Scene,
+    check, simulate, RigidDiagnostics, RigidError, RigidRun, RigidSettings, Scene,
 };

@@ -33,7 +33,7 @@
 use super::bodies::BodyInertias;
 use super::ratchet::RatchetLimit;
 use crate::laws::{CoilOutOfRange, Laws};
-use crate::params::{RatchetKind, Robot};
+use crate::params::{RatchetKind, RobotFile};
 use crate::trace::{ModelKind, Sample, Trace};
 use crate::units::STANDARD_GRAVITY_MM_PER_MS2;
 use glam::{DQuat, DVec3};
@@ -65,6 +65,13 @@ pub enum RigidError {
     },
 }
 
+impl crate::InputError for RigidError {
+    fn is_input_error(&self) -> bool {
+        // Each follows from the robot's parameters or the step the user chose.
+        true
+    }
+}
+
 /// Settings of one rigid run (defaults from the robot file).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidSettings {
@@ -83,10 +90,10 @@ pub struct RigidSettings {
 }
 
 impl RigidSettings {
-    /// The settings the robot file asks for.
+    /// The settings the robot file's `[simulation]` asks for.
     #[must_use]
-    pub fn from_robot(robot: &Robot) -> Self {
-        let s = &robot.file.simulation;
+    pub fn from_file(file: &RobotFile) -> Self {
+        let s = &file.simulation;
         Self {
             duration_ms: s.duration_ms(),
             dt_ms: s.rigid_step_ms(),
@@ -100,9 +107,7 @@ impl RigidSettings {
 
 /// Checks that the step resolves every spring mode and the run has at least one step; returns
 /// the inertias the model will use.
-pub fn check(robot: &Robot, set: &RigidSettings) -> Result<BodyInertias, RigidError> {
-    let f = &robot.file;
-    let l = &robot.laws;
+pub fn check(f: &RobotFile, l: &Laws, set: &RigidSettings) -> Result<BodyInertias, RigidError> {
     let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
         key: key.into(),
         value: value.to_string(),
@@ -321,20 +326,16 @@ impl Scene {
     }
 }
 
-/// Simulates the robot with the settings of its file.
-pub fn simulate(robot: &Robot) -> Result<Trace, RigidError> {
-    Ok(simulate_with(robot, &RigidSettings::from_robot(robot), &mut |_| {})?.trace)
-}
-
-/// Simulates with explicit settings, calling `progress` with the fraction done now and then.
-pub fn simulate_with(
-    robot: &Robot,
+/// Simulates the robot file `f` with its laws `l` and settings `set`, calling `progress` with the
+/// fraction done now and then. The trace's `robot` name is left empty for the caller
+/// ([`crate::robot::Robot`]) to fill.
+pub fn simulate(
+    f: &RobotFile,
+    l: &Laws,
     set: &RigidSettings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<RigidRun, RigidError> {
-    let inertias = check(robot, set)?;
-    let f = &robot.file;
-    let l: &Laws = &robot.laws;
+    let inertias = check(f, l, set)?;
     let act = &l.actuator;
     let dt = set.dt_ms;
     let izz = inertias.izz;
@@ -518,7 +519,7 @@ pub fn simulate_with(
     Ok(RigidRun {
         trace: Trace {
             model: ModelKind::Rigid,
-            robot: f.name.clone(),
+            robot: String::new(),
             drive_frequency_hz: act.drive_frequency * 1000.0,
             samples,
         },

@@ -3,7 +3,7 @@
 //! drive frequency through a narrow resonance and is flat — zero — away from it).
 
 use super::{metric_names, metric_value, Runner};
-use crate::params::Robot;
+use crate::robot::{Robot, RobotError, SimError};
 use rayon::prelude::*;
 
 /// Why a calibration cannot run (bad input, exit code 2).
@@ -26,6 +26,25 @@ pub enum CalibrateError {
         /// What is wrong.
         message: String,
     },
+    /// Nothing to fit, or nothing to fit to.
+    #[error("{0}")]
+    Nothing(&'static str),
+    /// A fitted or bounding value makes the robot invalid.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    /// The model failed at the fitted point.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+impl crate::InputError for CalibrateError {
+    fn is_input_error(&self) -> bool {
+        match self {
+            Self::Fit { .. } | Self::Target { .. } | Self::Nothing(_) => true,
+            Self::Robot(e) => e.is_input_error(),
+            Self::Sim(e) => e.is_input_error(),
+        }
+    }
 }
 
 /// A parameter to fit, within bounds.
@@ -146,14 +165,11 @@ impl Problem<'_> {
             .zip(&x)
             .map(|(p, v)| format!("{}={v}", p.key))
             .collect();
-        let metrics = self.base.with_overrides(&sets).ok().and_then(|r| {
-            (self.runner)(&r).ok().map(|t| {
-                t.metrics(
-                    r.file.simulation.steady_cycles,
-                    r.file.structure.max_coil_angle_deg,
-                )
-            })
-        });
+        let metrics = self
+            .base
+            .with_overrides(&sets)
+            .ok()
+            .and_then(|r| (self.runner)(&r).ok().map(|t| r.metrics(&t)));
         self.targets
             .iter()
             .map(|t| {
@@ -218,12 +234,15 @@ pub fn calibrate(
     runner: &Runner<'_>,
     grid: usize,
     tick: &(dyn Fn() + Sync),
-) -> anyhow::Result<FitResult> {
-    anyhow::ensure!(!params.is_empty(), "give at least one --fit key=lo:hi");
-    anyhow::ensure!(
-        !targets.is_empty(),
-        "give at least one --target metric=value"
-    );
+) -> Result<FitResult, CalibrateError> {
+    if params.is_empty() {
+        return Err(CalibrateError::Nothing("give at least one --fit key=lo:hi"));
+    }
+    if targets.is_empty() {
+        return Err(CalibrateError::Nothing(
+            "give at least one --target metric=value",
+        ));
+    }
     // Every key must exist and accept both bounds.
     for p in params {
         for v in [p.lo, p.hi] {
@@ -350,10 +369,7 @@ pub fn calibrate(
         .map(|(p, v)| format!("{}={v}", p.key))
         .collect();
     let robot = base.with_overrides(&sets)?;
-    let m = runner(&robot)?.metrics(
-        robot.file.simulation.steady_cycles,
-        robot.file.structure.max_coil_angle_deg,
-    );
+    let m = robot.metrics(&runner(&robot)?);
     evals += 1;
     Ok(FitResult {
         params: params

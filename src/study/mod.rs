@@ -5,11 +5,11 @@ pub mod calibrate;
 pub mod scale;
 pub mod sweep;
 
-use crate::params::Robot;
+use crate::robot::{Robot, SimError};
 use crate::trace::{Metrics, Sample, Trace};
 
 /// Runs one model on one robot (the CLI passes the reduced or the rigid model).
-pub type Runner<'a> = dyn Fn(&Robot) -> anyhow::Result<Trace> + Sync + 'a;
+pub type Runner<'a> = dyn Fn(&Robot) -> Result<Trace, SimError> + Sync + 'a;
 
 /// Flattens metrics into `(column, value)` pairs: nested fields as `ledger.e_in_uj`, values as
 /// JSON text (numbers in their shortest round-trip form, `null` for none). Columns are in

@@ -18,7 +18,8 @@
 //! | air density, C_L, C_D, p̂, α, A_r, remanence | 1 | same air, same shapes |
 //! | drawing dimensions (`[geometry]`, `[rigid]` lengths) | s | geometric similarity |
 
-use crate::params::{BScale, Robot};
+use crate::params::BScale;
+use crate::robot::{Robot, RobotError};
 
 /// Returns the robot scaled to `mass_factor` times the mass, with the drive voltage scaled by
 /// s^`voltage_exponent` (s = mass_factor^(1/3)).
@@ -26,13 +27,14 @@ pub fn scale_robot(
     base: &Robot,
     mass_factor: f64,
     voltage_exponent: f64,
-) -> Result<Robot, crate::params::ParamError> {
+) -> Result<Robot, RobotError> {
     if !(mass_factor.is_finite() && mass_factor > 0.0) {
         return Err(crate::params::ParamError::OutOfRange {
             key: "--mass-factor".into(),
             value: mass_factor.to_string(),
             expected: "a finite number > 0".into(),
-        });
+        }
+        .into());
     }
     let s = mass_factor.cbrt();
     let (s3, s5) = (s.powi(3), s.powi(5));

@@ -1,7 +1,7 @@
 //! Parameter sweeps: a full grid over robot-file keys, run in parallel, one CSV row per point.
 
 use super::{flatten_metrics, Runner};
-use crate::params::{ParamError, Robot};
+use crate::robot::{Robot, RobotError};
 use rayon::prelude::*;
 use std::io::Write;
 
@@ -33,7 +33,7 @@ pub enum SweepError {
         /// Its parameters.
         params: String,
         /// Why.
-        source: ParamError,
+        source: RobotError,
     },
     /// Shard files cannot be merged.
     #[error("merging {file}: {message}")]
@@ -43,6 +43,12 @@ pub enum SweepError {
         /// What is wrong.
         message: String,
     },
+}
+
+impl crate::InputError for SweepError {
+    fn is_input_error(&self) -> bool {
+        true
+    }
 }
 
 /// One swept parameter: a key and its values (as text, passed to the robot file as overrides).
@@ -250,10 +256,7 @@ pub fn run(
         .map(|(point, robot)| {
             let row = match runner(&robot) {
                 Ok(trace) => {
-                    let m = trace.metrics(
-                        robot.file.simulation.steady_cycles,
-                        robot.file.structure.max_coil_angle_deg,
-                    );
+                    let m = robot.metrics(&trace);
                     Row {
                         point,
                         metrics: flatten_metrics(&m),

@@ -9,7 +9,7 @@ pub use self::sample::{Column, Sample, COLUMNS};
 use std::io::Write;
 
 /// Which model produced a trace.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelKind {
     /// The paper's reduced ODE model, Eq. (10)–(13).

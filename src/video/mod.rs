@@ -7,5 +7,5 @@ pub mod debug_panel;
 pub mod sink;
 pub mod timing;
 
-pub use self::sink::{ffmpeg_available, Format, StreamSink, VideoSink, Written};
+pub use self::sink::{ffmpeg_available, Format, StreamSink, VideoError, VideoSink, Written};
 pub use self::timing::{frame_times, Timing};

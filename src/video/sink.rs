@@ -3,16 +3,73 @@
 //! name and renamed when complete; dropping an unfinished sink (an error, Ctrl-C unwinding)
 //! removes the temporary file, and a killed process leaves only the temporary name behind.
 
-use crate::output::{temp_path, write_bytes};
-use anyhow::{anyhow, bail, Context};
+use crate::output::{temp_path, write_bytes, OutputError};
 use image::RgbaImage;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 
+/// Why a video could not be written.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum VideoError {
+    /// MP4 was asked for and the ffmpeg program does not run.
+    #[error(
+        "--format mp4 needs the `ffmpeg` program: apt-get install -y ffmpeg (or use --format gif)"
+    )]
+    FfmpegMissing,
+    /// The frame times asked for are impossible (bad flags).
+    #[error("{0}")]
+    Timing(String),
+    /// Starting or feeding ffmpeg failed.
+    #[error("{what}: {source}")]
+    Io {
+        /// What was being done.
+        what: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// ffmpeg exited with an error.
+    #[error("ffmpeg failed: {0}")]
+    Ffmpeg(String),
+    /// A frame of the wrong size was pushed.
+    #[error("frame {index} is {got:?}, the video is {want:?}")]
+    FrameSize {
+        /// Frame index.
+        index: usize,
+        /// Its (width, height).
+        got: (u32, u32),
+        /// The video's (width, height).
+        want: (u32, u32),
+    },
+    /// The GIF encoder failed.
+    #[error("encoding the GIF: {0}")]
+    Gif(#[from] image::ImageError),
+    /// Writing a file failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// Rendering the frames failed.
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    /// The sink was used after it finished, or its encoder thread stopped.
+    #[error("{0}")]
+    Stopped(&'static str),
+}
+
+impl crate::InputError for VideoError {
+    fn is_input_error(&self) -> bool {
+        match self {
+            Self::FfmpegMissing | Self::Timing(_) => true,
+            Self::Output(e) => e.is_input_error(),
+            Self::Render(e) => e.is_input_error(),
+            _ => false,
+        }
+    }
+}
+
 /// An output format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     /// MP4 if `ffmpeg` is installed, else GIF.
     Auto,
@@ -87,16 +144,14 @@ impl VideoSink {
         width: u32,
         height: u32,
         fps: f64,
-    ) -> anyhow::Result<Self> {
+    ) -> Result<Self, VideoError> {
         let format = match format {
             Format::Auto if ffmpeg_available() => Format::Mp4,
             Format::Auto => {
                 eprintln!("note: `ffmpeg` not found, writing an animated GIF instead of MP4 (install it with: apt-get install -y ffmpeg)");
                 Format::Gif
             }
-            Format::Mp4 if !ffmpeg_available() => {
-                bail!(crate::cli::BadInput("--format mp4 needs the `ffmpeg` program: apt-get install -y ffmpeg (or use --format gif)".into()))
-            }
+            Format::Mp4 if !ffmpeg_available() => return Err(VideoError::FfmpegMissing),
             f => f,
         };
         let path = match format {
@@ -146,13 +201,18 @@ impl VideoSink {
                     .stdout(Stdio::null())
                     .stderr(Stdio::piped())
                     .spawn()
-                    .context("starting ffmpeg")?;
+                    .map_err(|source| VideoError::Io {
+                        what: "starting ffmpeg".into(),
+                        source,
+                    })?;
                 Inner::Mp4 { child, tmp }
             }
             Format::Gif => {
                 let tmp = temp_path(&path);
-                let f = std::fs::File::create(&tmp)
-                    .with_context(|| format!("creating {}", tmp.display()))?;
+                let f = std::fs::File::create(&tmp).map_err(|source| OutputError::Write {
+                    path: tmp.display().to_string(),
+                    source,
+                })?;
                 // Speed 10: ~20× faster than the default 1 at a small palette cost (DESIGN.md §7).
                 let mut enc =
                     image::codecs::gif::GifEncoder::new_with_speed(std::io::BufWriter::new(f), 10);
@@ -176,26 +236,27 @@ impl VideoSink {
     }
 
     /// Appends a frame (must have the size given at creation).
-    pub fn push(&mut self, img: &RgbaImage) -> anyhow::Result<()> {
+    pub fn push(&mut self, img: &RgbaImage) -> Result<(), VideoError> {
         if (img.width(), img.height()) != self.size {
-            bail!(
-                "frame {} is {}×{}, the video is {}×{}",
-                self.frames,
-                img.width(),
-                img.height(),
-                self.size.0,
-                self.size.1
-            );
+            return Err(VideoError::FrameSize {
+                index: self.frames,
+                got: (img.width(), img.height()),
+                want: self.size,
+            });
         }
         match &mut self.inner {
             Inner::Mp4 { child, .. } => {
                 let stdin = child
                     .stdin
                     .as_mut()
-                    .ok_or_else(|| anyhow!("ffmpeg's stdin is closed"))?;
+                    .ok_or(VideoError::Stopped("ffmpeg's stdin is closed"))?;
                 stdin
                     .write_all(img.as_raw())
-                    .context("sending a frame to ffmpeg (did it fail? see its message above)")?;
+                    .map_err(|source| VideoError::Io {
+                        what: "sending a frame to ffmpeg (did it fail? see its message above)"
+                            .into(),
+                        source,
+                    })?;
             }
             Inner::Gif { enc, .. } => {
                 let delay =
@@ -204,36 +265,46 @@ impl VideoSink {
             }
             Inner::Png { dir } => {
                 let p = dir.join(format!("frame_{:05}.png", self.frames));
-                let bytes = crate::render::encode_png(img)?;
+                let bytes =
+                    crate::output::png::encode_rgba(img).map_err(|source| OutputError::Encode {
+                        what: p.display().to_string(),
+                        source,
+                    })?;
                 write_bytes(&p, &bytes)?;
             }
-            Inner::Done => bail!("video already finished"),
+            Inner::Done => return Err(VideoError::Stopped("video already finished")),
         }
         self.frames += 1;
         Ok(())
     }
 
     /// Completes the file and renames it into place.
-    pub fn finish(mut self) -> anyhow::Result<Written> {
+    pub fn finish(mut self) -> Result<Written, VideoError> {
+        let rename = |tmp: &Path, path: &Path| {
+            std::fs::rename(tmp, path).map_err(|source| OutputError::Write {
+                path: path.display().to_string(),
+                source,
+            })
+        };
         match std::mem::replace(&mut self.inner, Inner::Done) {
             Inner::Mp4 { mut child, tmp } => {
                 drop(child.stdin.take());
-                let out = child.wait_with_output().context("waiting for ffmpeg")?;
+                let out = child.wait_with_output().map_err(|source| VideoError::Io {
+                    what: "waiting for ffmpeg".into(),
+                    source,
+                })?;
                 if !out.status.success() {
                     let _ = std::fs::remove_file(&tmp);
-                    bail!(
-                        "ffmpeg failed: {}",
-                        String::from_utf8_lossy(&out.stderr).trim()
-                    );
+                    return Err(VideoError::Ffmpeg(
+                        String::from_utf8_lossy(&out.stderr).trim().to_string(),
+                    ));
                 }
-                std::fs::rename(&tmp, &self.path)
-                    .with_context(|| format!("renaming into {}", self.path.display()))?;
+                rename(&tmp, &self.path)?;
             }
             Inner::Gif { enc, tmp } => {
                 // Dropping the encoder writes the GIF trailer and flushes the file.
                 drop(enc);
-                std::fs::rename(&tmp, &self.path)
-                    .with_context(|| format!("renaming into {}", self.path.display()))?;
+                rename(&tmp, &self.path)?;
             }
             Inner::Png { .. } | Inner::Done => {}
         }
@@ -265,7 +336,7 @@ impl Drop for VideoSink {
 /// is `depth` frames behind, so memory stays at a few frames however long the video.
 pub struct StreamSink {
     tx: Option<mpsc::SyncSender<RgbaImage>>,
-    handle: Option<std::thread::JoinHandle<anyhow::Result<Written>>>,
+    handle: Option<std::thread::JoinHandle<Result<Written, VideoError>>>,
 }
 
 impl StreamSink {
@@ -286,33 +357,33 @@ impl StreamSink {
     }
 
     /// Queues a frame for encoding.
-    pub fn push(&mut self, img: RgbaImage) -> anyhow::Result<()> {
+    pub fn push(&mut self, img: RgbaImage) -> Result<(), VideoError> {
         let tx = self
             .tx
             .as_ref()
-            .ok_or_else(|| anyhow!("stream already finished"))?;
+            .ok_or(VideoError::Stopped("stream already finished"))?;
         if tx.send(img).is_err() {
             // The encoder stopped: its error says why.
             return Err(self
                 .join()
                 .err()
-                .unwrap_or_else(|| anyhow!("the encoder thread stopped")));
+                .unwrap_or(VideoError::Stopped("the encoder thread stopped")));
         }
         Ok(())
     }
 
-    fn join(&mut self) -> anyhow::Result<Written> {
+    fn join(&mut self) -> Result<Written, VideoError> {
         self.tx = None;
         match self.handle.take() {
             Some(h) => h
                 .join()
-                .map_err(|_| anyhow!("the encoder thread panicked"))?,
-            None => bail!("stream already finished"),
+                .map_err(|_| VideoError::Stopped("the encoder thread panicked"))?,
+            None => Err(VideoError::Stopped("stream already finished")),
         }
     }
 
     /// Waits for the encoder to finish the file.
-    pub fn finish(mut self) -> anyhow::Result<Written> {
+    pub fn finish(mut self) -> Result<Written, VideoError> {
         self.join()
     }
 }

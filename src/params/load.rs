@@ -1,48 +1,33 @@
-//! Loading, overriding and validating a robot file into a [`Robot`].
+//! Robot files as text → overrides → a checked [`RobotFile`]: the presets, reading a file,
+//! `key.path=value` overrides, and deserialisation with the failing key named.
 
 use std::path::Path;
-use std::sync::Arc;
 
 use super::file::RobotFile;
 use super::{validate, ParamError};
-use crate::laws::Laws;
 
 /// The paper's robot as printed (`assets/paper-robot.toml`), embedded so the binary runs anywhere.
 pub const PRINTED_TOML: &str = include_str!("../../assets/paper-robot.toml");
 /// The calibrated robot (`assets/calibrated-robot.toml`).
 pub const CALIBRATED_TOML: &str = include_str!("../../assets/calibrated-robot.toml");
 
-/// A validated robot: the file's values, all in range, and the laws built from them.
-#[derive(Debug, Clone)]
-pub struct Robot {
-    /// The parameters, checked.
-    pub file: RobotFile,
-    /// Where the parameters came from (`printed`, `calibrated` or a path), for reports.
-    pub origin: String,
-    /// The physical laws with their derived constants (B(y) table, drag factor b, τ_losses).
-    pub laws: Arc<Laws>,
+/// The preset names [`read_robot`] accepts besides a file path, with their embedded text.
+pub const PRESETS: [(&str, &str); 2] = [("printed", PRINTED_TOML), ("calibrated", CALIBRATED_TOML)];
+
+/// Reads a preset name (`printed`, `calibrated`) or a file path: returns (origin, TOML text).
+pub fn read_robot(robot: &str) -> Result<(String, String), ParamError> {
+    if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == robot) {
+        return Ok(((*name).to_string(), (*text).to_string()));
+    }
+    let text = std::fs::read_to_string(Path::new(robot)).map_err(|source| ParamError::Io {
+        path: robot.to_string(),
+        source,
+    })?;
+    Ok((robot.to_string(), text))
 }
 
-impl Robot {
-    /// Loads a preset name (`printed`, `calibrated`) or a file path, applies `key.path=value`
-    /// overrides in order, and validates the result.
-    pub fn load(robot: &str, overrides: &[String]) -> Result<Self, ParamError> {
-        let (origin, text) = match robot {
-            "printed" => ("printed".to_string(), PRINTED_TOML.to_string()),
-            "calibrated" => ("calibrated".to_string(), CALIBRATED_TOML.to_string()),
-            path => {
-                let text =
-                    std::fs::read_to_string(Path::new(path)).map_err(|source| ParamError::Io {
-                        path: path.to_string(),
-                        source,
-                    })?;
-                (path.to_string(), text)
-            }
-        };
-        Self::from_toml(&origin, &text, overrides)
-    }
-
-    /// Parses TOML text, applies overrides and validates.
+impl RobotFile {
+    /// Parses TOML text, applies `key.path=value` overrides in order, and checks every value.
     pub fn from_toml(origin: &str, text: &str, overrides: &[String]) -> Result<Self, ParamError> {
         let mut value: toml::Value =
             text.parse()
@@ -70,23 +55,13 @@ impl Robot {
                 message: e.inner().to_string(),
             }
         })?;
-        Self::from_file(origin, file)
+        file.validate()?;
+        Ok(file)
     }
 
-    /// Validates parsed parameters and builds the laws.
-    pub fn from_file(origin: &str, file: RobotFile) -> Result<Self, ParamError> {
-        validate::check(&file)?;
-        let laws = Laws::new(&file)?;
-        Ok(Self {
-            file,
-            origin: origin.to_string(),
-            laws: Arc::new(laws),
-        })
-    }
-
-    /// Returns a copy with more overrides applied (re-validated, laws rebuilt).
-    pub fn with_overrides(&self, overrides: &[String]) -> Result<Self, ParamError> {
-        let mut value = toml::Value::try_from(&self.file).map_err(|e| ParamError::Override {
+    /// Returns a copy with more overrides applied, checked again.
+    pub fn with_overrides(&self, origin: &str, overrides: &[String]) -> Result<Self, ParamError> {
+        let mut value = toml::Value::try_from(self).map_err(|e| ParamError::Override {
             text: overrides.join(" "),
             message: e.to_string(),
         })?;
@@ -95,16 +70,23 @@ impl Robot {
         }
         let file: RobotFile =
             serde_path_to_error::deserialize(value).map_err(|e| ParamError::Key {
-                origin: self.origin.clone(),
+                origin: origin.to_string(),
                 key: e.path().to_string(),
                 message: e.inner().to_string(),
             })?;
-        Self::from_file(&self.origin, file)
+        file.validate()?;
+        Ok(file)
     }
 
-    /// The robot file as TOML text (what `calibrate` writes and reports embed).
-    pub fn to_toml(&self) -> String {
-        toml::to_string(&self.file).unwrap_or_default()
+    /// Checks every value's range and that the parts fit together; the first failure names its
+    /// key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        validate::check(self)
+    }
+
+    /// The file as TOML text (what `calibrate` writes and reports embed).
+    pub fn to_toml(&self) -> Result<String, ParamError> {
+        toml::to_string(self).map_err(|e| ParamError::Serialize(e.to_string()))
     }
 }
 

@@ -1,0 +1,232 @@
+//! Argument groups shared by the commands, and the command line's names for the library's enums
+//! (clap's `ValueEnum`s live here only; each maps onto a plain library enum).
+
+use anyhow::Context;
+use spinwing::render::{Backend, CameraPreset, RenderOptions};
+use spinwing::robot::Robot;
+use spinwing::trace::ModelKind;
+use spinwing::video::Format;
+
+/// An error caused by the user's command-line input (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct BadInput(pub String);
+
+/// Which robot to use, and overrides of its file.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RobotArgs {
+    /// `printed` (the paper as printed), `calibrated` (spins up like the paper), or a TOML file.
+    #[arg(long, default_value = "calibrated")]
+    pub robot: String,
+    /// Override any robot-file key, e.g. `--set drive.voltage_v=2.5` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl RobotArgs {
+    /// Loads and checks the robot: `--set` first, then `simulation.duration_s` when a duration
+    /// (seconds) is given, then `extra` overrides.
+    pub fn load(&self, duration_s: Option<f64>, extra: &[String]) -> anyhow::Result<Robot> {
+        let mut all = self.set.clone();
+        if let Some(d) = duration_s {
+            all.push(format!("simulation.duration_s={d}"));
+        }
+        all.extend_from_slice(extra);
+        Robot::load(&self.robot, &all).with_context(|| format!("loading robot `{}`", self.robot))
+    }
+}
+
+/// The group every simulating command shares: robot, overrides, model and duration.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Which model.
+    #[arg(long, value_enum, default_value_t = ModelArg::Reduced)]
+    pub model: ModelArg,
+    /// Simulated time, seconds (default: the robot file's simulation.duration_s).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+}
+
+impl RunArgs {
+    /// Loads the robot with the duration and `extra` overrides applied.
+    pub fn load(&self, extra: &[String]) -> anyhow::Result<Robot> {
+        self.robot.load(self.duration, extra)
+    }
+
+    /// The model, as the library names it.
+    #[must_use]
+    pub fn model(&self) -> ModelKind {
+        self.model.into()
+    }
+}
+
+/// `--model`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// The paper's reduced ODE model, Eq. (10)–(13).
+    Reduced,
+    /// The rigid-body model in rapier3d.
+    Rigid,
+}
+
+impl From<ModelArg> for ModelKind {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Reduced => Self::Reduced,
+            ModelArg::Rigid => Self::Rigid,
+        }
+    }
+}
+
+impl std::fmt::Display for ModelArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        ModelKind::from(*self).fmt(f)
+    }
+}
+
+/// `--camera`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CameraArg {
+    /// Three-quarter view of the whole robot from above, like the paper's Fig. 1.
+    Hero,
+    /// Along the spin axis from below: the wings turn anticlockwise here (§II).
+    Bottom,
+    /// Close-up of the ratchet from below, parts in front of it hidden (like Fig. 4).
+    Ratchet,
+    /// Close-up of the steel spring between the shaft and the wing hub, from the side.
+    SteelSpring,
+    /// Parts separated along the spin axis, labelled (like Fig. 2).
+    Exploded,
+    /// The whole robot from the side, level with it.
+    Side,
+}
+
+impl From<CameraArg> for CameraPreset {
+    fn from(c: CameraArg) -> Self {
+        match c {
+            CameraArg::Hero => Self::Hero,
+            CameraArg::Bottom => Self::Bottom,
+            CameraArg::Ratchet => Self::Ratchet,
+            CameraArg::SteelSpring => Self::SteelSpring,
+            CameraArg::Exploded => Self::Exploded,
+            CameraArg::Side => Self::Side,
+        }
+    }
+}
+
+/// `--backend`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendArg {
+    /// `WGPU_BACKEND` if set, else every available one; a GPU is preferred over a CPU driver.
+    Auto,
+    /// Vulkan (on a machine without a GPU: Mesa's lavapipe).
+    Vulkan,
+    /// OpenGL / GLES (on a machine without a GPU: Mesa's llvmpipe).
+    Gl,
+    /// Metal (Apple only).
+    Metal,
+    /// Direct3D 12 (Windows only).
+    Dx12,
+}
+
+impl From<BackendArg> for Backend {
+    fn from(b: BackendArg) -> Self {
+        match b {
+            BackendArg::Auto => Self::Auto,
+            BackendArg::Vulkan => Self::Vulkan,
+            BackendArg::Gl => Self::Gl,
+            BackendArg::Metal => Self::Metal,
+            BackendArg::Dx12 => Self::Dx12,
+        }
+    }
+}
+
+/// `--format` of a video.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FormatArg {
+    /// MP4 if `ffmpeg` is installed, else GIF.
+    Auto,
+    /// H.264 MP4 through ffmpeg.
+    Mp4,
+    /// Animated GIF (the image crate; no external program).
+    Gif,
+    /// A folder of numbered PNGs, `frame_00000.png`….
+    Png,
+}
+
+impl From<FormatArg> for Format {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Auto => Self::Auto,
+            FormatArg::Mp4 => Self::Mp4,
+            FormatArg::Gif => Self::Gif,
+            FormatArg::Png => Self::Png,
+        }
+    }
+}
+
+/// Image size and graphics API, shared by `render`, `snapshots` and `video`.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct ImageArgs {
+    /// Image width, pixels (a video's `--debug` view gives the 3D view the left half).
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    /// Image height, pixels.
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Graphics API (`auto` honours WGPU_BACKEND).
+    #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
+    pub backend: BackendArg,
+}
+
+impl ImageArgs {
+    /// The renderer's options for these flags.
+    #[must_use]
+    pub fn render_options(&self) -> RenderOptions {
+        RenderOptions {
+            width: self.width,
+            height: self.height,
+            backend: self.backend.into(),
+        }
+    }
+}
+
+impl Default for ImageArgs {
+    fn default() -> Self {
+        Self {
+            width: 1280,
+            height: 720,
+            backend: BackendArg::Auto,
+        }
+    }
+}
+
+/// A progress bar on stderr, hidden when stderr is not a terminal.
+#[must_use]
+pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    let pb = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(len)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{msg:>12} [{bar:40}] {percent:>3}% {elapsed}/{duration}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    pb.set_message(what.to_string());
+    pb
+}
+
+/// Runs `model` on `robot` with a progress bar.
+pub fn simulate(robot: &Robot, model: ModelKind) -> anyhow::Result<spinwing::trace::Trace> {
+    let pb = progress_bar(1000, &format!("{model}"));
+    let trace = robot.simulate(model, &mut |f| pb.set_position((f * 1000.0) as u64))?;
+    pb.finish_and_clear();
+    Ok(trace)
+}

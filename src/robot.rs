@@ -1,0 +1,183 @@
+//! The checked robot, the composition root: a robot file's checked parameters, the laws built
+//! from them and the run settings, and the one place that runs a model on them.
+//!
+//! Like ripgrep's high-level arguments, [`Robot`] sits above what it composes: [`crate::params`]
+//! (the file and its checks), [`crate::laws`] (physics from checked numbers) and the models
+//! ([`crate::reduced`], [`crate::rigid`]), none of which names it. Everything above it — plots,
+//! renders, videos, studies, the command line — starts from a `Robot`.
+//!
+//! ```
+//! use spinwing::robot::Robot;
+//! use spinwing::trace::ModelKind;
+//! let robot = Robot::load("calibrated", &["simulation.duration_s=0.2".into()]).unwrap();
+//! let trace = robot.simulate(ModelKind::Reduced, &mut |_| {}).unwrap();
+//! let m = robot.metrics(&trace);
+//! assert!(m.coil_frequency_hz > 240.0);
+//! ```
+
+use std::sync::Arc;
+
+use crate::laws::{LawError, Laws};
+use crate::params::{read_robot, ParamError, RobotFile};
+use crate::reduced::{ReducedError, ReducedSettings};
+use crate::rigid::{RigidError, RigidRun, RigidSettings};
+use crate::trace::{Metrics, ModelKind, Trace};
+
+/// Why a robot could not be built: its file, or the physics its numbers imply.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RobotError {
+    /// The file is unreadable, malformed or out of range.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// The laws cannot be built from the numbers.
+    #[error(transparent)]
+    Law(#[from] LawError),
+}
+
+/// Why a model would not run, or stopped.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The reduced model.
+    #[error(transparent)]
+    Reduced(#[from] ReducedError),
+    /// The rigid-body model.
+    #[error(transparent)]
+    Rigid(#[from] RigidError),
+}
+
+impl crate::InputError for RobotError {
+    fn is_input_error(&self) -> bool {
+        match self {
+            Self::Param(e) => e.is_input_error(),
+            Self::Law(e) => e.is_input_error(),
+        }
+    }
+}
+
+impl crate::InputError for SimError {
+    fn is_input_error(&self) -> bool {
+        match self {
+            Self::Reduced(e) => e.is_input_error(),
+            Self::Rigid(e) => e.is_input_error(),
+        }
+    }
+}
+
+/// A robot ready to simulate: its checked parameters, the laws built from them, and where they
+/// came from.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// The parameters, checked.
+    pub file: RobotFile,
+    /// Where the parameters came from (`printed`, `calibrated` or a path), for reports.
+    pub origin: String,
+    /// The physical laws with their derived constants (B(y) table, drag factor b, τ_losses).
+    pub laws: Arc<Laws>,
+}
+
+impl Robot {
+    /// Loads a preset name (`printed`, `calibrated`) or a file path, applies `key.path=value`
+    /// overrides in order, checks the result and builds the laws.
+    pub fn load(robot: &str, overrides: &[String]) -> Result<Self, RobotError> {
+        let (origin, text) = read_robot(robot)?;
+        Self::from_toml(&origin, &text, overrides)
+    }
+
+    /// Parses TOML text, applies overrides, checks and builds the laws.
+    pub fn from_toml(origin: &str, text: &str, overrides: &[String]) -> Result<Self, RobotError> {
+        Self::from_file(origin, RobotFile::from_toml(origin, text, overrides)?)
+    }
+
+    /// Checks parsed parameters and builds the laws.
+    pub fn from_file(origin: &str, file: RobotFile) -> Result<Self, RobotError> {
+        file.validate()?;
+        let laws = Laws::new(&file)?;
+        Ok(Self {
+            file,
+            origin: origin.to_string(),
+            laws: Arc::new(laws),
+        })
+    }
+
+    /// Returns a copy with more overrides applied (checked again, laws rebuilt).
+    pub fn with_overrides(&self, overrides: &[String]) -> Result<Self, RobotError> {
+        let file = self.file.with_overrides(&self.origin, overrides)?;
+        Self::from_file(&self.origin, file)
+    }
+
+    /// The robot file as TOML text (what `calibrate` writes and reports embed).
+    pub fn to_toml(&self) -> Result<String, RobotError> {
+        Ok(self.file.to_toml()?)
+    }
+
+    /// The reduced model's settings from the robot file's `[simulation]`.
+    #[must_use]
+    pub fn reduced_settings(&self) -> ReducedSettings {
+        ReducedSettings::from_file(&self.file)
+    }
+
+    /// The rigid model's settings from the robot file's `[simulation]`.
+    #[must_use]
+    pub fn rigid_settings(&self) -> RigidSettings {
+        RigidSettings::from_file(&self.file)
+    }
+
+    /// Checks, before any work or file is touched, that `model` accepts this robot (the rigid
+    /// model's step and ratchet settings; the reduced model needs nothing beyond the file's own
+    /// checks).
+    pub fn check(&self, model: ModelKind) -> Result<(), SimError> {
+        if model == ModelKind::Rigid {
+            crate::rigid::check(&self.file, &self.laws, &self.rigid_settings())?;
+        }
+        Ok(())
+    }
+
+    /// Runs `model` with the settings of the robot file, calling `progress` with the fraction
+    /// done now and then.
+    pub fn simulate(
+        &self,
+        model: ModelKind,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Trace, SimError> {
+        let mut trace = match model {
+            ModelKind::Reduced => self.run_reduced(&self.reduced_settings(), progress)?,
+            ModelKind::Rigid => self.run_rigid(&self.rigid_settings(), progress)?.trace,
+        };
+        trace.robot = self.file.name.clone();
+        Ok(trace)
+    }
+
+    /// Runs the reduced model with explicit settings.
+    pub fn run_reduced(
+        &self,
+        settings: &ReducedSettings,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Trace, ReducedError> {
+        let mut trace = crate::reduced::simulate(&self.laws, settings, progress)?;
+        trace.robot = self.file.name.clone();
+        Ok(trace)
+    }
+
+    /// Runs the rigid-body model with explicit settings; returns its trace and diagnostics.
+    pub fn run_rigid(
+        &self,
+        settings: &RigidSettings,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<RigidRun, RigidError> {
+        let mut run = crate::rigid::simulate(&self.file, &self.laws, settings, progress)?;
+        run.trace.robot = self.file.name.clone();
+        Ok(run)
+    }
+
+    /// Computes the steady-state metrics of a trace of this robot (window and coil stop from the
+    /// robot file).
+    #[must_use]
+    pub fn metrics(&self, trace: &Trace) -> Metrics {
+        trace.metrics(
+            self.file.simulation.steady_cycles,
+            self.file.structure.max_coil_angle_deg,
+        )
+    }
+}
