@@ -50,7 +50,7 @@ fn render_and_encode(r: &mut Renderer, view: &spinwing::render::View, s: &[Sampl
 fn bench(c: &mut Criterion) {
     let robot = Robot::load("calibrated", &[]).expect("robot");
     let mut r = Renderer::new(
-        &robot.file,
+        &robot,
         &RenderOptions {
             width: 1280,
             height: 720,
@@ -58,7 +58,7 @@ fn bench(c: &mut Criterion) {
         },
     )
     .expect("a renderer (install mesa-vulkan-drivers on a machine without a GPU)");
-    let view = CameraPreset::Hero.view(&r.scene().layout);
+    let view = CameraPreset::Hero.view(r.geometry());
     let s = samples();
     // One timed pass printed as frames per second, for the report.
     render_and_encode(&mut r, &view, &s);
@@ -68,7 +68,7 @@ fn bench(c: &mut Criterion) {
     eprintln!(
         "render: {} ({} triangles, {}× MSAA) 1280×720 + readback + PNG: {:.1} fps ({:.1} ms/frame, {} kB/frame)",
         r.adapter_name(),
-        r.scene().triangle_count(),
+        r.mesh().triangle_count(),
         r.msaa_samples(),
         FRAMES as f64 / dt,
         dt * 1000.0 / FRAMES as f64,

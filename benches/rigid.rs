@@ -39,9 +39,13 @@ fn rigid_one_second(c: &mut Criterion) {
         })
     });
     let set = robot.rigid_settings();
-    let inertias = check(&robot.file, &robot.laws, &set).expect("valid settings");
+    let inertias = check(&robot.file, &robot.laws, &robot.geometry, &set).expect("valid settings");
     let f = &robot.file;
-    let ratchet = RatchetLimit::new(f.ratchet.kind, f.ratchet.teeth, -set.initial_coil_angle);
+    let ratchet = RatchetLimit::new(
+        f.ratchet.kind,
+        robot.geometry.catches_per_turn(),
+        -set.initial_coil_angle,
+    );
     let n_steps = (set.duration_ms / set.dt_ms).round() as usize;
     g.bench_function("bare_scene_1s_at_10us", |b| {
         b.iter(|| {

@@ -17,6 +17,7 @@
 
 use std::sync::Arc;
 
+use crate::geometry::PartGeometry;
 use crate::laws::{LawError, Laws};
 use crate::params::{read_robot, ParamError, RobotFile};
 use crate::reduced::{ReducedError, ReducedSettings};
@@ -65,8 +66,8 @@ impl crate::InputError for SimError {
     }
 }
 
-/// A robot ready to simulate: its checked parameters, the laws built from them, and where they
-/// came from.
+/// A robot ready to simulate: its checked parameters, the laws and the part geometry built from
+/// them, and where they came from.
 #[derive(Debug, Clone)]
 pub struct Robot {
     /// The parameters, checked.
@@ -75,6 +76,8 @@ pub struct Robot {
     pub origin: String,
     /// The physical laws with their derived constants (B(y) table, drag factor b, τ_losses).
     pub laws: Arc<Laws>,
+    /// Every part's dimensions and placement: what the rigid bodies and the meshes are built from.
+    pub geometry: Arc<PartGeometry>,
 }
 
 impl Robot {
@@ -94,10 +97,12 @@ impl Robot {
     pub fn from_file(origin: &str, file: RobotFile) -> Result<Self, RobotError> {
         file.validate()?;
         let laws = Laws::new(&file)?;
+        let geometry = PartGeometry::new(&file);
         Ok(Self {
             file,
             origin: origin.to_string(),
             laws: Arc::new(laws),
+            geometry: Arc::new(geometry),
         })
     }
 
@@ -129,7 +134,12 @@ impl Robot {
     /// checks).
     pub fn check(&self, model: ModelKind) -> Result<(), SimError> {
         if model == ModelKind::Rigid {
-            crate::rigid::check(&self.file, &self.laws, &self.rigid_settings())?;
+            crate::rigid::check(
+                &self.file,
+                &self.laws,
+                &self.geometry,
+                &self.rigid_settings(),
+            )?;
         }
         Ok(())
     }
@@ -166,7 +176,8 @@ impl Robot {
         settings: &RigidSettings,
         progress: &mut dyn FnMut(f64),
     ) -> Result<RigidRun, RigidError> {
-        let mut run = crate::rigid::simulate(&self.file, &self.laws, settings, progress)?;
+        let mut run =
+            crate::rigid::simulate(&self.file, &self.laws, &self.geometry, settings, progress)?;
         run.trace.robot = self.file.name.clone();
         Ok(run)
     }

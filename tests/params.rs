@@ -94,3 +94,40 @@ fn bad_input_names_the_key() {
         Err(RobotError::Param(ParamError::Io { .. }))
     ));
 }
+
+#[test]
+fn renamed_and_removed_keys_name_their_replacement() {
+    //! A robot file (or a `--set`) written for an earlier spinwing that uses a renamed or removed
+    //! key gets an error naming the key that replaced it, not a bare "unknown field".
+    let old_ratchet = PRINTED_TOML.replace("beams = 10 ", "teeth = 10 ");
+    assert!(old_ratchet.contains("teeth = 10 "), "fixture");
+    let e = err(&old_ratchet, &[]);
+    assert!(
+        e.contains("ratchet.teeth")
+            && e.contains("ratchet.beams")
+            && e.contains("ratchet.ring_teeth"),
+        "{e}"
+    );
+    let old_rigid = PRINTED_TOML.replace("[rigid]\n", "[rigid]\nshaft_length_mm = 3.0\n");
+    let e = err(&old_rigid, &[]);
+    assert!(e.contains("ratchet.shaft_height_mm"), "{e}");
+    let old_geometry = PRINTED_TOML.replace("[geometry]\n", "[geometry]\nring_teeth = 20\n");
+    let e = err(&old_geometry, &[]);
+    assert!(
+        e.contains("ratchet.ring_teeth") && !e.contains("unknown field"),
+        "{e}"
+    );
+    for (set, new) in [
+        ("ratchet.teeth=20", "ratchet.ring_teeth"),
+        ("geometry.kapton_beam_lean_deg=50", "ratchet.beam_lean_deg"),
+        ("rigid.ring_height_mm=0.4", "ratchet.ring_height_mm"),
+    ] {
+        let e = err(PRINTED_TOML, &[set]);
+        assert!(e.contains(new) && !e.contains("no key"), "{set}: {e}");
+    }
+    // Every entry of the table is handled the same way.
+    for (old, _) in spinwing::params::RENAMED {
+        let e = err(PRINTED_TOML, &[&format!("{old}=1")]);
+        assert!(e.contains("is no longer a robot-file key"), "{old}: {e}");
+    }
+}

@@ -21,7 +21,7 @@ fn robot() -> Robot {
 
 fn renderer(width: u32, height: u32) -> Renderer {
     Renderer::new(
-        &robot().file,
+        &robot(),
         &RenderOptions {
             width,
             height,
@@ -51,7 +51,7 @@ fn sample(engaged: bool) -> Sample {
 fn frame(r: &Renderer, preset: CameraPreset, engaged: bool, overlay: Overlay) -> Frame {
     Frame {
         sample: sample(engaged),
-        view: preset.view(&r.scene().layout),
+        view: preset.view(r.geometry()),
         overlay,
     }
 }
@@ -286,7 +286,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
     // 100 px × 4 B = 400 B per row, padded to 512 on the GPU. With the same vertical field of view
     // and height, a 128 px wide image (512 B rows, no padding) shows the same pixels 14 columns
     // in: the 100 px image must equal that crop.
-    let view = |r: &Renderer| CameraPreset::Hero.view(&r.scene().layout);
+    let view = |r: &Renderer| CameraPreset::Hero.view(r.geometry());
     let mut narrow = renderer(100, 60);
     let a = narrow
         .render(&Frame {
@@ -336,7 +336,7 @@ fn render_stream_delivers_every_frame_in_order() {
     let mut r = renderer(128, 64);
     let views: Vec<View> = CameraPreset::ALL
         .iter()
-        .map(|p| p.view(&r.scene().layout))
+        .map(|p| p.view(r.geometry()))
         .collect();
     let frames: Vec<Frame> = views
         .iter()
@@ -372,7 +372,7 @@ fn render_unknown_or_missing_backend_is_a_clear_error() {
     assert!(e.to_string().contains("expected auto, vulkan, gl"), "{e}");
     if cfg!(target_os = "linux") {
         let e = Renderer::new(
-            &robot().file,
+            &robot(),
             &RenderOptions {
                 backend: Backend::Metal,
                 ..RenderOptions::default()
@@ -440,7 +440,7 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
     // as its remainder.
     let mut r = renderer(256, 144);
     let mut s = sample(true);
-    let view = CameraPreset::Hero.view(&r.scene().layout);
+    let view = CameraPreset::Hero.view(r.geometry());
     let mut at = |s: Sample| {
         r.render(&Frame {
             sample: s,
@@ -468,7 +468,7 @@ fn render_vulkan_and_gl_agree() {
     let mut images = Vec::new();
     for backend in [Backend::Vulkan, Backend::Gl] {
         let mut ren = Renderer::new(
-            &r.file,
+            &r,
             &RenderOptions {
                 width: 256,
                 height: 144,
@@ -490,10 +490,11 @@ fn render_vulkan_and_gl_agree() {
 fn render_geometry_keys_are_range_checked() {
     for (set, key) in [
         (
-            "geometry.ring_tooth_tip_diameter_mm=2.0",
-            "geometry.ring_tooth_tip_diameter_mm",
+            "ratchet.ring_tooth_tip_diameter_mm=2.0",
+            "ratchet.ring_tooth_tip_diameter_mm",
         ),
-        ("geometry.ring_teeth=2", "geometry.ring_teeth"),
+        ("ratchet.ring_teeth=2", "ratchet.ring_teeth"),
+        ("ratchet.beams=0", "ratchet.beams"),
         (
             "geometry.kapton_tube_inner_diameter_mm=0.2",
             "geometry.kapton_tube_inner_diameter_mm",

@@ -264,11 +264,12 @@ fn rigid_table_iii_shaft_is_slower() {
 
 #[test]
 fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
-    //! A toothed ratchet catches only at tooth positions: after each free phase the ring must
-    //! swing back to the next tooth, up to one pitch 2π/n, before it drives the shaft again. That
+    //! A toothed ratchet catches only where a beam meets a valley: after each free phase the ring
+    //! must swing back to the next catch, up to one pitch 2π/n (n = lcm(beams, ring teeth); with
+    //! the 10 beams and n ring teeth, n catches a turn), before it drives the shaft again. That
     //! lost stroke is a lost part of each cycle's work on the steel spring (plus an inelastic
-    //! catch at non-zero relative speed), so f_wing falls as n falls; with 5 teeth the 72° pitch
-    //! exceeds the coil's whole stroke and the wings never start. As n grows the backlash
+    //! catch at non-zero relative speed), so f_wing falls as n falls; with 5 catches the 72°
+    //! pitch exceeds the coil's whole stroke and the wings never start. As n grows the backlash
     //! vanishes and f_wing tends to the ideal clutch's.
     let ideal = {
         let robot = Robot::load("calibrated", &["simulation.duration_s=1".into()]).unwrap();
@@ -287,7 +288,7 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
             &[
                 "simulation.duration_s=1".into(),
                 "ratchet.kind=toothed".into(),
-                format!("ratchet.teeth={n}"),
+                format!("ratchet.ring_teeth={n}"),
             ],
         )
         .unwrap();
@@ -298,7 +299,7 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
                 .unwrap(),
         );
         println!(
-            "teeth {n:>3}: f_wing {:.3} rev/s (ideal {ideal:.3})",
+            "{n:>3} catches a turn: f_wing {:.3} rev/s (ideal {ideal:.3})",
             m.f_wing_rev_s
         );
         f.push(m.f_wing_rev_s);
@@ -306,8 +307,8 @@ fn rigid_toothed_ratchet_approaches_ideal_with_more_teeth() {
     for w in f.windows(2) {
         assert!(w[1] > w[0], "more teeth, faster wings: {f:?}");
     }
-    assert!(f[0] < 0.8 * ideal, "10 teeth lose much: {f:?}");
-    // Within 2 % of ideal at 80 teeth (4.5° pitch, ≈ 8 % of the stroke's 60°; measured 1 %).
+    assert!(f[0] < 0.8 * ideal, "10 catches lose much: {f:?}");
+    // Within 2 % of ideal at 80 catches (4.5° pitch, ≈ 8 % of the stroke's 60°; measured 1 %).
     assert!(
         (ideal - f[3]) / ideal < 0.02 && f[3] < ideal,
         "{f:?} vs {ideal}"
@@ -392,10 +393,10 @@ fn rigid_rejects_bad_input_before_running() {
 
     let e = Robot::load(
         "calibrated",
-        &["ratchet.kind=toothed".into(), "ratchet.teeth=0".into()],
+        &["ratchet.kind=toothed".into(), "ratchet.ring_teeth=0".into()],
     )
     .unwrap_err();
-    assert!(e.to_string().contains("ratchet.teeth"), "{e}");
+    assert!(e.to_string().contains("ratchet.ring_teeth"), "{e}");
     assert!(spinwing::InputError::is_input_error(&e));
 }
 

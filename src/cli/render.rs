@@ -55,7 +55,7 @@ pub(super) fn open_renderer(
     robot: &spinwing::robot::Robot,
     opts: &RenderOptions,
 ) -> anyhow::Result<Renderer> {
-    Ok(Renderer::new(&robot.file, opts)?)
+    Ok(Renderer::new(robot, opts)?)
 }
 
 fn write_png(path: &Path, img: &RgbaImage) -> anyhow::Result<()> {
@@ -112,7 +112,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let camera = CameraPreset::from(a.camera);
     let frame = Frame {
         sample: trace.at(t),
-        view: camera.view(&renderer.scene().layout),
+        view: camera.view(renderer.geometry()),
         overlay,
     };
     let img = renderer.render(&frame).context("rendering")?;
@@ -196,7 +196,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     ensure_dir(&a.out)?;
     let trace = simulate(&robot, a.run.model())?;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
-    let layout = renderer.scene().layout;
+    let layout = robot.geometry.clone();
     let p = trace.coil_period_ms();
     let t0 = last_cycle_start(&trace);
     let (t_engaged, t_free) = mid_engaged_and_free(&trace, t0, p);

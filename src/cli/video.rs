@@ -114,7 +114,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
             ..a.image.render_options()
         },
     )?;
-    let layout = renderer.scene().layout;
+    let layout = robot.geometry.clone();
     let camera = if a.debug {
         CameraPreset::Ratchet
     } else {

@@ -1,10 +1,14 @@
-//! Procedural triangle meshes of every part of the robot (Table III), dimensioned from the robot
-//! file: [`Scene::build`] places them; [`Part`], [`Body`] and [`Material`] say what each triangle is.
+//! The robot's parts: [`PartGeometry`], the one description of every part's dimensions and
+//! placement (in one frame) that the rigid bodies and the meshes are both built from;
+//! [`RobotMesh`], the triangles of every part of Table III; [`Part`], [`Body`] and [`Material`],
+//! what each triangle is.
 
+mod mesh;
 mod part;
-mod scene;
+pub mod part_geometry;
 mod shape;
 
+pub use self::mesh::{RobotMesh, Vertex};
 pub use self::part::{Body, Material, Part};
-pub use self::scene::{Layout, RatchetProfile, Scene, Vertex};
+pub use self::part_geometry::{PartGeometry, RatchetProfile, Span};
 pub use self::shape::Shape;

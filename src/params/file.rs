@@ -25,10 +25,10 @@ pub struct RobotFile {
     pub losses: LossParams,
     pub structure: StructureParams,
     pub simulation: SimulationParams,
-    /// Rigid-body model settings (issue 3); absent means the defaults.
+    /// Rigid-body model settings; absent means the defaults.
     #[serde(default)]
     pub rigid: RigidParams,
-    /// Dimensions used only for drawing (issue 4); absent means the defaults.
+    /// Dimensions neither model's physics depends on; absent means the defaults.
     #[serde(default)]
     pub geometry: GeometryParams,
 }
@@ -199,18 +199,42 @@ pub enum RatchetKind {
     Toothed,
 }
 
-/// The one-way ratchet between the coil's ring and the inner shaft, §II-E.
+/// The one-way ratchet between the coil's ring and the inner shaft, §II-E: the ring's zig-zag
+/// teeth and the Kapton beams glued into the shaft that catch them. The toothed ratchet's catch
+/// positions follow from both counts: some beam meets a valley every 2π/lcm(beams, ring_teeth).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RatchetParams {
     /// `ideal` or `toothed`.
     pub kind: RatchetKind,
-    /// Engagement positions per turn for the toothed variant (§II-E: 10 elastic beams).
-    pub teeth: u32,
+    /// Elastic Kapton beams glued into slots on the shaft's circumference (§II-E: 10).
+    pub beams: u32,
     /// Inner shaft diameter, mm (§II-E: 2.8).
     pub shaft_diameter_mm: f64,
+    /// Inner shaft height along the spin axis, mm (not in the paper: chosen 0.6).
+    pub shaft_height_mm: f64,
     /// Kapton beam thickness, mm (§II-E: 0.013).
     pub beam_thickness_mm: f64,
+    /// Height of each Kapton beam along the spin axis, mm (not in the paper: chosen 0.4).
+    pub beam_height_mm: f64,
+    /// Lean of each Kapton beam from the radial direction, degrees, tip ahead in the drive sense
+    /// (not in the paper: chosen 55).
+    pub beam_lean_deg: f64,
+    /// Teeth of the zig-zag on the ring's inner circumference (not in the paper: chosen 20).
+    pub ring_teeth: u32,
+    /// Diameter through the tips of the ring's teeth (the hills), mm (not in the paper: chosen
+    /// 3.2, 0.2 mm outside the 2.8 mm shaft).
+    pub ring_tooth_tip_diameter_mm: f64,
+    /// Diameter through the roots of the ring's teeth (the valleys), mm (not in the paper:
+    /// chosen 3.6).
+    pub ring_tooth_root_diameter_mm: f64,
+    /// Fraction of a tooth pitch taken by the steep (locking) face, 0–1 (not in the paper:
+    /// chosen 0.15).
+    pub ring_steep_fraction: f64,
+    /// Ring outer diameter, mm (not in the paper: chosen 4.0, to clear the 2.8 mm shaft).
+    pub ring_outer_diameter_mm: f64,
+    /// Ring height along the spin axis, mm (not in the paper: chosen 0.5).
+    pub ring_height_mm: f64,
     /// Inner shaft mass, mg (Table III: 7).
     pub shaft_mass_mg: f64,
     /// Ring mass, mg (Table III: 1).
@@ -271,13 +295,15 @@ pub struct SimulationParams {
     pub duration_s: f64,
     /// Initial coil deflection θ_coil(0), degrees (chosen: 0.1; from exact rest nothing moves).
     pub initial_coil_angle_deg: f64,
-    /// Relative tolerance of the reduced model's adaptive integrator (chosen: 1e-9).
+    /// Relative tolerance of the reduced model's adaptive integrator (chosen: 1e-6; tightening it
+    /// tenfold moves f_wing by ~1e-5).
     pub rtol: f64,
-    /// Rate at which the trace is sampled, Hz (chosen: 20000).
+    /// Rate at which the trace is sampled, Hz (chosen: 10000, 40 samples per coil cycle).
     pub output_rate_hz: f64,
     /// Metrics are taken over the last this many whole coil cycles (chosen: 100).
     pub steady_cycles: u32,
-    /// Time step of the rigid-body model, µs (chosen: 10).
+    /// Time step of the rigid-body model, µs (chosen: 5, 23 steps per period of the 0.05 mg·mm²
+    /// shaft on the steel spring; `rigid.min_steps_per_spring_period` asks for 20).
     pub rigid_step_us: f64,
 }
 
@@ -307,7 +333,7 @@ impl SimulationParams {
     }
 }
 
-/// Settings of the rigid-body model that the reduced model does not need (issue 3).
+/// Settings of the rigid-body model that the reduced model does not need.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RigidParams {
@@ -315,12 +341,6 @@ pub struct RigidParams {
     /// shaft's shape and Table III mass" (chosen default: 0.05, small, to match the reduced model's
     /// massless shaft, §II-F; the rigid model converges to the reduced one as it falls).
     pub shaft_inertia_mg_mm2: f64,
-    /// Length of the ratchet's inner shaft along the spin axis, mm (chosen: 3; not in the paper).
-    /// Only its tilt inertia depends on it, which the revolute joints hold.
-    pub shaft_length_mm: f64,
-    /// Height of the ratchet ring along the spin axis, mm (chosen: 0.5; not in the paper). Only the
-    /// rotor's tilt inertia depends on it.
-    pub ring_height_mm: f64,
     /// The rigid step must resolve the fastest spring mode (the steel spring on the shaft, or the
     /// titanium spring on the rotor) with at least this many steps per period (chosen: 20, a
     /// margin of ×6 over symplectic Euler's stability limit of π steps, and a frequency error of
@@ -332,40 +352,18 @@ impl Default for RigidParams {
     fn default() -> Self {
         Self {
             shaft_inertia_mg_mm2: 0.05,
-            shaft_length_mm: 3.0,
-            ring_height_mm: 0.5,
             min_steps_per_spring_period: 20.0,
         }
     }
 }
 
-/// Dimensions used only for drawing the robot (issue 4). The paper gives none of these unless a
-/// field says so; dimensions it does give are read from their own sections (`aero`, `coil`,
-/// `magnet`, `titanium_spring`, `steel_spring`, `ratchet`, `flywheel`).
+/// Dimensions of the parts that neither model's physics depends on (drawing and tilt inertia
+/// only). The paper gives none of these unless a field says so; dimensions it does give are read
+/// from their own sections (`aero`, `coil`, `magnet`, `titanium_spring`, `steel_spring`,
+/// `ratchet`, `flywheel`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GeometryParams {
-    /// Ratchet ring outer diameter, mm (not in the paper: chosen to clear the 2.8 mm shaft).
-    pub ring_outer_diameter_mm: f64,
-    /// Diameter through the tips of the ring's inner teeth (the hills), mm (not in the paper:
-    /// chosen 3.2, 0.2 mm outside the 2.8 mm shaft).
-    pub ring_tooth_tip_diameter_mm: f64,
-    /// Diameter through the roots of the ring's inner teeth (the valleys), mm (not in the paper:
-    /// chosen 3.6).
-    pub ring_tooth_root_diameter_mm: f64,
-    /// Number of zig-zag teeth on the ring's inner circumference (not in the paper: chosen 20).
-    pub ring_teeth: u32,
-    /// Fraction of a tooth pitch taken by the steep (locking) face, 0–1 (not in the paper: chosen
-    /// 0.15).
-    pub ring_steep_fraction: f64,
-    /// Ring height along the spin axis, mm (not in the paper: chosen 0.5).
-    pub ring_height_mm: f64,
-    /// Inner shaft height along the spin axis, mm (not in the paper: chosen 0.6).
-    pub shaft_height_mm: f64,
-    /// Lean of each Kapton beam from the radial direction, degrees (not in the paper: chosen 55).
-    pub kapton_beam_lean_deg: f64,
-    /// Height of each Kapton beam along the spin axis, mm (not in the paper: chosen 0.4).
-    pub kapton_beam_height_mm: f64,
     /// Carbon-fibre rod diameter, mm (§II-E: 0.3).
     pub cf_rod_diameter_mm: f64,
     /// Kapton tube length, mm (§II-E: 0.5).
@@ -409,15 +407,6 @@ pub struct GeometryParams {
 impl Default for GeometryParams {
     fn default() -> Self {
         Self {
-            ring_outer_diameter_mm: 4.0,
-            ring_tooth_tip_diameter_mm: 3.2,
-            ring_tooth_root_diameter_mm: 3.6,
-            ring_teeth: 20,
-            ring_steep_fraction: 0.15,
-            ring_height_mm: 0.5,
-            shaft_height_mm: 0.6,
-            kapton_beam_lean_deg: 55.0,
-            kapton_beam_height_mm: 0.4,
             cf_rod_diameter_mm: 0.3,
             kapton_tube_length_mm: 0.5,
             kapton_tube_inner_diameter_mm: 0.34,

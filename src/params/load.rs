@@ -14,6 +14,75 @@ pub const CALIBRATED_TOML: &str = include_str!("../../assets/calibrated-robot.to
 /// The preset names [`read_robot`] accepts besides a file path, with their embedded text.
 pub const PRESETS: [(&str, &str); 2] = [("printed", PRINTED_TOML), ("calibrated", CALIBRATED_TOML)];
 
+/// Keys of earlier robot files that are gone, each with what replaced it: a file (or a `--set`)
+/// that still uses one gets this instead of a bare "unknown field".
+pub const RENAMED: &[(&str, &str)] = &[
+    (
+        "ratchet.teeth",
+        "it set both the toothed ratchet's catches and the drawn beams; it is now two keys, \
+         `ratchet.beams` (the Kapton beams, §II-E: 10) and `ratchet.ring_teeth` (the ring's \
+         teeth); a toothed ratchet catches every 2π/lcm(beams, ring_teeth)",
+    ),
+    ("geometry.ring_teeth", "use `ratchet.ring_teeth`"),
+    (
+        "geometry.ring_tooth_tip_diameter_mm",
+        "use `ratchet.ring_tooth_tip_diameter_mm`",
+    ),
+    (
+        "geometry.ring_tooth_root_diameter_mm",
+        "use `ratchet.ring_tooth_root_diameter_mm`",
+    ),
+    (
+        "geometry.ring_steep_fraction",
+        "use `ratchet.ring_steep_fraction`",
+    ),
+    (
+        "geometry.ring_outer_diameter_mm",
+        "use `ratchet.ring_outer_diameter_mm`",
+    ),
+    ("geometry.ring_height_mm", "use `ratchet.ring_height_mm`"),
+    ("geometry.shaft_height_mm", "use `ratchet.shaft_height_mm`"),
+    (
+        "geometry.kapton_beam_lean_deg",
+        "use `ratchet.beam_lean_deg`",
+    ),
+    (
+        "geometry.kapton_beam_height_mm",
+        "use `ratchet.beam_height_mm`",
+    ),
+    (
+        "rigid.shaft_length_mm",
+        "use `ratchet.shaft_height_mm` (one shaft, drawn and simulated)",
+    ),
+    (
+        "rigid.ring_height_mm",
+        "use `ratchet.ring_height_mm` (one ring, drawn and simulated)",
+    ),
+];
+
+/// The replacement of a gone key, if `key` is one.
+fn renamed(key: &str) -> Option<&'static str> {
+    RENAMED.iter().find(|(k, _)| *k == key).map(|(_, r)| *r)
+}
+
+/// Fails on the first gone key present in a parsed file, naming what replaced it.
+fn check_renamed(origin: &str, value: &toml::Value) -> Result<(), ParamError> {
+    for (key, instead) in RENAMED {
+        let mut node = Some(value);
+        for part in key.split('.') {
+            node = node.and_then(|n| n.get(part));
+        }
+        if node.is_some() {
+            return Err(ParamError::Renamed {
+                origin: origin.to_string(),
+                key: (*key).to_string(),
+                instead: (*instead).to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Reads a preset name (`printed`, `calibrated`) or a file path: returns (origin, TOML text).
 pub fn read_robot(robot: &str) -> Result<(String, String), ParamError> {
     if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == robot) {
@@ -40,6 +109,7 @@ impl RobotFile {
                             })
                             .unwrap_or_default(),
                 })?;
+        check_renamed(origin, &value)?;
         for o in overrides {
             apply_override(&mut value, o)?;
         }
@@ -105,6 +175,11 @@ pub fn apply_override(root: &mut toml::Value, text: &str) -> Result<(), ParamErr
     let raw = raw.trim();
     if path.is_empty() {
         return Err(err("empty key".into()));
+    }
+    if let Some(instead) = renamed(path) {
+        return Err(err(format!(
+            "`{path}` is no longer a robot-file key: {instead}"
+        )));
     }
     let parsed = format!("v = {raw}")
         .parse::<toml::Table>()

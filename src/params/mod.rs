@@ -19,7 +19,7 @@ pub use self::file::{
     GeometryParams, LossParams, MagnetParams, RatchetKind, RatchetParams, RigidParams, RobotFile,
     SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams,
 };
-pub use self::load::{apply_override, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML};
+pub use self::load::{apply_override, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED};
 
 /// Why a robot file could not become a checked [`RobotFile`].
 #[derive(Debug, thiserror::Error)]
@@ -50,6 +50,16 @@ pub enum ParamError {
         key: String,
         /// What is wrong.
         message: String,
+    },
+    /// A key of an earlier robot file that was renamed or removed.
+    #[error("{origin}: key `{key}` is no longer a robot-file key: {instead}")]
+    Renamed {
+        /// The file or preset.
+        origin: String,
+        /// The gone key.
+        key: String,
+        /// What replaced it.
+        instead: String,
     },
     /// A value is out of its physical range.
     #[error("key `{key}` = {value} is out of range: expected {expected}")]

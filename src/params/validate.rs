@@ -1,6 +1,6 @@
 //! Range checks for every field of a [`RobotFile`], each error naming the key path.
 
-use super::file::{BScale, RatchetKind, RobotFile};
+use super::file::{BScale, RobotFile};
 use super::ParamError;
 
 /// Collects the first out-of-range value, with its dotted key path.
@@ -155,19 +155,7 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
     c.positive("flywheel.sheet_thickness_mm", fw.sheet_thickness_mm);
     c.positive("flywheel.assembly_mass_mg", fw.assembly_mass_mg);
 
-    let r = &f.ratchet;
-    c.at_least("ratchet.teeth", r.teeth, 1);
-    if r.kind == RatchetKind::Toothed && r.teeth < 1 {
-        c.fail(
-            "ratchet.teeth",
-            r.teeth.to_string(),
-            "≥ 1 for a toothed ratchet",
-        );
-    }
-    c.positive("ratchet.shaft_diameter_mm", r.shaft_diameter_mm);
-    c.positive("ratchet.beam_thickness_mm", r.beam_thickness_mm);
-    c.positive("ratchet.shaft_mass_mg", r.shaft_mass_mg);
-    c.positive("ratchet.ring_mass_mg", r.ring_mass_mg);
+    check_ratchet(&mut c, f);
 
     let st = &f.steel_spring;
     c.positive("steel_spring.stiffness", st.stiffness);
@@ -241,8 +229,6 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
             "a finite number > 0, or < 0 for the shaft's own shape",
         );
     }
-    c.positive("rigid.shaft_length_mm", f.rigid.shaft_length_mm);
-    c.positive("rigid.ring_height_mm", f.rigid.ring_height_mm);
     c.positive(
         "rigid.min_steps_per_spring_period",
         f.rigid.min_steps_per_spring_period,
@@ -255,22 +241,86 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
     }
 }
 
-/// Range checks of the drawing-only `[geometry]` section, and that its parts fit together.
+/// The ratchet's counts and dimensions, and that ring, teeth, shaft and beams fit together.
+fn check_ratchet(c: &mut Checker, f: &RobotFile) {
+    let r = &f.ratchet;
+    c.at_least("ratchet.beams", r.beams, 1);
+    if r.beams > 100 {
+        c.fail("ratchet.beams", r.beams.to_string(), "at most 100");
+    }
+    c.at_least("ratchet.ring_teeth", r.ring_teeth, 3);
+    if r.ring_teeth > 500 {
+        c.fail(
+            "ratchet.ring_teeth",
+            r.ring_teeth.to_string(),
+            "at most 500",
+        );
+    }
+    for (key, v) in [
+        ("ratchet.shaft_diameter_mm", r.shaft_diameter_mm),
+        ("ratchet.shaft_height_mm", r.shaft_height_mm),
+        ("ratchet.beam_thickness_mm", r.beam_thickness_mm),
+        ("ratchet.beam_height_mm", r.beam_height_mm),
+        (
+            "ratchet.ring_tooth_tip_diameter_mm",
+            r.ring_tooth_tip_diameter_mm,
+        ),
+        (
+            "ratchet.ring_tooth_root_diameter_mm",
+            r.ring_tooth_root_diameter_mm,
+        ),
+        ("ratchet.ring_outer_diameter_mm", r.ring_outer_diameter_mm),
+        ("ratchet.ring_height_mm", r.ring_height_mm),
+    ] {
+        c.positive(key, v);
+        if v.is_finite() && v > 100.0 {
+            c.fail(key, v.to_string(), "at most 100 mm");
+        }
+    }
+    c.positive("ratchet.shaft_mass_mg", r.shaft_mass_mg);
+    c.positive("ratchet.ring_mass_mg", r.ring_mass_mg);
+    c.between(
+        "ratchet.ring_steep_fraction",
+        r.ring_steep_fraction,
+        0.0,
+        1.0,
+    );
+    c.between("ratchet.beam_lean_deg", r.beam_lean_deg, 0.0, 85.0);
+    let mut order = |key: &str, v: f64, below: f64, what: &str| {
+        if v.is_finite() && below.is_finite() && v <= below {
+            c.fail(key, v.to_string(), what);
+        }
+    };
+    order(
+        "ratchet.ring_tooth_tip_diameter_mm",
+        r.ring_tooth_tip_diameter_mm,
+        r.shaft_diameter_mm,
+        "larger than ratchet.shaft_diameter_mm (the hills clear the shaft)",
+    );
+    order(
+        "ratchet.ring_tooth_root_diameter_mm",
+        r.ring_tooth_root_diameter_mm,
+        r.ring_tooth_tip_diameter_mm,
+        "larger than ratchet.ring_tooth_tip_diameter_mm",
+    );
+    order(
+        "ratchet.ring_outer_diameter_mm",
+        r.ring_outer_diameter_mm,
+        r.ring_tooth_root_diameter_mm,
+        "larger than ratchet.ring_tooth_root_diameter_mm",
+    );
+    order(
+        "ratchet.shaft_height_mm",
+        r.shaft_height_mm,
+        r.beam_height_mm,
+        "larger than ratchet.beam_height_mm (the beams are glued into the shaft)",
+    );
+}
+
+/// Range checks of the `[geometry]` section, and that its parts fit together.
 fn check_geometry(c: &mut Checker, f: &RobotFile) {
     let g = &f.geometry;
     let positives = [
-        ("geometry.ring_outer_diameter_mm", g.ring_outer_diameter_mm),
-        (
-            "geometry.ring_tooth_tip_diameter_mm",
-            g.ring_tooth_tip_diameter_mm,
-        ),
-        (
-            "geometry.ring_tooth_root_diameter_mm",
-            g.ring_tooth_root_diameter_mm,
-        ),
-        ("geometry.ring_height_mm", g.ring_height_mm),
-        ("geometry.shaft_height_mm", g.shaft_height_mm),
-        ("geometry.kapton_beam_height_mm", g.kapton_beam_height_mm),
         ("geometry.cf_rod_diameter_mm", g.cf_rod_diameter_mm),
         ("geometry.kapton_tube_length_mm", g.kapton_tube_length_mm),
         (
@@ -312,26 +362,6 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
             c.fail(key, v.to_string(), "at most 100 mm");
         }
     }
-    c.at_least("geometry.ring_teeth", g.ring_teeth, 3);
-    if g.ring_teeth > 500 {
-        c.fail(
-            "geometry.ring_teeth",
-            g.ring_teeth.to_string(),
-            "at most 500",
-        );
-    }
-    c.between(
-        "geometry.ring_steep_fraction",
-        g.ring_steep_fraction,
-        0.0,
-        1.0,
-    );
-    c.between(
-        "geometry.kapton_beam_lean_deg",
-        g.kapton_beam_lean_deg,
-        0.0,
-        85.0,
-    );
     c.between(
         "geometry.magnet_post_angle_deg",
         g.magnet_post_angle_deg,
@@ -345,30 +375,11 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
             "less than 0.9 × aero.wing_length_mm",
         );
     }
-    let shaft = f.ratchet.shaft_diameter_mm;
     let mut order = |key: &str, v: f64, below: f64, what: &str| {
         if v.is_finite() && below.is_finite() && v <= below {
             c.fail(key, v.to_string(), what);
         }
     };
-    order(
-        "geometry.ring_tooth_tip_diameter_mm",
-        g.ring_tooth_tip_diameter_mm,
-        shaft,
-        "larger than ratchet.shaft_diameter_mm (the hills clear the shaft)",
-    );
-    order(
-        "geometry.ring_tooth_root_diameter_mm",
-        g.ring_tooth_root_diameter_mm,
-        g.ring_tooth_tip_diameter_mm,
-        "larger than geometry.ring_tooth_tip_diameter_mm",
-    );
-    order(
-        "geometry.ring_outer_diameter_mm",
-        g.ring_outer_diameter_mm,
-        g.ring_tooth_root_diameter_mm,
-        "larger than geometry.ring_tooth_root_diameter_mm",
-    );
     order(
         "geometry.kapton_tube_inner_diameter_mm",
         g.kapton_tube_inner_diameter_mm,
@@ -393,17 +404,11 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         f.steel_spring.beam_width_mm / 2.0 + g.kapton_tube_outer_diameter_mm / 2.0,
         "larger than half steel_spring.beam_width_mm plus the Kapton tube radius",
     );
-    order(
-        "geometry.shaft_height_mm",
-        g.shaft_height_mm,
-        g.kapton_beam_height_mm,
-        "larger than geometry.kapton_beam_height_mm",
-    );
     let coil_inner = f.coil.arm_radius_mm - f.coil.outer_diameter_mm / 2.0;
     order(
         "coil.arm_radius_mm",
         coil_inner,
-        g.ring_outer_diameter_mm / 2.0,
+        f.ratchet.ring_outer_diameter_mm / 2.0,
         "large enough that the coil's winding clears the ratchet ring (arm_radius − OD/2 > ring radius)",
     );
 }

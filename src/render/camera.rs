@@ -2,7 +2,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::geometry::{Layout, Part};
+use crate::geometry::{Part, PartGeometry};
 
 /// A pinhole camera in the world frame (mm; +z is the spin axis pointing down).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,10 +86,11 @@ impl CameraPreset {
         }
     }
 
-    /// Builds the view of this preset for a robot laid out as `l`.
+    /// Builds the view of this preset for a robot of geometry `g`.
     #[must_use]
-    pub fn view(self, l: &Layout) -> View {
-        let z = |h: f32| -h;
+    pub fn view(self, g: &PartGeometry) -> View {
+        let z = |h: f32| PartGeometry::z(f64::from(h)) as f32;
+        let l = Aim::of(g);
         let mid = Vec3::new(0.0, 0.0, z((l.base_top + l.wing_center) / 2.0 + 0.5));
         let span = l.wing_length;
         let dir = |azimuth_deg: f32, elevation_deg: f32| {
@@ -177,6 +178,31 @@ impl std::fmt::Display for CameraPreset {
     }
 }
 
+/// The heights (mm above the base's bottom) and sizes the cameras aim by.
+struct Aim {
+    base_top: f32,
+    ring_bottom: f32,
+    coil_center: f32,
+    shaft_top: f32,
+    hub_bottom: f32,
+    wing_center: f32,
+    wing_length: f32,
+}
+
+impl Aim {
+    fn of(g: &PartGeometry) -> Self {
+        Self {
+            base_top: g.base.span.high as f32,
+            ring_bottom: g.ring.span.low as f32,
+            coil_center: g.coil.center as f32,
+            shaft_top: g.shaft.span.high as f32,
+            hub_bottom: g.hub.span.low as f32,
+            wing_center: g.wings.center as f32,
+            wing_length: g.wings.tip_radius as f32,
+        }
+    }
+}
+
 /// What to draw and from where.
 #[derive(Debug, Clone, PartialEq)]
 pub struct View {
@@ -220,10 +246,11 @@ mod tests {
     /// (normalised device coordinates, y up): > 0 is anticlockwise.
     fn screen_turn(preset: CameraPreset) -> f32 {
         let robot = Robot::load("calibrated", &[]).unwrap();
-        let l = crate::geometry::Scene::build(&robot.file).layout;
-        let m = preset.view(&l).camera.clip_from_world(16.0 / 9.0);
+        let g = &robot.geometry;
+        let m = preset.view(g).camera.clip_from_world(16.0 / 9.0);
         let p = |a: f32| {
-            let c = m * Vec3::new(10.0 * a.cos(), 10.0 * a.sin(), -l.wing_center).extend(1.0);
+            let c =
+                m * Vec3::new(10.0 * a.cos(), 10.0 * a.sin(), -g.wings.center as f32).extend(1.0);
             glam::Vec2::new(c.x / c.w, c.y / c.w)
         };
         let (a, b, c) = (p(0.0), p(0.5), p(1.0));

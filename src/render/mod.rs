@@ -5,10 +5,10 @@
 //! ```no_run
 //! use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer};
 //! let robot = spinwing::robot::Robot::load("calibrated", &[]).unwrap();
-//! let mut renderer = Renderer::new(&robot.file, &RenderOptions::default()).unwrap();
+//! let mut renderer = Renderer::new(&robot, &RenderOptions::default()).unwrap();
 //! let frame = Frame {
 //!     sample: Default::default(), // a trace's `Trace::at(t)`
-//!     view: CameraPreset::Ratchet.view(&renderer.scene().layout),
+//!     view: CameraPreset::Ratchet.view(renderer.geometry()),
 //!     overlay: Overlay::all(),
 //! };
 //! let image = renderer.render(&frame).unwrap();

@@ -9,8 +9,8 @@ use image::RgbaImage;
 use super::camera::{explode_offset, View};
 use super::overlay::{self, Timeline};
 use super::shaders;
-use crate::geometry::{Body, Material, Part, Scene};
-use crate::params::RobotFile;
+use crate::geometry::{Body, Material, Part, PartGeometry, RobotMesh};
+use crate::robot::Robot;
 use crate::trace::Sample;
 
 /// Which graphics API to render with.
@@ -327,7 +327,8 @@ pub struct Renderer {
     vertices: wgpu::Buffer,
     vertex_count: u32,
     targets: Targets,
-    scene: Scene,
+    mesh: RobotMesh,
+    geometry: std::sync::Arc<PartGeometry>,
     max_steel_deg: f32,
     errors: DeviceErrors,
 }
@@ -413,7 +414,7 @@ fn pick_adapter(backend: Backend) -> Result<wgpu::Adapter, RenderError> {
 
 impl Renderer {
     /// Creates the device, uploads the robot's meshes and builds the pipelines, once.
-    pub fn new(robot: &RobotFile, opts: &RenderOptions) -> Result<Self, RenderError> {
+    pub fn new(robot: &Robot, opts: &RenderOptions) -> Result<Self, RenderError> {
         let adapter = pick_adapter(opts.backend)?;
         let info = adapter.get_info();
         let limits = adapter.limits();
@@ -454,11 +455,11 @@ impl Renderer {
             1
         };
 
-        let scene = Scene::build(robot);
+        let mesh = RobotMesh::build(&robot.geometry);
         use wgpu::util::DeviceExt;
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("robot vertices"),
-            contents: bytemuck::cast_slice(&scene.vertices),
+            contents: bytemuck::cast_slice(&mesh.vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
@@ -557,11 +558,12 @@ impl Renderer {
             globals,
             scene_bind,
             background: Background::new(opts.height),
-            vertex_count: scene.vertices.len() as u32,
+            vertex_count: mesh.vertices.len() as u32,
             vertices,
             targets,
-            scene,
-            max_steel_deg: robot.steel_spring.max_rotation_deg as f32,
+            mesh,
+            geometry: robot.geometry.clone(),
+            max_steel_deg: robot.file.steel_spring.max_rotation_deg as f32,
             errors,
         })
     }
@@ -639,8 +641,14 @@ impl Renderer {
 
     /// The robot's meshes as uploaded.
     #[must_use]
-    pub fn scene(&self) -> &Scene {
-        &self.scene
+    pub fn mesh(&self) -> &RobotMesh {
+        &self.mesh
+    }
+
+    /// The part geometry the meshes were built from (cameras aim by it).
+    #[must_use]
+    pub fn geometry(&self) -> &PartGeometry {
+        &self.geometry
     }
 
     /// Image size, pixels.
@@ -670,7 +678,8 @@ impl Renderer {
         let aspect = t.width as f32 / t.height as f32;
         let (right, up, back) = cam.basis();
         let light = |d: Vec3, w: f32| d.normalize().extend(w).to_array();
-        let p = &self.scene.ratchet;
+        let p = &self.geometry.ring.profile;
+        let k = &self.geometry.beams;
         let mut parts = [[0.0; 4]; 2 * MAX_PARTS];
         let s = &frame.sample;
         let engaged = s.engaged > 0.5;
@@ -706,8 +715,18 @@ impl Renderer {
             clip_from_world: cam.clip_from_world(aspect).to_cols_array_2d(),
             eye: cam.eye.extend(1.0).to_array(),
             angles: Self::body_angles(s),
-            ratchet: [p.r_hill, p.r_valley, p.teeth, p.steep],
-            beam: [p.r_shaft, p.beam_length, p.lean, p.clearance],
+            ratchet: [
+                p.r_hill as f32,
+                p.r_valley as f32,
+                p.teeth as f32,
+                p.steep as f32,
+            ],
+            beam: [
+                k.root_radius as f32,
+                k.length as f32,
+                k.lean as f32,
+                k.clearance as f32,
+            ],
             key_light: light(-0.55 * right + 0.75 * up + 0.6 * back, 2.2),
             fill_light: light(0.85 * right + 0.05 * up + 0.5 * back, 0.9),
             rim_light: light(0.2 * right + 0.6 * up - 0.9 * back, 1.6),
@@ -893,11 +912,11 @@ impl Renderer {
         let t = &self.targets;
         let (w, h) = (t.width as f32, t.height as f32);
         let clip_from_world = frame.view.camera.clip_from_world(w / h);
-        let l = &self.scene.layout;
-        let r = l.wing_length * 0.6;
+        let wing_center = self.geometry.wings.center as f32;
+        let r = self.geometry.wings.tip_radius as f32 * 0.6;
         let a0 = Self::body_angles(&frame.sample)[3] + 0.35;
         let project = |a: f32| {
-            let p = Vec3::new(r * a.cos(), r * a.sin(), -l.wing_center);
+            let p = Vec3::new(r * a.cos(), r * a.sin(), -wing_center);
             let c = clip_from_world * p.extend(1.0);
             ((c.x / c.w * 0.5 + 0.5) * w, (0.5 - c.y / c.w * 0.5) * h)
         };
@@ -939,7 +958,7 @@ impl Renderer {
         }
         let mid = pts[n / 2];
         // Beside the middle of the arc, on its outer side (away from the hub).
-        let hub = project_center(&clip_from_world, l.wing_center, w, h);
+        let hub = project_center(&clip_from_world, wing_center, w, h);
         let (ox, oy) = (mid.0 - hub.0, mid.1 - hub.1);
         let on = (ox * ox + oy * oy).sqrt().max(1e-3);
         let (lx, ly) = (mid.0 + ox / on * px * 1.2, mid.1 + oy / on * px * 1.2);
@@ -958,7 +977,7 @@ impl Renderer {
             if frame.view.hidden.contains(&part) {
                 continue;
             }
-            let label = &self.scene.labels[part as usize];
+            let label = &self.mesh.labels[part as usize];
             // One label per distinct name unless the parts are apart (e.g. the two Kapton tubes).
             if !seen.insert(label.clone()) && !frame.view.explode {
                 continue;
@@ -971,9 +990,8 @@ impl Renderer {
             } else {
                 0.0
             };
-            let r = &self.scene.part_ranges[part as usize];
             let mut best: Option<(f32, f32)> = None;
-            for v in &self.scene.vertices[r.start as usize..r.end as usize] {
+            for v in self.mesh.part_vertices(part) {
                 let p = v.position;
                 let world = Vec3::new(ca * p[0] - sa * p[1], sa * p[0] + ca * p[1], p[2] + dz);
                 let c = clip_from_world * world.extend(1.0);

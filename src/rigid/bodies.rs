@@ -1,25 +1,29 @@
-//! Mass properties of the three moving bodies, from the parts' shapes (parry3d) and Table III.
+//! Mass properties of the three moving bodies, from the parts' shapes and placements in the one
+//! [`PartGeometry`] (parry3d) and Table III's masses.
 //!
-//! Each part is a parry primitive (hollow cylinders for the coils and the ring, a solid cylinder
-//! for the shaft, thin cuboids for the wings) with the density that gives it its Table III mass.
-//! The parts of a body are summed with the parallel-axis theorem, then the body's whole inertia
-//! tensor is scaled by one factor so its spin-axis inertia equals the reduced model's
-//! (`Laws::i_coil` for the rotor, `Laws::i_wing` for the wings): the two models then share their
-//! inertias exactly and differ only in what the rigid-body formulation adds (a shaft with inertia,
-//! a ratchet as a constraint, joints). The unscaled shape inertias are kept for reports.
+//! Each part is a parry primitive placed where the geometry puts it (hollow cylinders for the
+//! coils and the ring, a solid cylinder for the shaft, thin cuboids for the wing plates) with the
+//! density that gives it its Table III mass. The parts of a body are summed with the
+//! parallel-axis theorem, then the body's whole inertia tensor is scaled by one factor so its
+//! spin-axis inertia equals the reduced model's (`Laws::i_coil` for the rotor, `Laws::i_wing` for
+//! the wings): the two models then share their inertias exactly and differ only in what the
+//! rigid-body formulation adds (a shaft with inertia, a ratchet as a constraint, joints). The
+//! unscaled shape inertias are kept for reports.
 //!
 //! Masses not in a moving body: the titanium and steel springs (8 and 7 mg) are massless springs,
 //! as in Eq. (10)–(11); the magnet and the support base belong to the fixed base. The coil arms
 //! carry no mass of their own in Table III.
 
+use crate::geometry::PartGeometry;
 use crate::laws::Laws;
 use crate::params::RobotFile;
-use glam::{DQuat, DVec3};
+use glam::{DMat3, DQuat, DVec3};
 use parry3d_f64::mass_properties::MassProperties;
 use parry3d_f64::math::Pose;
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// The mass properties of the moving bodies, in each body's frame (origin on the spin axis).
+/// The mass properties of the moving bodies, in each body's frame (the robot frame at rest: the
+/// origin on the spin axis at the base's bottom face, see [`crate::geometry::part_geometry`]).
 #[derive(Debug, Clone)]
 pub struct BodyInertias {
     /// Coil rotor: coil, dead coil and ratchet ring, scaled to `Laws::i_coil`.
@@ -50,7 +54,7 @@ fn tube(mass: f64, height: f64, inner_radius: f64, outer_radius: f64) -> MassPro
         - MassProperties::from_cylinder(rho, 0.5 * height, inner_radius)
 }
 
-/// The spin-axis (z) inertia about the body origin (the COM lies on the axis by symmetry).
+/// The spin-axis (z) inertia about the axis (the COM lies on it by symmetry).
 fn izz_about_axis(mp: &MassProperties) -> f64 {
     let i = mp.reconstruct_inertia_matrix();
     let c = mp.local_com;
@@ -69,68 +73,74 @@ fn scaled_to(mp: &MassProperties, target: f64) -> MassProperties {
 }
 
 impl BodyInertias {
-    /// Builds the mass properties from the robot file and the shared laws.
+    /// Builds the mass properties from the robot file's masses, the shared laws and the geometry.
     #[must_use]
-    pub fn new(f: &RobotFile, laws: &Laws) -> Self {
-        let r = f.coil.arm_radius_mm;
-        // The coil's axis is tangent to its arc (the magnet passes through its bore), i.e. along
-        // y at (±r, 0, 0): the primitive's own axis, so no rotation.
-        let coil = tube(
-            f.coil.mass_mg,
-            f.coil.height_mm,
-            0.5 * f.coil.inner_diameter_mm,
-            0.5 * f.coil.outer_diameter_mm,
+    pub fn new(f: &RobotFile, laws: &Laws, g: &PartGeometry) -> Self {
+        let c = &g.coil;
+        // The coil's axis is tangent to its arc (the magnet passes through its bore): at angle a
+        // the primitive's own y axis turned by a about the spin axis.
+        let coil_at = |mass: f64, angle: f64| {
+            tube(mass, c.length, c.inner_radius, c.outer_radius).transform_by(&Pose::from_parts(
+                PartGeometry::point(c.arc_radius, angle, c.center),
+                DQuat::from_rotation_z(angle),
+            ))
+        };
+        // Axial parts: the primitive's y axis turned onto the spin axis, centred at height h.
+        let upright = |mp: MassProperties, h: f64| {
+            mp.transform_by(&Pose::from_parts(
+                PartGeometry::point(0.0, 0.0, h),
+                DQuat::from_rotation_x(FRAC_PI_2),
+            ))
+        };
+        let ring = upright(
+            tube(
+                f.ratchet.ring_mass_mg,
+                g.ring.span.length(),
+                g.ring.profile.area_radius(),
+                g.ring.outer_radius,
+            ),
+            g.ring.span.middle(),
         );
-        let dead = tube(
-            f.coil.dead_coil_mass_mg,
-            f.coil.height_mm,
-            0.5 * f.coil.inner_diameter_mm,
-            0.5 * f.coil.outer_diameter_mm,
-        );
-        let upright = DQuat::from_rotation_x(FRAC_PI_2);
-        let ring = tube(
-            f.ratchet.ring_mass_mg,
-            f.rigid.ring_height_mm,
-            0.5 * f.ratchet.shaft_diameter_mm,
-            0.5 * f.geometry.ring_outer_diameter_mm,
-        )
-        .transform_by(&Pose::from_rotation(upright));
-        let rotor_parts = coil.transform_by(&Pose::from_translation(DVec3::new(r, 0.0, 0.0)))
-            + dead.transform_by(&Pose::from_translation(DVec3::new(-r, 0.0, 0.0)))
+        let rotor_parts = coil_at(f.coil.mass_mg, c.angles[0])
+            + coil_at(f.coil.dead_coil_mass_mg, c.angles[1])
             + ring;
         let rotor_shape_izz = izz_about_axis(&rotor_parts);
         let rotor = scaled_to(&rotor_parts, laws.i_coil);
 
-        let shaft_shape = cylinder(
-            f.ratchet.shaft_mass_mg,
-            f.rigid.shaft_length_mm,
-            0.5 * f.ratchet.shaft_diameter_mm,
-        )
-        .transform_by(&Pose::from_rotation(upright));
+        let shaft_shape = upright(
+            cylinder(
+                f.ratchet.shaft_mass_mg,
+                g.shaft.span.length(),
+                g.shaft.radius,
+            ),
+            g.shaft.span.middle(),
+        );
         let shaft = if f.rigid.shaft_inertia_mg_mm2 < 0.0 {
             shaft_shape
         } else {
             scaled_to(&shaft_shape, f.rigid.shaft_inertia_mg_mm2)
         };
 
-        // Two plates R × R/A_r × sheet, from the axis out to ±R, pitched by α about their span;
-        // the second is the first turned half a turn about the spin axis.
-        let a = &f.aero;
-        let chord = a.wing_length_mm / a.aspect_ratio;
-        let plate_mass = f.flywheel.assembly_mass_mg / f64::from(a.wing_count);
+        // The wing plates as drawn: root to tip, pitched by α, one per wing.
+        let w = &g.wings;
+        let plate_mass = f.flywheel.assembly_mass_mg / f64::from(w.count);
         let half = DVec3::new(
-            0.5 * a.wing_length_mm,
-            0.5 * chord,
-            0.5 * f.flywheel.sheet_thickness_mm,
+            0.5 * (w.tip_radius - w.root_radius),
+            0.5 * w.chord,
+            0.5 * w.thickness,
         );
         let volume = 8.0 * half.x * half.y * half.z;
         let plate = MassProperties::from_cuboid(plate_mass / volume, half);
-        let pitch = DQuat::from_rotation_x(a.angle_of_attack_deg.to_radians());
         let mut wing_parts = MassProperties::default();
-        for k in 0..a.wing_count {
-            let turn = DQuat::from_rotation_z(2.0 * PI * f64::from(k) / f64::from(a.wing_count));
-            let pose = Pose::from_parts(turn * DVec3::new(half.x, 0.0, 0.0), turn * pitch);
-            wing_parts += plate.transform_by(&pose);
+        for k in 0..w.count {
+            let a = w.angle(k);
+            let radial = DVec3::new(a.cos(), a.sin(), 0.0);
+            let tangent = DVec3::new(-a.sin(), a.cos(), 0.0);
+            // The chord rises (−z, up the robot) towards the leading edge, as drawn.
+            let chord = tangent * w.pitch.cos() + DVec3::NEG_Z * w.pitch.sin();
+            let frame = DQuat::from_mat3(&DMat3::from_cols(radial, chord, radial.cross(chord)));
+            let centre = PartGeometry::point(0.5 * (w.root_radius + w.tip_radius), a, w.center);
+            wing_parts += plate.transform_by(&Pose::from_parts(centre, frame));
         }
         let wings_shape_izz = izz_about_axis(&wing_parts);
         let wings = scaled_to(&wing_parts, laws.i_wing);
@@ -158,22 +168,30 @@ mod tests {
     #[test]
     fn inertias_match_the_reduced_model_and_shapes() {
         let robot = Robot::load("calibrated", &[]).unwrap();
-        let b = BodyInertias::new(&robot.file, &robot.laws);
+        let b = BodyInertias::new(&robot.file, &robot.laws, &robot.geometry);
         assert!((b.izz[0] - robot.laws.i_coil).abs() < 1e-9 * robot.laws.i_coil);
         assert!((b.izz[2] - robot.laws.i_wing).abs() < 1e-9 * robot.laws.i_wing);
         assert!((b.izz[1] - robot.file.rigid.shaft_inertia_mg_mm2).abs() < 1e-12);
-        // The shapes: two 13 mg coils at 4 mm give 2·13·16 = 416, plus each coil's own inertia
-        // about a transverse axis, m(3(r_i² + r_o²) + h²)/12 = 10.6, plus the ring's
-        // ½·1·(1.4² + 2²) = 3.0: 440.1.
+        // The shapes, by hand: two 13 mg coils at 4 mm give 2·13·16 = 416, plus each coil's own
+        // inertia about a transverse axis, m(3(r_i² + r_o²) + h²)/12 = 10.58, plus the ring's
+        // ½·m·(r_a² + r_o²) with r_a² = (1.6² + 1.6·1.8 + 1.8²)/3 the toothed opening's mean r²:
+        // ½·1·(2.893 + 4) = 3.447; in all 440.61.
         assert!(
-            (b.rotor_shape_izz - 440.15).abs() < 0.01,
+            (b.rotor_shape_izz - 440.614).abs() < 0.005,
             "{}",
             b.rotor_shape_izz
         );
-        // Two 23.5 mg plates 20 mm long from the axis: (1/3)·47·400 ≈ 6267 (plus chord terms).
-        assert!((b.wings_shape_izz - 47.0 * 400.0 / 3.0).abs() < 150.0);
+        // Two 23.5 mg plates from r₀ = 2.6 to r₁ = 20 mm: m(r₀² + r₀r₁ + r₁²)/3 each, plus the
+        // pitched chord's m·(c·cos α)²/12 (c = 5 mm, α = 30°): 7187.3 + 73.4.
+        let (r0, r1, c) = (2.6_f64, 20.0_f64, 5.0 * 30f64.to_radians().cos());
+        let plates = 47.0 * (r0 * r0 + r0 * r1 + r1 * r1) / 3.0 + 47.0 * c * c / 12.0;
+        assert!(
+            (b.wings_shape_izz - plates).abs() < 1e-6 * plates,
+            "{} vs {plates}",
+            b.wings_shape_izz
+        );
         let shape = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();
-        let b = BodyInertias::new(&shape.file, &shape.laws);
+        let b = BodyInertias::new(&shape.file, &shape.laws, &shape.geometry);
         // Solid cylinder: ½·7·1.4² = 6.86.
         assert!((b.izz[1] - 6.86).abs() < 1e-9);
     }

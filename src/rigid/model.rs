@@ -1,10 +1,11 @@
 //! The robot in rapier3d (f64): four bodies, revolute joints, springs and laws as user torques.
 //!
-//! Frame: the spin axis is world z, pointing up; gravity is −z (the robot hovers with its spin
-//! axis vertical). Every angle is measured about +z, which is "anticlockwise seen from below"
-//! of the paper once the robot is viewed with its wings below the base, the way it flies — the
-//! sign convention of [`crate::trace::Sample`]. Gravity pulls along the axis, on bodies whose
-//! centres of mass lie on it, so it loads the joints and never the spin.
+//! Frame: the robot frame of [`crate::geometry::part_geometry`] — the spin axis is +z pointing
+//! down the robot (wings → base), so every angle about +z is "anticlockwise seen from below" of
+//! the paper, the sign convention of [`crate::trace::Sample`]; gravity is +z (the robot stands
+//! on its base with its spin axis vertical). Bodies are placed where the part geometry puts them;
+//! gravity pulls along the axis, on bodies whose centres of mass lie on it, so it loads the
+//! joints and never the spin.
 //!
 //! Per step (symplectic Euler, `num_solver_iterations = 1`, DESIGN §7):
 //! 1. read angles (`2·atan2(q.z, q.w)`, unwrapped, accumulated step by step with
@@ -32,8 +33,9 @@
 
 use super::bodies::BodyInertias;
 use super::ratchet::RatchetLimit;
+use crate::geometry::PartGeometry;
 use crate::laws::{CoilOutOfRange, Laws};
-use crate::params::{RatchetKind, RobotFile};
+use crate::params::RobotFile;
 use crate::trace::{ModelKind, Sample, Trace};
 use crate::units::STANDARD_GRAVITY_MM_PER_MS2;
 use glam::{DQuat, DVec3};
@@ -107,7 +109,12 @@ impl RigidSettings {
 
 /// Checks that the step resolves every spring mode and the run has at least one step; returns
 /// the inertias the model will use.
-pub fn check(f: &RobotFile, l: &Laws, set: &RigidSettings) -> Result<BodyInertias, RigidError> {
+pub fn check(
+    f: &RobotFile,
+    l: &Laws,
+    g: &PartGeometry,
+    set: &RigidSettings,
+) -> Result<BodyInertias, RigidError> {
     let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
         key: key.into(),
         value: value.to_string(),
@@ -135,7 +142,7 @@ pub fn check(f: &RobotFile, l: &Laws, set: &RigidSettings) -> Result<BodyInertia
             "must be a finite number > 0".into(),
         ));
     }
-    let b = BodyInertias::new(f, l);
+    let b = BodyInertias::new(f, l, g);
     // Spring modes: the rotor on the titanium spring, and the shaft on the steel spring against
     // the wings (reduced inertia; the mode that remains when the ratchet is free).
     let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
@@ -159,13 +166,6 @@ pub fn check(f: &RobotFile, l: &Laws, set: &RigidSettings) -> Result<BodyInertia
             ));
         }
     }
-    if f.ratchet.kind == RatchetKind::Toothed && f.ratchet.teeth == 0 {
-        return Err(invalid(
-            "ratchet.teeth",
-            0.0,
-            "a toothed ratchet needs at least 1 tooth".into(),
-        ));
-    }
     Ok(b)
 }
 
@@ -177,7 +177,8 @@ pub struct RigidDiagnostics {
     pub max_tilt_rad: f64,
     /// Largest distance of any moving body's centre of mass from the spin axis, mm.
     pub max_off_axis_mm: f64,
-    /// Largest axial displacement of any moving body's centre of mass (gravity sag), mm.
+    /// Largest axial displacement of any moving body's centre of mass from its rest position
+    /// (gravity sag), mm.
     pub max_axial_mm: f64,
     /// Energy absorbed by the ratchet's constraint (inelastic catches), cumulative, µJ.
     pub e_ratchet_uj: f64,
@@ -277,7 +278,8 @@ impl Scene {
     #[must_use]
     pub fn new(inertias: &BodyInertias, set: &RigidSettings, ratchet: &RatchetLimit) -> Self {
         let mut world = PhysicsWorld::new();
-        world.gravity = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_MM_PER_MS2);
+        // The robot frame's +z points down the robot.
+        world.gravity = DVec3::new(0.0, 0.0, STANDARD_GRAVITY_MM_PER_MS2);
         let ip = &mut world.integration_parameters;
         ip.dt = set.dt_ms;
         // Symplectic Euler: the only setting in which user-torque springs conserve energy
@@ -332,16 +334,17 @@ impl Scene {
 pub fn simulate(
     f: &RobotFile,
     l: &Laws,
+    g: &PartGeometry,
     set: &RigidSettings,
     progress: &mut dyn FnMut(f64),
 ) -> Result<RigidRun, RigidError> {
-    let inertias = check(f, l, set)?;
+    let inertias = check(f, l, g, set)?;
     let act = &l.actuator;
     let dt = set.dt_ms;
     let izz = inertias.izz;
 
     let theta0 = set.initial_coil_angle;
-    let mut ratchet = RatchetLimit::new(f.ratchet.kind, f.ratchet.teeth, -theta0);
+    let mut ratchet = RatchetLimit::new(f.ratchet.kind, g.catches_per_turn(), -theta0);
     let Scene {
         mut world,
         bodies: h,
@@ -363,6 +366,7 @@ pub fn simulate(
             .get(b)
             .map_or(DQuat::IDENTITY, |rb| rb.position().rotation)
     });
+    let rest_com_z = h.map(|b| world.bodies.get(b).map_or(0.0, |rb| rb.center_of_mass().z));
     let (mut max_tilt_sq, mut max_off_axis_sq) = (0.0_f64, 0.0_f64);
     let mut stuck = true;
     let mut diag = RigidDiagnostics {
@@ -435,7 +439,7 @@ pub fn simulate(
             let com = rb.center_of_mass();
             max_tilt_sq = max_tilt_sq.max(q.x * q.x + q.y * q.y);
             max_off_axis_sq = max_off_axis_sq.max(com.x * com.x + com.y * com.y);
-            diag.max_axial_mm = diag.max_axial_mm.max(com.z.abs());
+            diag.max_axial_mm = diag.max_axial_mm.max((com.z - rest_com_z[i]).abs());
         }
         if !stuck && ww > 0.0 && omega[WINGS] <= 0.0 {
             // The wheel stopped within the step: it sticks (the reduced model's ω_wing ↓ 0).

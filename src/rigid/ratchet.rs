@@ -3,7 +3,9 @@
 //! With φ = θ_shaft − θ_ring (unwrapped), the ring may never overrun the shaft: φ ≥ lo. The
 //! shaft may overrun the ring, and every step the limit follows it up: `lo = max(lo, φ)` for the
 //! ideal clutch (it catches at any angle, as Eq. 13 assumes), or `lo = max(lo, pitch·⌊φ/pitch⌋)`
-//! for a toothed ratchet (it catches only at tooth positions: up to one pitch of backlash). The
+//! for a toothed ratchet (it catches only where some beam meets a valley: every
+//! 2π/lcm(beams, teeth), [`crate::geometry::PartGeometry::catches_per_turn`]; up to one pitch of
+//! backlash). The
 //! upper limit `lo + π` never binds; the joint's offset is 0 (a positive offset makes the shaft
 //! creep ahead and injects energy, DESIGN §7).
 
@@ -13,19 +15,20 @@ use std::f64::consts::{PI, TAU};
 /// The moving lower limit of the ring–shaft joint.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RatchetLimit {
-    /// Tooth pitch, rad (0 for the ideal clutch).
+    /// Catch pitch, rad (0 for the ideal clutch).
     pitch: f64,
     /// The lower limit on φ, unwrapped, rad.
     lo: f64,
 }
 
 impl RatchetLimit {
-    /// A ratchet in contact at relative angle `phi0` (rad).
+    /// A ratchet in contact at relative angle `phi0` (rad), catching `catches_per_turn` times a
+    /// turn when toothed.
     #[must_use]
-    pub fn new(kind: RatchetKind, teeth: u32, phi0: f64) -> Self {
+    pub fn new(kind: RatchetKind, catches_per_turn: u32, phi0: f64) -> Self {
         let pitch = match kind {
             RatchetKind::Ideal => 0.0,
-            RatchetKind::Toothed => TAU / f64::from(teeth.max(1)),
+            RatchetKind::Toothed => TAU / f64::from(catches_per_turn.max(1)),
         };
         Self { pitch, lo: phi0 }
     }

@@ -16,7 +16,7 @@
 //! | loss reference speed | 1/s | wings turn at the scaled frequency ratio |
 //! | B(y) | recomputed from the scaled geometry, same fitted factor | same magnet grade |
 //! | air density, C_L, C_D, p̂, α, A_r, remanence | 1 | same air, same shapes |
-//! | drawing dimensions (`[geometry]`, `[rigid]` lengths) | s | geometric similarity |
+//! | part dimensions (`[geometry]`, the ratchet's ring, shaft and beams) | s | geometric similarity |
 
 use crate::params::BScale;
 use crate::robot::{Robot, RobotError};
@@ -77,8 +77,18 @@ pub fn scale_robot(
     w.sheet_thickness_mm *= s;
     w.assembly_mass_mg *= s3;
     let r = &mut f.ratchet;
-    r.shaft_diameter_mm *= s;
-    r.beam_thickness_mm *= s;
+    for len in [
+        &mut r.shaft_diameter_mm,
+        &mut r.shaft_height_mm,
+        &mut r.beam_thickness_mm,
+        &mut r.beam_height_mm,
+        &mut r.ring_tooth_tip_diameter_mm,
+        &mut r.ring_tooth_root_diameter_mm,
+        &mut r.ring_outer_diameter_mm,
+        &mut r.ring_height_mm,
+    ] {
+        *len *= s;
+    }
     r.shaft_mass_mg *= s3;
     r.ring_mass_mg *= s3;
     let st = &mut f.steel_spring;
@@ -96,17 +106,9 @@ pub fn scale_robot(
     if f.rigid.shaft_inertia_mg_mm2 > 0.0 {
         f.rigid.shaft_inertia_mg_mm2 *= s5;
     }
-    f.rigid.shaft_length_mm *= s;
-    f.rigid.ring_height_mm *= s;
     // Drawing dimensions: every length ×s (counts, fractions and angles stay).
     let g = &mut f.geometry;
     for len in [
-        &mut g.ring_outer_diameter_mm,
-        &mut g.ring_tooth_tip_diameter_mm,
-        &mut g.ring_tooth_root_diameter_mm,
-        &mut g.ring_height_mm,
-        &mut g.shaft_height_mm,
-        &mut g.kapton_beam_height_mm,
         &mut g.cf_rod_diameter_mm,
         &mut g.kapton_tube_length_mm,
         &mut g.kapton_tube_inner_diameter_mm,
