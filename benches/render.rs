@@ -2,7 +2,8 @@
 //! encoding, through the double-buffered frame stream with PNG encoding on a worker thread.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use spinwing::render::{encode_png, Backend, CameraPreset, Overlay, RenderOptions, Renderer};
+use spinwing::output::png::encode_rgba;
+use spinwing::render::{Backend, CameraPreset, Overlay, RenderOptions, Renderer};
 use spinwing::robot::Robot;
 use spinwing::trace::Sample;
 use std::sync::mpsc;
@@ -36,7 +37,7 @@ fn render_and_encode(r: &mut Renderer, view: &spinwing::render::View, s: &[Sampl
     let (tx, rx) = mpsc::channel::<image::RgbaImage>();
     let worker = std::thread::spawn(move || {
         rx.iter()
-            .map(|img| encode_png(&img).map(|b| b.len()).unwrap_or(0))
+            .map(|img| encode_rgba(&img).map(|b| b.len()).unwrap_or(0))
             .sum::<usize>()
     });
     r.render_samples(s.iter().copied(), view, &Overlay::all(), |_, img| {

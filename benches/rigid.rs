@@ -1,7 +1,7 @@
 //! The rigid-body model's cost: 1 s of physical time at a 10 µs step (100 000 rapier steps), laws
 //! and trace included. Target: ≤ 0.33 s.
 //!
-//! `bare_scene_1s_at_10us` steps the same rapier scene ([`spinwing::rigid::Scene`]) with a user
+//! `bare_scene_1s_at_10us` steps the same rapier scene ([`spinwing::rigid::RapierScene`]) with a user
 //! torque set on each body every step and nothing else: the floor the model sits on. The gap
 //! between the two is what the laws, the ratchet's limit, the energy bookkeeping and the trace
 //! cost.
@@ -12,7 +12,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
 use spinwing::rigid::ratchet::RatchetLimit;
-use spinwing::rigid::{check, Scene};
+use spinwing::rigid::{check, RapierScene};
 use spinwing::robot::Robot;
 
 fn robot() -> Robot {
@@ -49,7 +49,7 @@ fn rigid_one_second(c: &mut Criterion) {
     let n_steps = (set.duration_ms / set.dt_ms).round() as usize;
     g.bench_function("bare_scene_1s_at_10us", |b| {
         b.iter(|| {
-            let mut scene = Scene::new(&inertias, &set, &ratchet);
+            let mut scene = RapierScene::new(&inertias, &set, &ratchet);
             let k = robot.laws.k_coil;
             for _ in 0..n_steps {
                 for &h in &scene.bodies {

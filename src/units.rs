@@ -24,13 +24,20 @@ pub fn per_ms_from_hz(hz: f64) -> f64 {
     hz / 1000.0
 }
 
-/// Standard gravity, mm/ms² (= 9.80665 m/s²): converts a force in mN to grams-force.
-pub const STANDARD_GRAVITY_MM_PER_MS2: f64 = 9.806_65e-3;
+/// Degrees per radian (180/π), the one degree constant: `rad * DEG_PER_RAD` is degrees.
+pub const DEG_PER_RAD: f64 = 180.0 / PI;
 
-/// Converts a force in mN to grams-force (mg·g₀ = 9.80665e-3 mN, so 1 gf = 9.80665 mN).
+/// Standard gravity g₀, m/s² (9.80665 by definition, CGPM 1901); numerically also mN per
+/// gram-force (1 gf = 1 g · g₀ = 9.80665 mN).
+pub const STANDARD_GRAVITY_M_PER_S2: f64 = 9.806_65;
+
+/// Standard gravity in house units, mm/ms² (= [`STANDARD_GRAVITY_M_PER_S2`] / 1000).
+pub const STANDARD_GRAVITY_MM_PER_MS2: f64 = STANDARD_GRAVITY_M_PER_S2 / 1000.0;
+
+/// Converts a force in mN to grams-force (1 gf = 9.80665 mN).
 #[must_use]
 pub fn grams_force_from_mn(force_mn: f64) -> f64 {
-    force_mn / 9.806_65
+    force_mn / STANDARD_GRAVITY_M_PER_S2
 }
 
 /// Converts a force in mN to milligrams-force.

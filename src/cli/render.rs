@@ -8,7 +8,7 @@ use image::RgbaImage;
 
 use super::args::{progress_bar, simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs};
 use spinwing::output::{ensure_dir, ensure_parent, write_bytes, OutputError};
-use spinwing::render::{overlay, CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
+use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
 use spinwing::trace::{Sample, Trace};
 
 /// Arguments of `render`.
@@ -361,7 +361,7 @@ pub fn contact_sheet(frames: &[RgbaImage], labels: &[String], columns: usize) ->
             i64::from(r * (th + band) + band),
         );
         if let Some(l) = labels.get(i) {
-            overlay::draw_text(
+            spinwing::render::canvas::draw_text(
                 &mut sheet,
                 (c * tw) as f32 + px * 0.4,
                 (r * (th + band)) as f32 + px * 0.25,

@@ -26,7 +26,7 @@ impl Default for OverlayStyle {
     }
 }
 
-const DEG: f64 = 180.0 / std::f64::consts::PI;
+use crate::units::DEG_PER_RAD as DEG;
 
 /// One plotted channel: title, y-axis label, value, and how the whole-run column condenses it
 /// per coil cycle (at 250 Hz a raw 2 s trace is a solid band).

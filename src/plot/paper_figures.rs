@@ -9,7 +9,7 @@ use crate::units::rev_per_s_from_rad_per_ms;
 /// last three coil cycles (right).
 #[must_use]
 pub fn fig5_dynamics(trace: &Trace) -> Figure {
-    let deg = 180.0 / std::f64::consts::PI;
+    let deg = crate::units::DEG_PER_RAD;
     let s = &trace.samples;
     let t_end = trace.end_time() / 1000.0;
     let zoom = (t_end - 3.0 * trace.coil_period_ms() / 1000.0).max(0.0);

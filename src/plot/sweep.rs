@@ -1,6 +1,7 @@
 //! Plots of a sweep: resonance curve, lift against power with g/W iso-lines, and a heatmap.
 
 use super::{colors, register_font, Figure, Panel, PlotError, Series};
+use crate::units::STANDARD_GRAVITY_M_PER_S2;
 use plotters::prelude::*;
 
 const PALETTE: [RGBColor; 10] = [
@@ -76,7 +77,7 @@ pub fn lift_vs_power(points: &[(f64, f64)]) -> Figure {
             label: format!("{gw} g/W"),
             color: viridis(0.15 + 0.18 * i as f64),
             // lift[mN] = g/W · P[W] · 9.80665 mN/g
-            points: vec![(0.0, 0.0), (pmax, gw * pmax / 1000.0 * 9.806_65)],
+            points: vec![(0.0, 0.0), (pmax, gw * pmax / 1000.0 * STANDARD_GRAVITY_M_PER_S2)],
         })
         .collect();
     let lmax = points.iter().map(|p| p.1).fold(0.1, f64::max) * 1.15;

@@ -45,6 +45,24 @@ impl Camera {
     }
 }
 
+/// Projects a world point to pixel coordinates (x right, y down) of a `width`×`height` image
+/// through `clip_from_world`; `None` behind the camera. The one clip-to-pixel projection.
+#[must_use]
+pub fn project_to_pixel(
+    clip_from_world: &Mat4,
+    world: Vec3,
+    width: f32,
+    height: f32,
+) -> Option<(f32, f32)> {
+    let c = *clip_from_world * world.extend(1.0);
+    (c.w > 0.0).then(|| {
+        (
+            (c.x / c.w * 0.5 + 0.5) * width,
+            (0.5 - c.y / c.w * 0.5) * height,
+        )
+    })
+}
+
 /// The named camera presets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CameraPreset {

@@ -15,14 +15,21 @@
 //! image.save("ratchet.png").unwrap();
 //! ```
 
+mod adapter;
+mod annotate;
+mod background;
 mod camera;
-pub mod overlay;
+pub mod canvas;
+mod error;
+mod frame;
+mod readback;
 mod renderer;
 pub mod shaders;
+mod uniforms;
 
-pub use self::camera::{explode_offset, Camera, CameraPreset, View};
-pub use self::overlay::Timeline;
-pub use self::renderer::{
-    encode_png, Backend, Frame, Overlay, RenderError, RenderOptions, Renderer, APT_HINT,
-    ENGAGED_TINT, FREE_TINT,
-};
+pub use self::adapter::{Backend, APT_HINT};
+pub use self::camera::{explode_offset, project_to_pixel, Camera, CameraPreset, View};
+pub use self::canvas::Timeline;
+pub use self::error::RenderError;
+pub use self::frame::{Frame, Overlay, RenderOptions, ENGAGED_TINT, FREE_TINT};
+pub use self::renderer::Renderer;

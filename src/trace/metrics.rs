@@ -135,7 +135,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let first = trace.at(t_start);
     let last = s[s.len() - 1];
     let dt = (last.t - first.t).max(1e-12);
-    let deg = 180.0_f64 / std::f64::consts::PI;
+    let deg = crate::units::DEG_PER_RAD;
 
     // Coil zero crossings (upward) → frequency and phase relative to the drive.
     let mut crossings = Vec::new();

@@ -101,7 +101,7 @@ pub struct Column {
     pub get: fn(&Sample) -> f64,
 }
 
-const DEG: f64 = 180.0 / std::f64::consts::PI;
+use crate::units::DEG_PER_RAD as DEG;
 
 /// The CSV columns, in order. Angles in degrees, speeds in rev/s, the rest in house units.
 pub const COLUMNS: &[Column] = &[

@@ -2,14 +2,14 @@
 //! over the video's window with a moving cursor. The curves are drawn once; each frame copies
 //! them and adds the cursor and the current values.
 
-use crate::render::overlay::{draw_line, draw_text, fill_rect};
+use crate::render::canvas::{draw_line, draw_text, fill_rect};
 use crate::trace::{Sample, Trace};
 use crate::units::rev_per_s_from_rad_per_ms;
 use image::RgbaImage;
 
 type Channel = (&'static str, fn(&Sample) -> f64, [u8; 4]);
 
-const DEG: f64 = 180.0 / std::f64::consts::PI;
+use crate::units::DEG_PER_RAD as DEG;
 const CHANNELS: [Channel; 4] = [
     ("θ_con (°)", |s| s.theta_con * DEG, [40, 160, 40, 255]),
     ("engaged", |s| s.engaged, [200, 60, 40, 255]),

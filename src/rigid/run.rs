@@ -1,11 +1,5 @@
-//! The robot in rapier3d (f64): four bodies, revolute joints, springs and laws as user torques.
-//!
-//! Frame: the robot frame of [`crate::geometry::part_geometry`] — the spin axis is +z pointing
-//! down the robot (wings → base), so every angle about +z is "anticlockwise seen from below" of
-//! the paper, the sign convention of [`crate::trace::Sample`]; gravity is +z (the robot stands
-//! on its base with its spin axis vertical). Bodies are placed where the part geometry puts them;
-//! gravity pulls along the axis, on bodies whose centres of mass lie on it, so it loads the
-//! joints and never the spin.
+//! The step loop of the rigid model: user torques from the shared laws, one rapier step, the
+//! ratchet's limit, energies and the trace.
 //!
 //! Per step (symplectic Euler, `num_solver_iterations = 1`, DESIGN §7):
 //! 1. read angles (`2·atan2(q.z, q.w)`, unwrapped, accumulated step by step with
@@ -24,150 +18,18 @@
 //! measured as the constraint's work (ΔE_kinetic − Σ user-torque work, per step) in
 //! [`RigidDiagnostics::e_ratchet_uj`] and deliberately left out of `e_loss`: it shows in the
 //! ledger's residual, which therefore checks that it stays small.
-//!
-//! The shaft's inertia is the one physical difference from the reduced model (whose shaft is
-//! massless, §II-F): at each release the shaft leaves the ring at the ring's speed and rings on
-//! the steel spring, and the ring catches its backswings (brief "chatter" engagements). Both
-//! models agree as the inertia falls (`rigid.shaft_inertia_mg_mm2`: 1.0 → f_wing −2.5 %,
-//! 0.05 → −0.06 %); the Table III shaft (6.86 mg·mm²) rings at ≈ 745 Hz and costs ≈ 20 %.
 
-use super::bodies::BodyInertias;
 use super::ratchet::RatchetLimit;
+use super::scene::RapierScene;
+use super::settings::{check, RigidError, RigidSettings};
+use super::{ROTOR, SHAFT, WINGS};
 use crate::geometry::PartGeometry;
-use crate::laws::{CoilOutOfRange, Laws};
+use crate::laws::Laws;
 use crate::params::RobotFile;
 use crate::trace::{ModelKind, Sample, Trace};
-use crate::units::STANDARD_GRAVITY_MM_PER_MS2;
 use glam::{DQuat, DVec3};
 use rapier3d_f64::prelude::*;
-use std::f64::consts::TAU;
 
-/// Why the rigid-body model would not run, or stopped.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum RigidError {
-    /// A setting makes the rigid model unusable; found before any step is taken.
-    #[error("key `{key}` = {value}: {reason}")]
-    Invalid {
-        /// Dotted key path in the robot file.
-        key: String,
-        /// The value found.
-        value: String,
-        /// What is wrong, and what would work.
-        reason: String,
-    },
-    /// The coil swung past the end of the B(y) table.
-    #[error(transparent)]
-    CoilOutOfRange(#[from] CoilOutOfRange),
-    /// The state became non-finite (a step far too large for the parameters).
-    #[error("the rigid-body state became non-finite at t = {t_ms:.3} ms; lower simulation.rigid_step_us")]
-    NonFinite {
-        /// When.
-        t_ms: f64,
-    },
-}
-
-impl crate::InputError for RigidError {
-    fn is_input_error(&self) -> bool {
-        // Each follows from the robot's parameters or the step the user chose.
-        true
-    }
-}
-
-/// Settings of one rigid run (defaults from the robot file).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RigidSettings {
-    /// Simulated time, ms.
-    pub duration_ms: f64,
-    /// Time step, ms.
-    pub dt_ms: f64,
-    /// Interval between trace samples, ms.
-    pub sample_interval_ms: f64,
-    /// Initial coil angle, rad.
-    pub initial_coil_angle: f64,
-    /// Apply the Lorentz torque (off: the free titanium-spring oscillator).
-    pub drive: bool,
-    /// Couple ring and shaft through the ratchet (off: the rotor swings alone).
-    pub ratchet: bool,
-}
-
-impl RigidSettings {
-    /// The settings the robot file's `[simulation]` asks for.
-    #[must_use]
-    pub fn from_file(file: &RobotFile) -> Self {
-        let s = &file.simulation;
-        Self {
-            duration_ms: s.duration_ms(),
-            dt_ms: s.rigid_step_ms(),
-            sample_interval_ms: s.sample_interval_ms(),
-            initial_coil_angle: s.initial_coil_angle(),
-            drive: true,
-            ratchet: true,
-        }
-    }
-}
-
-/// Checks that the step resolves every spring mode and the run has at least one step; returns
-/// the inertias the model will use.
-pub fn check(
-    f: &RobotFile,
-    l: &Laws,
-    g: &PartGeometry,
-    set: &RigidSettings,
-) -> Result<BodyInertias, RigidError> {
-    let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
-        key: key.into(),
-        value: value.to_string(),
-        reason,
-    };
-    let step_us = set.dt_ms * 1000.0;
-    if !(set.dt_ms.is_finite() && set.dt_ms > 0.0) {
-        return Err(invalid(
-            "simulation.rigid_step_us",
-            step_us,
-            "must be a finite number > 0".into(),
-        ));
-    }
-    if !(set.duration_ms.is_finite() && set.duration_ms >= set.dt_ms) {
-        return Err(invalid(
-            "simulation.duration_s",
-            set.duration_ms / 1000.0,
-            format!("must cover at least one rigid step ({step_us} µs)"),
-        ));
-    }
-    if !(set.sample_interval_ms.is_finite() && set.sample_interval_ms > 0.0) {
-        return Err(invalid(
-            "simulation.output_rate_hz",
-            1000.0 / set.sample_interval_ms,
-            "must be a finite number > 0".into(),
-        ));
-    }
-    let b = BodyInertias::new(f, l, g);
-    // Spring modes: the rotor on the titanium spring, and the shaft on the steel spring against
-    // the wings (reduced inertia; the mode that remains when the ratchet is free).
-    let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
-    let modes = [
-        ("titanium spring on the coil rotor", b.izz[0], l.k_coil),
-        ("steel spring on the ratchet shaft", i_shaft, l.k_con),
-    ];
-    let n_min = f.rigid.min_steps_per_spring_period;
-    for (what, inertia, k) in modes {
-        let period = TAU * (inertia / k).sqrt();
-        if set.dt_ms > period / n_min {
-            return Err(invalid(
-                "simulation.rigid_step_us",
-                step_us,
-                format!(
-                    "too large for the {what} (period {:.1} µs): the step must be at most 1/{n_min} \
-                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {:.3} µs",
-                    period * 1000.0,
-                    period * 1000.0 / n_min
-                ),
-            ));
-        }
-    }
-    Ok(b)
-}
 
 /// What a rigid run measures besides its trace: how well the joints held the spin axis, and the
 /// energy the ratchet's constraint absorbed.
@@ -213,9 +75,6 @@ struct State {
     t_engaged: f64,
 }
 
-const ROTOR: usize = 0;
-const SHAFT: usize = 1;
-const WINGS: usize = 2;
 
 fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
     let theta_con = s.theta[SHAFT] - s.theta[WINGS];
@@ -262,72 +121,6 @@ fn spin_increment(a: DQuat, b: DQuat) -> f64 {
     }
 }
 
-/// The rapier scene of the robot, before any step: a fixed support base, the three moving bodies
-/// on revolute joints about z, and the ratchet's limit joint between ring and shaft.
-pub struct Scene {
-    /// The world, with the integration parameters the model needs.
-    pub world: PhysicsWorld,
-    /// Rotor (coil, dead coil and ring), ratchet shaft, wing assembly.
-    pub bodies: [RigidBodyHandle; 3],
-    /// The ring→shaft limit joint (absent when `RigidSettings::ratchet` is off).
-    pub ratchet: Option<ImpulseJointHandle>,
-}
-
-impl Scene {
-    /// Builds the scene with the rotor at `set.initial_coil_angle` and the ratchet in contact.
-    #[must_use]
-    pub fn new(inertias: &BodyInertias, set: &RigidSettings, ratchet: &RatchetLimit) -> Self {
-        let mut world = PhysicsWorld::new();
-        // The robot frame's +z points down the robot.
-        world.gravity = DVec3::new(0.0, 0.0, STANDARD_GRAVITY_MM_PER_MS2);
-        let ip = &mut world.integration_parameters;
-        ip.dt = set.dt_ms;
-        // Symplectic Euler: the only setting in which user-torque springs conserve energy
-        // (DESIGN §7).
-        ip.num_solver_iterations = 1;
-        ip.length_unit = 1.0;
-        // No colliders, so nothing for CCD to do; 0 also skips its per-body fast-motion checks.
-        ip.max_ccd_substeps = 0;
-
-        let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
-        let dynamic = |mp: MassProperties, angle: f64| {
-            RigidBodyBuilder::dynamic()
-                .rotation(DVec3::new(0.0, 0.0, angle))
-                .additional_mass_properties(mp)
-                .can_sleep(false)
-                .build()
-        };
-        let bodies = [
-            world
-                .bodies
-                .insert(dynamic(inertias.rotor, set.initial_coil_angle)),
-            world.bodies.insert(dynamic(inertias.shaft, 0.0)),
-            world.bodies.insert(dynamic(inertias.wings, 0.0)),
-        ];
-        for &b in &bodies {
-            let joint = RevoluteJointBuilder::new(DVec3::Z).build();
-            world.impulse_joints.insert(base, b, joint, true);
-        }
-        // Ring (on the rotor) → shaft: only the spin axis is constrained, by the moving limit;
-        // the base revolutes hold the rest, so the loop has no redundant rows.
-        let ratchet = set.ratchet.then(|| {
-            let joint = GenericJointBuilder::new(JointAxesMask::empty())
-                .local_axis1(DVec3::Z)
-                .local_axis2(DVec3::Z)
-                .limits(JointAxis::AngX, ratchet.joint_limits())
-                .build();
-            world
-                .impulse_joints
-                .insert(bodies[ROTOR], bodies[SHAFT], joint, true)
-        });
-        Self {
-            world,
-            bodies,
-            ratchet,
-        }
-    }
-}
-
 /// Simulates the robot file `f` with its laws `l` and settings `set`, calling `progress` with the
 /// fraction done now and then. The trace's `robot` name is left empty for the caller
 /// ([`crate::robot::Robot`]) to fill.
@@ -345,11 +138,11 @@ pub fn simulate(
 
     let theta0 = set.initial_coil_angle;
     let mut ratchet = RatchetLimit::new(f.ratchet.kind, g.catches_per_turn(), -theta0);
-    let Scene {
+    let RapierScene {
         mut world,
         bodies: h,
         ratchet: ratchet_joint,
-    } = Scene::new(&inertias, set, &ratchet);
+    } = RapierScene::new(&inertias, set, &ratchet);
     let n_steps = (set.duration_ms / dt).round().max(1.0) as u64;
     let t_end = n_steps as f64 * dt;
     let n_samples = (t_end / set.sample_interval_ms + 1e-9).floor() as usize + 1;
@@ -534,7 +327,7 @@ pub fn simulate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
+    use std::f64::consts::{PI, TAU};
 
     #[test]
     fn spin_increment_is_the_wrapped_difference_of_atan2_angles() {

@@ -1,0 +1,173 @@
+//! The 2-D annotations drawn into a frame after readback: background, part labels, the spin-sense
+//! arrow, HUD, caption and timeline (CPU only, on the post-processing thread).
+
+use glam::Vec3;
+use image::RgbaImage;
+
+use super::camera::{explode_offset, project_to_pixel};
+use super::canvas;
+use super::error::RenderError;
+use super::frame::Frame;
+use super::readback::Readback;
+use super::renderer::Renderer;
+use crate::geometry::Part;
+
+impl Renderer {
+    /// Puts the background under the robot and draws the 2-D overlays (CPU only).
+    pub(super) fn post_process(&self, r: Readback) -> Result<RgbaImage, RenderError> {
+        let t = &self.targets;
+        let mut pixels = r.pixels;
+        self.background.composite(&mut pixels, t.width as usize);
+        let mut img = RgbaImage::from_raw(t.width, t.height, pixels)
+            .ok_or_else(|| RenderError::Readback("image buffer size mismatch".into()))?;
+        self.draw_2d(&mut img, &r.frame);
+        Ok(img)
+    }
+
+    /// Draws labels, HUD, caption and timeline.
+    fn draw_2d(&self, img: &mut RgbaImage, frame: &Frame) {
+        let (w, h) = (img.width() as f32, img.height() as f32);
+        let px = (h / 36.0).clamp(9.0, 22.0);
+        if frame.view.labels {
+            let items = self.label_anchors(frame);
+            canvas::draw_labels(img, &items, px * 0.9);
+        }
+        if frame.view.spin_arrow {
+            self.draw_spin_arrow(img, frame, px);
+        }
+        if frame.overlay.hud {
+            canvas::text_panel(
+                img,
+                px * 0.5,
+                px * 0.5,
+                px,
+                &canvas::hud_lines(&frame.sample),
+            );
+        }
+        if let Some(c) = &frame.overlay.caption {
+            let cw = canvas::text_width(c, px) + px;
+            canvas::text_panel(
+                img,
+                w - cw - px * 0.5,
+                px * 0.5,
+                px,
+                std::slice::from_ref(c),
+            );
+        }
+        if let Some(tl) = &frame.overlay.timeline {
+            tl.draw(img, (h * 0.12).clamp(24.0, 90.0) as u32);
+        }
+    }
+
+    /// Draws an arc with an arrowhead at 0.6 R, from just ahead of the first wing
+    /// towards +θ: on screen it turns the way the wings do.
+    fn draw_spin_arrow(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let wing_center = self.geometry.wings.center as f32;
+        let r = self.geometry.wings.tip_radius as f32 * 0.6;
+        let a0 = Self::body_angles(&frame.sample)[3] + 0.35;
+        let project = |a: f32| {
+            let p = Vec3::new(r * a.cos(), r * a.sin(), -wing_center);
+            project_to_pixel(&clip_from_world, p, w, h)
+        };
+        let color = [255, 214, 60, 255];
+        let n = 48;
+        let Some(pts) = (0..=n)
+            .map(|i| project(a0 + 1.6 * i as f32 / n as f32))
+            .collect::<Option<Vec<(f32, f32)>>>()
+        else {
+            // Part of the arc is behind the camera: no arrow.
+            return;
+        };
+        for pair in pts.windows(2) {
+            for d in [-1.0, 0.0, 1.0] {
+                canvas::draw_line(
+                    img,
+                    (pair[0].0 + d, pair[0].1),
+                    (pair[1].0 + d, pair[1].1),
+                    color,
+                );
+                canvas::draw_line(
+                    img,
+                    (pair[0].0, pair[0].1 + d),
+                    (pair[1].0, pair[1].1 + d),
+                    color,
+                );
+            }
+        }
+        // Arrowhead: two strokes back from the tip, either side of the path.
+        let (tip, back) = (pts[n], pts[n - 4]);
+        let (dx, dy) = (tip.0 - back.0, tip.1 - back.1);
+        let len = (dx * dx + dy * dy).sqrt().max(1e-3);
+        let (ux, uy) = (dx / len, dy / len);
+        let s = px * 1.2;
+        for side in [-1.0f32, 1.0] {
+            let end = (
+                tip.0 - s * ux + side * 0.6 * s * uy,
+                tip.1 - s * uy - side * 0.6 * s * ux,
+            );
+            for d in [-1.0, 0.0, 1.0] {
+                canvas::draw_line(img, (tip.0 + d, tip.1), (end.0 + d, end.1), color);
+            }
+        }
+        let mid = pts[n / 2];
+        // Beside the middle of the arc, on its outer side (away from the hub).
+        let Some(hub) = project_to_pixel(&clip_from_world, Vec3::new(0.0, 0.0, -wing_center), w, h)
+        else {
+            return;
+        };
+        let (ox, oy) = (mid.0 - hub.0, mid.1 - hub.1);
+        let on = (ox * ox + oy * oy).sqrt().max(1e-3);
+        let (lx, ly) = (mid.0 + ox / on * px * 1.2, mid.1 + oy / on * px * 1.2);
+        canvas::draw_text(img, lx - px, ly - px * 0.5, px, color, "ω_wing");
+    }
+
+    /// For each visible part with a label, the rightmost on-screen point of the part, in pixels.
+    fn label_anchors(&self, frame: &Frame) -> Vec<(String, (f32, f32))> {
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let angles = Self::body_angles(&frame.sample);
+        let mut out = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for part in Part::ALL {
+            if frame.view.hidden.contains(&part) {
+                continue;
+            }
+            let label = &self.mesh.labels[part as usize];
+            // One label per distinct name unless the parts are apart (e.g. the two Kapton tubes).
+            if !seen.insert(label.clone()) && !frame.view.explode {
+                continue;
+            }
+            let (b0, _) = part.bodies();
+            let a = angles[b0 as usize];
+            let (sa, ca) = a.sin_cos();
+            let dz = if frame.view.explode {
+                -explode_offset(part)
+            } else {
+                0.0
+            };
+            let mut best: Option<(f32, f32)> = None;
+            for v in self.mesh.part_vertices(part) {
+                let p = v.position;
+                let world = Vec3::new(ca * p[0] - sa * p[1], sa * p[0] + ca * p[1], p[2] + dz);
+                let Some((x, y)) = project_to_pixel(&clip_from_world, world, w, h) else {
+                    continue;
+                };
+                if x < 0.0 || y < 0.0 || x >= w * 0.66 || y >= h {
+                    continue;
+                }
+                if best.is_none_or(|b| x > b.0) {
+                    best = Some((x, y));
+                }
+            }
+            if let Some(b) = best {
+                out.push((label.clone(), b));
+            }
+        }
+        out
+    }
+
+}

@@ -1,0 +1,53 @@
+//! Why rendering failed, and which failures the user's input caused.
+
+use super::adapter::APT_HINT;
+
+/// Why rendering failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// No graphics adapter for the requested backend.
+    #[error(
+        "no graphics adapter for backend `{backend}` ({detail}); on a machine without a GPU, \
+         install Mesa's CPU drivers: {APT_HINT}"
+    )]
+    NoAdapter {
+        /// The backend asked for.
+        backend: String,
+        /// What was found instead.
+        detail: String,
+    },
+    /// A backend name that does not exist.
+    #[error("unknown backend `{0}`: expected auto, vulkan, gl, metal or dx12")]
+    UnknownBackend(String),
+    /// An image size out of range.
+    #[error("image size {width}×{height} is out of range: each side must be 1 to {max} pixels")]
+    BadSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The adapter's limit.
+        max: u32,
+    },
+    /// The device could not be created or was lost.
+    #[error("graphics device error: {0}")]
+    Device(String),
+    /// Reading the image back failed.
+    #[error("reading the frame back failed: {0}")]
+    Readback(String),
+    /// The frame consumer of [`Renderer::render_stream`] failed.
+    #[error("frame consumer failed: {0}")]
+    Sink(Box<dyn std::error::Error + Send + Sync>),
+}
+
+impl crate::InputError for RenderError {
+    /// The user's input caused this when there is no adapter for the asked backend, the backend
+    /// is unknown, or the size is out of range.
+    fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            Self::NoAdapter { .. } | Self::UnknownBackend(_) | Self::BadSize { .. }
+        )
+    }
+}

@@ -1,0 +1,135 @@
+//! The rigid model's settings, and the checks that refuse a run before any step is taken.
+
+use std::f64::consts::TAU;
+
+use super::bodies::BodyInertias;
+use crate::geometry::PartGeometry;
+use crate::laws::{CoilOutOfRange, Laws};
+use crate::params::RobotFile;
+
+/// Why the rigid-body model would not run, or stopped.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RigidError {
+    /// A setting makes the rigid model unusable; found before any step is taken.
+    #[error("key `{key}` = {value}: {reason}")]
+    Invalid {
+        /// Dotted key path in the robot file.
+        key: String,
+        /// The value found.
+        value: String,
+        /// What is wrong, and what would work.
+        reason: String,
+    },
+    /// The coil swung past the end of the B(y) table.
+    #[error(transparent)]
+    CoilOutOfRange(#[from] CoilOutOfRange),
+    /// The state became non-finite (a step far too large for the parameters).
+    #[error("the rigid-body state became non-finite at t = {t_ms:.3} ms; lower simulation.rigid_step_us")]
+    NonFinite {
+        /// When.
+        t_ms: f64,
+    },
+}
+
+impl crate::InputError for RigidError {
+    fn is_input_error(&self) -> bool {
+        // Each follows from the robot's parameters or the step the user chose.
+        true
+    }
+}
+
+/// Settings of one rigid run (defaults from the robot file).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidSettings {
+    /// Simulated time, ms.
+    pub duration_ms: f64,
+    /// Time step, ms.
+    pub dt_ms: f64,
+    /// Interval between trace samples, ms.
+    pub sample_interval_ms: f64,
+    /// Initial coil angle, rad.
+    pub initial_coil_angle: f64,
+    /// Apply the Lorentz torque (off: the free titanium-spring oscillator).
+    pub drive: bool,
+    /// Couple ring and shaft through the ratchet (off: the rotor swings alone).
+    pub ratchet: bool,
+}
+
+impl RigidSettings {
+    /// The settings the robot file's `[simulation]` asks for.
+    #[must_use]
+    pub fn from_file(file: &RobotFile) -> Self {
+        let s = &file.simulation;
+        Self {
+            duration_ms: s.duration_ms(),
+            dt_ms: s.rigid_step_ms(),
+            sample_interval_ms: s.sample_interval_ms(),
+            initial_coil_angle: s.initial_coil_angle(),
+            drive: true,
+            ratchet: true,
+        }
+    }
+}
+
+/// Checks that the step resolves every spring mode and the run has at least one step; returns
+/// the inertias the model will use.
+pub fn check(
+    f: &RobotFile,
+    l: &Laws,
+    g: &PartGeometry,
+    set: &RigidSettings,
+) -> Result<BodyInertias, RigidError> {
+    let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
+        key: key.into(),
+        value: value.to_string(),
+        reason,
+    };
+    let step_us = set.dt_ms * 1000.0;
+    if !(set.dt_ms.is_finite() && set.dt_ms > 0.0) {
+        return Err(invalid(
+            "simulation.rigid_step_us",
+            step_us,
+            "must be a finite number > 0".into(),
+        ));
+    }
+    if !(set.duration_ms.is_finite() && set.duration_ms >= set.dt_ms) {
+        return Err(invalid(
+            "simulation.duration_s",
+            set.duration_ms / 1000.0,
+            format!("must cover at least one rigid step ({step_us} µs)"),
+        ));
+    }
+    if !(set.sample_interval_ms.is_finite() && set.sample_interval_ms > 0.0) {
+        return Err(invalid(
+            "simulation.output_rate_hz",
+            1000.0 / set.sample_interval_ms,
+            "must be a finite number > 0".into(),
+        ));
+    }
+    let b = BodyInertias::new(f, l, g);
+    // Spring modes: the rotor on the titanium spring, and the shaft on the steel spring against
+    // the wings (reduced inertia; the mode that remains when the ratchet is free).
+    let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
+    let modes = [
+        ("titanium spring on the coil rotor", b.izz[0], l.k_coil),
+        ("steel spring on the ratchet shaft", i_shaft, l.k_con),
+    ];
+    let n_min = f.rigid.min_steps_per_spring_period;
+    for (what, inertia, k) in modes {
+        let period = TAU * (inertia / k).sqrt();
+        if set.dt_ms > period / n_min {
+            return Err(invalid(
+                "simulation.rigid_step_us",
+                step_us,
+                format!(
+                    "too large for the {what} (period {:.1} µs): the step must be at most 1/{n_min} \
+                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {:.3} µs",
+                    period * 1000.0,
+                    period * 1000.0 / n_min
+                ),
+            ));
+        }
+    }
+    Ok(b)
+}
