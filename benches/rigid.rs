@@ -50,7 +50,7 @@ fn rigid_one_second(c: &mut Criterion) {
     g.bench_function("bare_scene_1s_at_10us", |b| {
         b.iter(|| {
             let mut scene = RapierScene::new(&inertias, &set, &ratchet);
-            let k = robot.laws.k_coil;
+            let k = robot.laws.titanium_spring.stiffness;
             for _ in 0..n_steps {
                 for &h in &scene.bodies {
                     if let Some(rb) = scene.world.bodies.get_mut(h) {

@@ -262,7 +262,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "k_con after gluing",
         "§II-F",
         "150 µN·m (2 × 75)".into(),
-        format!("{:.0} µN·m/rad", l.k_con),
+        format!("{:.0} µN·m/rad", l.steel_spring.stiffness),
         Verdict::Match,
         "",
     );

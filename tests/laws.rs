@@ -1,6 +1,9 @@
-//! The shared laws against the paper's own numbers (§II-A, §II-B, §II-D).
+//! The shared laws against the paper's own numbers (§II-A, §II-B, §II-D) and against what the
+//! models do with them: each test compares with a number the code did not produce (the paper's,
+//! an independent computation, or a relation between two channels the models integrate apart).
 
 use spinwing::robot::Robot;
+use spinwing::trace::{ModelKind, Trace};
 use spinwing::units::rad_per_ms_from_rev_per_s;
 
 fn robot() -> Robot {
@@ -12,10 +15,15 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
+fn reduced(r: &Robot) -> Trace {
+    r.simulate(ModelKind::Reduced, &mut |_| {}).unwrap()
+}
+
 #[test]
 fn aero_matches_paper_at_47_rev_s() {
     //! Eq. (1)–(4) at f_wing = 47 rev/s: F_L 1.40 mN, F_D 1.04 mN, P_aero 2.81 mW (±1 %; the paper
-    //! prints them rounded to 1.4 / 1.0 / 2.8, the ±1 % targets are the unrounded values).
+    //! prints them rounded to 1.4 / 1.0 / 2.8, the ±1 % targets are the unrounded values), and the
+    //! drag factor of Eq. (12) is DESIGN.md §7's independently computed 109.3 µN·m·ms².
     let l = robot().laws;
     let w = rad_per_ms_from_rev_per_s(47.0);
     assert!(rel(l.aero.lift(w), 1.40) < 0.01, "F_L {}", l.aero.lift(w));
@@ -29,23 +37,28 @@ fn aero_matches_paper_at_47_rev_s() {
         "P_aero {}",
         l.aero.power(w)
     );
-    // Eq. (12): b·ω² = p̂R·F_D, and DESIGN.md §7's 109.3 µN·m·ms².
-    assert!(
-        rel(
-            l.aero.b * w * w,
-            l.aero.pressure_radius * l.aero.drag_force(w)
-        ) < 1e-12
-    );
     assert!(rel(l.aero.b, 109.3) < 0.001, "b {}", l.aero.b);
 }
 
 #[test]
-fn flywheel_kinetic_energy_is_233_uj() {
-    //! §II-D: E_kinetic = ½·I_wing·(2π·47)² = 233 µJ (±1 µJ).
-    let l = robot().laws;
-    let w = rad_per_ms_from_rev_per_s(47.0);
-    let e = 0.5 * l.i_wing * w * w;
-    assert!((e - 233.0).abs() < 1.0, "E_kinetic {e}");
+fn flywheel_stores_233_uj_at_47_rev_s() {
+    //! §II-D: ½·I_wing·(2π·47 rev/s)² = 233 µJ. The reduced model's kinetic-energy channel, read
+    //! at steady state where the coil turns round (ω_coil ≈ 0, so all of it is the wings'), scaled
+    //! from the model's own wing speed to 47 rev/s, gives the paper's number (±1 µJ of rounding;
+    //! the channel is the model's, not this test's arithmetic).
+    let r = robot();
+    let t = reduced(&r);
+    let s = t
+        .samples
+        .iter()
+        .filter(|s| s.t > 1500.0)
+        .min_by(|a, b| a.omega_coil.abs().total_cmp(&b.omega_coil.abs()))
+        .unwrap();
+    let coil = 0.5 * r.laws.i_coil * s.omega_coil * s.omega_coil;
+    let f = spinwing::units::rev_per_s_from_rad_per_ms(s.omega_wing);
+    let e47 = (s.e_kinetic - coil) * (47.0 / f).powi(2);
+    assert!(coil < 1e-3 * s.e_kinetic, "the coil is turning round");
+    assert!((e47 - 233.0).abs() < 1.0, "E_kinetic at 47 rev/s: {e47} µJ");
 }
 
 #[test]
@@ -73,42 +86,86 @@ fn coupling_from_geometry_matches_the_independent_check() {
 fn prescribed_kinematics_after_calibration() {
     //! §II-B: y = 1.8 mm·sin 2π·250t, ±2.75 V: after fitting the one B scale, P_mech = 8.80 mW
     //! (±0.5 %), and P_heat, P_net come out near the paper's 51 and 59.8 mW (48–52, 57–61: no
-    //! B(y) gives all three together for a square drive, DESIGN.md §7).
+    //! B(y) gives all three together for a square drive, DESIGN.md §7); the fitted factor is the
+    //! independent check's ≈ 0.89 (±2 %: a different quadrature).
     let r = robot();
     let p = r.laws.prescribed;
     assert!(rel(p.p_mech, 8.80) < 0.005, "P_mech {}", p.p_mech);
     assert!((48.0..=52.0).contains(&p.p_heat), "P_heat {}", p.p_heat);
     assert!((57.0..=61.0).contains(&p.p_net), "P_net {}", p.p_net);
-    // The fitted factor: ≈ 0.89 by the independent check (±2 %: a different quadrature).
     let s = r.laws.actuator.coupling.scale();
     assert!(rel(s, 0.89) < 0.02, "scale {s}");
-    // Eq. (9): P_net = P_mech + P_heat.
-    assert!(rel(p.p_net, p.p_mech + p.p_heat) < 1e-12);
 }
 
 #[test]
-fn loss_torque_drains_6_mw_at_47_rev_s_and_sticks_at_rest() {
-    //! §II-B/§II-F: τ_losses drains 6 mW at 47 rev/s; at rest it holds the wheel against any
-    //! smaller torque instead of spinning it backwards.
-    let l = robot().laws;
-    let w = rad_per_ms_from_rev_per_s(47.0);
-    assert!(rel(l.losses.power(w), 6.0) < 1e-12);
-    assert!(l.losses.sticks(0.99 * l.losses.torque));
-    assert!(!l.losses.sticks(1.01 * l.losses.torque));
-    assert_eq!(l.losses.moving_torque(0.0), 0.0);
-    assert!(l.losses.moving_torque(w) < 0.0);
-}
-
-#[test]
-fn ratchet_law_is_one_way() {
-    //! Eq. (13): θ_con evolves iff θ_con > 0 or ω_coil > ω_wing.
-    use spinwing::laws::RatchetState;
-    assert_eq!(RatchetState::from_law(0.0, 0.3, 0.2), RatchetState::Engaged);
-    assert_eq!(RatchetState::from_law(0.0, 0.1, 0.2), RatchetState::Free);
-    assert_eq!(
-        RatchetState::from_law(0.01, 0.1, 0.2),
-        RatchetState::Engaged
+fn the_loss_torque_drains_6_mw_at_47_rev_s() {
+    //! §II-B/§II-F: τ_losses drains 6 mW at 47 rev/s, so a constant torque drains 6·f/47 mW at the
+    //! model's steady mean speed f. The loss power is the model's integrated loss energy over the
+    //! steady window; the speed comes from the wing angle advanced. ±1e-6: the two are integrated
+    //! by different quadratures of the same step.
+    let r = robot();
+    let m = r.metrics(&reduced(&r));
+    let expected = 6.0 * m.f_wing_rev_s / 47.0;
+    assert!(
+        rel(m.p_loss_mw, expected) < 1e-6,
+        "P_loss {} vs {expected}",
+        m.p_loss_mw
     );
-    assert_eq!(RatchetState::Free.theta_con_rate(0.5, 0.2), 0.0);
-    assert!((RatchetState::Engaged.theta_con_rate(0.5, 0.2) - 0.3).abs() < 1e-15);
+}
+
+#[test]
+fn the_stick_rule_holds_the_wings_of_a_robot_that_does_not_spin() {
+    //! The printed robot's coil stays near its 0.1° start (README "Calibration"): the steel
+    //! spring never pushes the wings harder than τ_losses. Both models' shared stick rule must
+    //! then hold them at exactly zero speed; without it, the constant loss torque would drive
+    //! them backwards.
+    let r = Robot::load("printed", &["simulation.duration_s=0.3".into()]).unwrap();
+    for model in [ModelKind::Reduced, ModelKind::Rigid] {
+        let t = r.simulate(model, &mut |_| {}).unwrap();
+        let worst = t
+            .samples
+            .iter()
+            .map(|s| s.omega_wing.abs())
+            .fold(0.0, f64::max);
+        let theta = t.samples.last().unwrap().theta_wing;
+        println!("{model}: |ω_wing| ≤ {worst:e} rad/ms, θ_wing(end) = {theta:e} rad");
+        assert_eq!(worst, 0.0, "{model}: the wings moved");
+    }
+}
+
+#[test]
+fn the_reduced_model_obeys_the_ratchet_law() {
+    //! Eq. (13) as an invariant of the reduced model's trace: θ_con is never negative; while the
+    //! ratchet is free, θ_con = 0 and the coil runs no faster than the wings (it would catch
+    //! them); while it is engaged, θ_con grows at ω_coil − ω_wing (checked by finite differences
+    //! of the sampled θ_con against the sampled speeds, to the trapezoid rule's O(Δt²)).
+    let r = Robot::load("calibrated", &["simulation.duration_s=0.6".into()]).unwrap();
+    let t = reduced(&r);
+    let mut engaged_pairs = 0;
+    for w in t.samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        assert!(a.theta_con >= 0.0, "θ_con < 0 at {} ms", a.t);
+        if a.engaged == 0.0 {
+            assert_eq!(a.theta_con, 0.0, "free with θ_con ≠ 0 at {} ms", a.t);
+            assert!(
+                a.omega_coil <= a.omega_wing + 1e-9,
+                "free while the coil overtakes the wings at {} ms",
+                a.t
+            );
+        }
+        if a.engaged == 1.0 && b.engaged == 1.0 {
+            let dt = b.t - a.t;
+            let rate = (b.theta_con - a.theta_con) / dt;
+            let law = 0.5 * ((a.omega_coil - a.omega_wing) + (b.omega_coil - b.omega_wing));
+            // The trapezoid rule's error: Δt²/12 of the second derivative of the relative speed
+            // (the coil's acceleration, ≲ 0.02 rad/ms² at 30°·(2π·0.25)²), with margin ×10.
+            assert!(
+                (rate - law).abs() < 10.0 * dt * dt / 12.0 * 0.02 + 1e-9,
+                "θ̇_con {rate} vs ω_coil − ω_wing {law} at {} ms",
+                a.t
+            );
+            engaged_pairs += 1;
+        }
+    }
+    assert!(engaged_pairs > 1000, "only {engaged_pairs} engaged samples");
 }

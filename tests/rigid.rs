@@ -5,7 +5,7 @@
 use spinwing::rigid::{RigidError, RigidRun, RigidSettings};
 use spinwing::robot::Robot;
 use spinwing::trace::{Metrics, Trace};
-use std::f64::consts::TAU;
+
 use std::sync::OnceLock;
 
 fn metrics(robot: &Robot, t: &Trace) -> Metrics {
@@ -57,7 +57,7 @@ fn calibrated() -> &'static Pair {
 fn main_engaged_fraction(p: &Pair) -> (f64, f64) {
     let b = p.run.diagnostics.izz;
     let i_shaft = b[1] * b[2] / (b[1] + b[2]);
-    let t_shaft = TAU * (i_shaft / p.robot.laws.k_con).sqrt();
+    let t_shaft = p.robot.laws.steel_spring.period(i_shaft);
     let s = &p.run.trace.samples;
     let t0 = p.rigid.window_start_s * 1000.0;
     let t1 = p.rigid.window_end_s * 1000.0;
@@ -160,7 +160,7 @@ fn rigid_free_coil_keeps_period_and_amplitude() {
     // The shaft from its shape: its slow steel-spring mode allows the 10 µs step.
     let robot = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();
     let l = &robot.laws;
-    let period = TAU * (l.i_coil / l.k_coil).sqrt();
+    let period = l.titanium_spring.period(l.i_coil);
     let set = RigidSettings {
         duration_ms: 1001.0 * period,
         dt_ms: 0.01,

@@ -3,9 +3,11 @@
 //! [`RobotMesh`], the triangles of every part of Table III; [`Part`], [`Body`] and [`Material`],
 //! what each triangle is.
 
+mod dimensions;
 mod mesh;
 mod part;
 pub mod part_geometry;
+mod ratchet_profile;
 mod shape;
 
 pub use self::mesh::{RobotMesh, Vertex};

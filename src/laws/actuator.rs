@@ -139,13 +139,4 @@ impl Actuator {
             p_net: v_s * current,
         }
     }
-
-    /// The torque on the coil rotor, µN·m (the hot path of both models).
-    #[inline]
-    #[must_use]
-    pub fn torque(&self, theta: f64, omega: f64, v_s: f64) -> f64 {
-        let kappa = self.coupling.eval(self.arm_radius * theta);
-        let current = 1000.0 * (v_s - kappa * self.arm_radius * omega) / self.resistance;
-        self.arm_radius * kappa * current
-    }
 }

@@ -1,7 +1,8 @@
 //! Other mechanical losses: a constant friction torque τ_losses with a stick rule, §II-B, §II-F.
 
 /// Coulomb friction on the flywheel: `τ_losses` opposes any motion; at rest the wheel sticks
-/// until the driving torque exceeds `τ_losses` (else a constant torque would spin it backwards).
+/// until the driving torque exceeds `τ_losses` (else a constant torque would spin it backwards):
+/// the stick rule of both models ([`Losses::breakaway_margin`], [`Losses::friction`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Losses {
     /// The friction torque τ_losses, µN·m (= P_losses / ω_ref, Eq. 11 and §II-F).
@@ -30,11 +31,29 @@ impl Losses {
         }
     }
 
-    /// Whether a wheel at rest with `applied` torque (µN·m) stays stuck.
+    /// How far the other torques `applied` (µN·m) on a wheel at rest exceed the friction that
+    /// holds it, µN·m: it breaks free when this turns positive (the reduced model locates that
+    /// instant as a root).
     #[inline]
     #[must_use]
-    pub fn sticks(&self, applied: f64) -> bool {
-        applied.abs() <= self.torque
+    pub fn breakaway_margin(&self, applied: f64) -> f64 {
+        applied.abs() - self.torque
+    }
+
+    /// Computes the friction torque on a wheel at speed `omega` (rad/ms) that the other torques
+    /// `applied` (µN·m) push: while `stuck` it holds the wheel (−applied); moving, it opposes the
+    /// motion (−τ·sign ω); at rest just after breaking free, it opposes the push (−τ·sign applied),
+    /// the one-sided limit of the moving law. Both models use this.
+    #[inline]
+    #[must_use]
+    pub fn friction(&self, omega: f64, applied: f64, stuck: bool) -> f64 {
+        if stuck {
+            -applied
+        } else if omega != 0.0 {
+            self.moving_torque(omega)
+        } else {
+            -self.torque * applied.signum()
+        }
     }
 
     /// Computes the power drained at speed `omega`, mW.

@@ -1,19 +1,22 @@
 //! The physical laws, written once and shared by the reduced and the rigid-body model.
 //!
 //! [`Laws`] bundles the aero law (Eq. 1–4, 12), the actuator (Eq. 5–9) with its B(y) coupling
-//! table, the loss torque, the two spring constants and the inertias of the reduced model.
+//! table, the loss torque and its stick rule, the two torsion springs and the inertias of the
+//! reduced model.
 
 mod actuator;
 mod aero;
 pub mod field;
 mod losses;
 mod ratchet;
+mod spring;
 
 pub use self::actuator::{Actuator, CoilElectrical, CoilOutOfRange};
 pub use self::aero::Aero;
 pub use self::field::{CouplingTable, WindingGeometry};
 pub use self::losses::Losses;
 pub use self::ratchet::RatchetState;
+pub use self::spring::TorsionSpring;
 
 use crate::params::{BScale, RobotFile};
 use crate::units::{per_ms_from_hz, rad_per_ms_from_rev_per_s};
@@ -76,10 +79,10 @@ pub struct Laws {
     pub actuator: Actuator,
     /// Friction torque on the flywheel.
     pub losses: Losses,
-    /// Titanium spring k_coil, µN·m/rad.
-    pub k_coil: f64,
-    /// Steel spring k_con, µN·m/rad.
-    pub k_con: f64,
+    /// The titanium spring k_coil between the base and the coil rotor (§II-C).
+    pub titanium_spring: TorsionSpring,
+    /// The steel spring k_con between the ratchet's shaft and the wings (§II-F).
+    pub steel_spring: TorsionSpring,
     /// Coil rotor inertia of the reduced model I_coil = 2·m_coil·r² (§II-C), mg·mm².
     pub i_coil: f64,
     /// Flywheel inertia I_wing (§II-D), mg·mm².
@@ -107,8 +110,8 @@ impl Laws {
             p_net: e.p_net,
             lift: self.aero.lift(s.omega_wing),
             drag_torque: self.aero.drag_torque(s.omega_wing),
-            e_spring: 0.5 * self.k_coil * s.theta_coil * s.theta_coil
-                + 0.5 * self.k_con * s.theta_con * s.theta_con,
+            e_spring: self.titanium_spring.energy(s.theta_coil)
+                + self.steel_spring.energy(s.theta_con),
             ..s
         }
     }
@@ -174,8 +177,12 @@ impl Laws {
                 f.losses.power_mw,
                 rad_per_ms_from_rev_per_s(f.losses.reference_speed_rev_s),
             ),
-            k_coil: f.titanium_spring.stiffness,
-            k_con: f.steel_spring.stiffness,
+            titanium_spring: TorsionSpring {
+                stiffness: f.titanium_spring.stiffness,
+            },
+            steel_spring: TorsionSpring {
+                stiffness: f.steel_spring.stiffness,
+            },
             i_coil: 2.0 * f.coil.mass_mg * r * r,
             i_wing: f.flywheel.inertia_mg_mm2,
             geometric_peak,

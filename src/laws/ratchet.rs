@@ -14,17 +14,6 @@ pub enum RatchetState {
 }
 
 impl RatchetState {
-    /// Eq. (13): θ_con evolves iff θ_con > 0 or ω_coil > ω_wing.
-    #[inline]
-    #[must_use]
-    pub fn from_law(theta_con: f64, omega_coil: f64, omega_wing: f64) -> Self {
-        if theta_con > 0.0 || omega_coil > omega_wing {
-            Self::Engaged
-        } else {
-            Self::Free
-        }
-    }
-
     /// Eq. (13): the rate of the steel spring's deflection in this state, rad/ms.
     #[inline]
     #[must_use]

@@ -77,7 +77,10 @@ pub fn lift_vs_power(points: &[(f64, f64)]) -> Figure {
             label: format!("{gw} g/W"),
             color: viridis(0.15 + 0.18 * i as f64),
             // lift[mN] = g/W · P[W] · 9.80665 mN/g
-            points: vec![(0.0, 0.0), (pmax, gw * pmax / 1000.0 * STANDARD_GRAVITY_M_PER_S2)],
+            points: vec![
+                (0.0, 0.0),
+                (pmax, gw * pmax / 1000.0 * STANDARD_GRAVITY_M_PER_S2),
+            ],
         })
         .collect();
     let lmax = points.iter().map(|p| p.1).fold(0.1, f64::max) * 1.15;

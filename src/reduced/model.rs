@@ -98,12 +98,17 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     let kappa = act.coupling.eval(act.arm_radius * y[TC]);
     let e = act.electrical_with_coupling(kappa, y[WC], v_s);
     let engaged = mode.ratchet == RatchetState::Engaged;
-    let tau_con = if engaged { l.k_con * y[TCON] } else { 0.0 };
+    // The steel spring's torque on the wings (its reaction turns the coil back).
+    let tau_con = if engaged {
+        -l.steel_spring.torque(y[TCON])
+    } else {
+        0.0
+    };
     let ww = if mode.stuck { 0.0 } else { y[WW] };
     let mut d = [0.0; N];
     d[TC] = y[WC];
     // Eq. (10): I_coil θ̈_coil = −k_coil θ_coil − k_con θ_con + r·F_coil.
-    d[WC] = (-l.k_coil * y[TC] - tau_con + e.torque) / l.i_coil;
+    d[WC] = (l.titanium_spring.torque(y[TC]) - tau_con + e.torque) / l.i_coil;
     // Eq. (13).
     d[TCON] = mode.ratchet.theta_con_rate(y[WC], ww);
     d[TW] = ww;
@@ -136,7 +141,7 @@ fn event_value(l: &Laws, mode: Mode, ev: Event, y: &[f64; N]) -> f64 {
         Event::Engage => y[WC] - if mode.stuck { 0.0 } else { y[WW] },
         Event::Release => -y[TCON],
         Event::Stick => -y[WW],
-        Event::Unstick => l.k_con * y[TCON] - l.losses.torque,
+        Event::Unstick => l.losses.breakaway_margin(-l.steel_spring.torque(y[TCON])),
     }
 }
 
@@ -180,7 +185,11 @@ fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) 
         omega_wing: ww,
         engaged: mode.ratchet.as_f64(),
         v_s,
-        ratchet_torque: if engaged { l.k_con * theta_con } else { 0.0 },
+        ratchet_torque: if engaged {
+            -l.steel_spring.torque(theta_con)
+        } else {
+            0.0
+        },
         e_in: y[EIN],
         e_heat: y[EHEAT],
         e_aero: y[EAERO],

@@ -169,5 +169,4 @@ impl Renderer {
         }
         out
     }
-
 }

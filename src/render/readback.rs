@@ -36,7 +36,12 @@ pub(super) struct Readback {
 }
 
 impl Renderer {
-    pub(super) fn make_targets(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
+    pub(super) fn make_targets(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -95,7 +100,6 @@ impl Renderer {
         }
     }
 
-
     /// Waits for a submitted frame and copies its rows, unpadded, out of the readback buffer
     /// (which is unmapped again, free for the frame after next).
     pub(super) fn read_back(&self, p: Pending) -> Result<Readback, RenderError> {
@@ -131,5 +135,4 @@ impl Renderer {
             frame: p.frame,
         })
     }
-
 }

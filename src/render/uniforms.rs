@@ -130,7 +130,6 @@ impl Renderer {
             parts,
         }
     }
-
 }
 
 fn body_index(b: Body) -> f32 {

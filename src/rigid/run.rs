@@ -30,7 +30,6 @@ use crate::trace::{ModelKind, Sample, Trace};
 use glam::{DQuat, DVec3};
 use rapier3d_f64::prelude::*;
 
-
 /// What a rigid run measures besides its trace: how well the joints held the spin axis, and the
 /// energy the ratchet's constraint absorbed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -74,7 +73,6 @@ struct State {
     e_loss: f64,
     t_engaged: f64,
 }
-
 
 fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
     let theta_con = s.theta[SHAFT] - s.theta[WINGS];
@@ -168,7 +166,6 @@ pub fn simulate(
     };
     samples.push(sample(l, &izz, &s));
     let mut next_sample = 1usize;
-    let tau_loss = l.losses.torque;
 
     for n in 0..n_steps {
         let t0 = n as f64 * dt;
@@ -196,21 +193,20 @@ pub fn simulate(
         } else {
             Default::default()
         };
-        let tau_con = l.k_con * (ts - tw);
+        // The steel spring's torque on the wings; the shaft feels its opposite.
+        let tau_con = -l.steel_spring.torque(ts - tw);
         let drag = l.aero.drag_torque(ww);
         let applied = tau_con - drag;
         // Stick rule (§II-F): a wheel at rest stays at rest until the drive exceeds τ_losses.
-        if stuck && !l.losses.sticks(applied) {
+        if stuck && l.losses.breakaway_margin(applied) > 0.0 {
             stuck = false;
         }
-        let friction = if stuck {
-            -applied
-        } else if ww != 0.0 {
-            l.losses.moving_torque(ww)
-        } else {
-            -tau_loss * applied.signum()
-        };
-        let torques = [-l.k_coil * tc + e.torque, -tau_con, applied + friction];
+        let friction = l.losses.friction(ww, applied, stuck);
+        let torques = [
+            l.titanium_spring.torque(tc) + e.torque,
+            -tau_con,
+            applied + friction,
+        ];
         for i in 0..3 {
             if let Some(rb) = world.bodies.get_mut(h[i]) {
                 rb.reset_torques(false);

@@ -1,7 +1,5 @@
 //! The rigid model's settings, and the checks that refuse a run before any step is taken.
 
-use std::f64::consts::TAU;
-
 use super::bodies::BodyInertias;
 use crate::geometry::PartGeometry;
 use crate::laws::{CoilOutOfRange, Laws};
@@ -112,12 +110,16 @@ pub fn check(
     // the wings (reduced inertia; the mode that remains when the ratchet is free).
     let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
     let modes = [
-        ("titanium spring on the coil rotor", b.izz[0], l.k_coil),
-        ("steel spring on the ratchet shaft", i_shaft, l.k_con),
+        (
+            "titanium spring on the coil rotor",
+            b.izz[0],
+            l.titanium_spring,
+        ),
+        ("steel spring on the ratchet shaft", i_shaft, l.steel_spring),
     ];
     let n_min = f.rigid.min_steps_per_spring_period;
-    for (what, inertia, k) in modes {
-        let period = TAU * (inertia / k).sqrt();
+    for (what, inertia, spring) in modes {
+        let period = spring.period(inertia);
         if set.dt_ms > period / n_min {
             return Err(invalid(
                 "simulation.rigid_step_us",
