@@ -113,11 +113,9 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     d[TCON] = mode.ratchet.theta_con_rate(y[WC], ww);
     d[TW] = ww;
     // Eq. (11): I_wing θ̈_wing = k_con θ_con − b θ̇² − τ_losses (zero while stuck).
-    d[WW] = if mode.stuck {
-        0.0
-    } else {
-        (tau_con - l.aero.drag_torque(ww) + l.losses.moving_torque(ww)) / l.i_wing
-    };
+    // (Stuck, the friction holds the wheel: the sum is exactly 0.)
+    let applied = tau_con - l.aero.drag_torque(ww);
+    d[WW] = (applied + l.losses.friction(ww, applied, mode.stuck)) / l.i_wing;
     d[EIN] = e.p_net;
     d[EHEAT] = e.p_heat;
     d[EAERO] = l.aero.power(ww);
