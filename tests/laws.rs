@@ -138,7 +138,7 @@ fn the_reduced_model_obeys_the_ratchet_law() {
     //! Eq. (13) as an invariant of the reduced model's trace: θ_con is never negative; while the
     //! ratchet is free, θ_con = 0 and the coil runs no faster than the wings (it would catch
     //! them); while it is engaged, θ_con grows at ω_coil − ω_wing (checked by finite differences
-    //! of the sampled θ_con against the sampled speeds, to the trapezoid rule's O(Δt²)).
+    //! of the sampled θ_con against the sampled speeds, to the trapezoid rule's error bound).
     let r = Robot::load("calibrated", &["simulation.duration_s=0.6".into()]).unwrap();
     let t = reduced(&r);
     let mut engaged_pairs = 0;
@@ -157,10 +157,12 @@ fn the_reduced_model_obeys_the_ratchet_law() {
             let dt = b.t - a.t;
             let rate = (b.theta_con - a.theta_con) / dt;
             let law = 0.5 * ((a.omega_coil - a.omega_wing) + (b.omega_coil - b.omega_wing));
-            // The trapezoid rule's error: Δt²/12 of the second derivative of the relative speed
-            // (the coil's acceleration, ≲ 0.02 rad/ms² at 30°·(2π·0.25)²), with margin ×10.
+            // The trapezoid rule's error: Δt²/12 of the second derivative of the relative speed,
+            // the coil's jerk, at most A·ω³ = 0.52 rad·(2π·0.25 /ms)³ ≈ 2.0 rad/ms³ for a 30°
+            // swing at 250 Hz (the wings' speed is nearly constant); margin ×2.
+            let jerk = 30f64.to_radians() * (std::f64::consts::TAU * 0.25).powi(3);
             assert!(
-                (rate - law).abs() < 10.0 * dt * dt / 12.0 * 0.02 + 1e-9,
+                (rate - law).abs() < 2.0 * dt * dt / 12.0 * jerk + 1e-9,
                 "θ̇_con {rate} vs ω_coil − ω_wing {law} at {} ms",
                 a.t
             );

@@ -3,6 +3,7 @@
 mod cli;
 mod demo;
 mod laws;
+mod layers;
 mod params;
 mod reduced;
 mod render;

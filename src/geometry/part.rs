@@ -124,7 +124,7 @@ impl Part {
         }
     }
 
-    /// The part's name; [`super::Scene`] labels add the robot file's dimensions.
+    /// The part's name; [`super::RobotMesh`] labels add its dimensions.
     #[must_use]
     pub fn label(self) -> &'static str {
         match self {

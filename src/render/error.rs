@@ -36,7 +36,7 @@ pub enum RenderError {
     /// Reading the image back failed.
     #[error("reading the frame back failed: {0}")]
     Readback(String),
-    /// The frame consumer of [`Renderer::render_stream`] failed.
+    /// The frame consumer of [`super::Renderer::render_stream`] failed.
     #[error("frame consumer failed: {0}")]
     Sink(Box<dyn std::error::Error + Send + Sync>),
 }

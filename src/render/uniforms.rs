@@ -135,3 +135,75 @@ impl Renderer {
 fn body_index(b: Body) -> f32 {
     b as u32 as f32
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::mem::{offset_of, size_of};
+
+    /// The WGSL `Globals` struct as naga lays it out: (member name, offset, array length if an
+    /// array), and its size.
+    fn wgsl_globals() -> (Vec<(String, u32, Option<u32>)>, u32) {
+        let module =
+            naga::front::wgsl::parse_str(super::super::shaders::SCENE).expect("scene.wgsl parses");
+        let (_, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some("Globals"))
+            .expect("scene.wgsl declares Globals");
+        let naga::TypeInner::Struct { members, span } = &ty.inner else {
+            panic!("Globals is not a struct");
+        };
+        let fields = members
+            .iter()
+            .map(|m| {
+                let len = match module.types[m.ty].inner {
+                    naga::TypeInner::Array {
+                        size: naga::ArraySize::Constant(n),
+                        ..
+                    } => Some(n.get()),
+                    _ => None,
+                };
+                (m.name.clone().unwrap_or_default(), m.offset, len)
+            })
+            .collect();
+        (fields, *span)
+    }
+
+    #[test]
+    fn globals_layout_matches_the_shader() {
+        //! The uniform block is copied byte for byte into the shader's `Globals`: every member's
+        //! offset, every array's length and the total size must agree, as naga lays the WGSL out.
+        let (fields, span) = wgsl_globals();
+        let rust: [(&str, usize, Option<usize>); 12] = [
+            (
+                "clip_from_world",
+                offset_of!(Globals, clip_from_world),
+                None,
+            ),
+            ("eye", offset_of!(Globals, eye), None),
+            ("angles", offset_of!(Globals, angles), None),
+            ("ratchet", offset_of!(Globals, ratchet), None),
+            ("beam", offset_of!(Globals, beam), None),
+            ("key_light", offset_of!(Globals, key_light), None),
+            ("fill_light", offset_of!(Globals, fill_light), None),
+            ("rim_light", offset_of!(Globals, rim_light), None),
+            ("sky", offset_of!(Globals, sky), None),
+            ("ground", offset_of!(Globals, ground), None),
+            // Each WGSL Material / Part is two vec4s: the Rust side stores them as pairs.
+            (
+                "materials",
+                offset_of!(Globals, materials),
+                Some(Material::COUNT),
+            ),
+            ("parts", offset_of!(Globals, parts), Some(MAX_PARTS)),
+        ];
+        assert_eq!(fields.len(), rust.len(), "members: {fields:?}");
+        for ((name, offset, len), (r_name, r_offset, r_len)) in fields.iter().zip(rust) {
+            assert_eq!(name, r_name);
+            assert_eq!(*offset as usize, r_offset, "offset of {name}");
+            assert_eq!(len.map(|n| n as usize), r_len, "length of {name}");
+        }
+        assert_eq!(span as usize, size_of::<Globals>(), "size of Globals");
+    }
+}

@@ -163,15 +163,24 @@ impl BodyInertias {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::Robot;
+    use crate::params::read_robot;
+
+    /// The calibrated robot's file, laws and geometry (built here, below [`crate::robot`]).
+    fn parts(overrides: &[String]) -> (RobotFile, Laws, PartGeometry) {
+        let (origin, text) = read_robot("calibrated").unwrap();
+        let f = RobotFile::from_toml(&origin, &text, overrides).unwrap();
+        let l = Laws::new(&f).unwrap();
+        let g = PartGeometry::new(&f);
+        (f, l, g)
+    }
 
     #[test]
     fn inertias_match_the_reduced_model_and_shapes() {
-        let robot = Robot::load("calibrated", &[]).unwrap();
-        let b = BodyInertias::new(&robot.file, &robot.laws, &robot.geometry);
-        assert!((b.izz[0] - robot.laws.i_coil).abs() < 1e-9 * robot.laws.i_coil);
-        assert!((b.izz[2] - robot.laws.i_wing).abs() < 1e-9 * robot.laws.i_wing);
-        assert!((b.izz[1] - robot.file.rigid.shaft_inertia_mg_mm2).abs() < 1e-12);
+        let (file, laws, geometry) = parts(&[]);
+        let b = BodyInertias::new(&file, &laws, &geometry);
+        assert!((b.izz[0] - laws.i_coil).abs() < 1e-9 * laws.i_coil);
+        assert!((b.izz[2] - laws.i_wing).abs() < 1e-9 * laws.i_wing);
+        assert!((b.izz[1] - file.rigid.shaft_inertia_mg_mm2).abs() < 1e-12);
         // The shapes, by hand: two 13 mg coils at 4 mm give 2·13·16 = 416, plus each coil's own
         // inertia about a transverse axis, m(3(r_i² + r_o²) + h²)/12 = 10.58, plus the ring's
         // ½·m·(r_a² + r_o²) with r_a² = (1.6² + 1.6·1.8 + 1.8²)/3 the toothed opening's mean r²:
@@ -190,8 +199,8 @@ mod tests {
             "{} vs {plates}",
             b.wings_shape_izz
         );
-        let shape = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();
-        let b = BodyInertias::new(&shape.file, &shape.laws, &shape.geometry);
+        let (file, laws, geometry) = parts(&["rigid.shaft_inertia_mg_mm2=-1".into()]);
+        let b = BodyInertias::new(&file, &laws, &geometry);
         // Solid cylinder: ½·7·1.4² = 6.86.
         assert!((b.izz[1] - 6.86).abs() < 1e-9);
     }
