@@ -19,6 +19,9 @@ pub enum Verdict {
     Fitted,
     /// The paper's own numbers disagree with each other here.
     PaperInconsistent,
+    /// The paper's own arithmetic, redone: not a result of spinwing's model (rows that are
+    /// sit beside it).
+    Arithmetic,
 }
 
 impl Verdict {
@@ -29,6 +32,7 @@ impl Verdict {
             Self::Differs => "DIFFERS",
             Self::Fitted => "fitted",
             Self::PaperInconsistent => "paper inconsistent",
+            Self::Arithmetic => "arithmetic",
         }
     }
 }
@@ -50,6 +54,16 @@ pub struct Row {
     pub note: String,
 }
 
+/// The verdict of the paper's own arithmetic redone: `Arithmetic` when it reproduces the printed
+/// number within its rounding (or 2 %), else `PaperInconsistent`.
+fn arithmetic(paper: f64, ours: f64, rounding: f64) -> Verdict {
+    if judge(paper, ours, rounding) == Verdict::Match {
+        Verdict::Arithmetic
+    } else {
+        Verdict::PaperInconsistent
+    }
+}
+
 fn judge(paper: f64, ours: f64, rounding: f64) -> Verdict {
     let d = (ours - paper).abs();
     if d <= rounding.max(0.02 * paper.abs()) {
@@ -61,9 +75,11 @@ fn judge(paper: f64, ours: f64, rounding: f64) -> Verdict {
     }
 }
 
-/// Builds the table from the calibrated robot, its steady metrics, and the printed robot's.
+/// Builds the table from the calibrated robot, its steady metrics, the printed robot's, and the
+/// metrics of the calibrated robot scaled geometrically to twice the mass (§IV's claim;
+/// [`crate::study::scale::scale_robot`]).
 #[must_use]
-pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
+pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics, scaled: &Metrics) -> Vec<Row> {
     let l = &cal.laws;
     let f = &cal.file;
     let w47 = rad_per_ms_from_rev_per_s(47.0);
@@ -119,7 +135,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-C",
         "2·13 mg·(4 mm)²".into(),
         format!("{ti:.0} mg·mm²"),
-        Verdict::Match,
+        arithmetic(416.0, ti, 0.5),
         "",
     );
     let k250 = ti * (2.0 * std::f64::consts::PI * 0.25).powi(2);
@@ -137,7 +153,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-D",
         "5333 mg·mm²".into(),
         format!("{iw:.0} mg·mm²"),
-        judge(5333.0, iw, 1.0),
+        arithmetic(5333.0, iw, 1.0),
         "",
     );
     let ek = 0.5 * l.i_wing * w47 * w47;
@@ -146,7 +162,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-D",
         "233 µJ".into(),
         format!("{ek:.1} µJ"),
-        judge(233.0, ek, 0.5),
+        arithmetic(233.0, ek, 0.5),
         "",
     );
     let de = 8.8 * 2.0;
@@ -163,7 +179,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-D",
         "7.6 %".into(),
         format!("{:.2} %", 100.0 * de / ek),
-        Verdict::Match,
+        arithmetic(7.6, 100.0 * de / ek, 0.05),
         "",
     );
     let dv = 100.0 * (1.0 - (1.0 - de / ek).sqrt());
@@ -172,7 +188,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-D",
         "3.8 %".into(),
         format!("{dv:.2} %"),
-        judge(3.8, dv, 0.05),
+        arithmetic(3.8, dv, 0.05),
         "",
     );
     row(
@@ -212,7 +228,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-B",
         "±26°".into(),
         format!("±{theta:.2}°"),
-        judge(26.0, theta, 0.5),
+        arithmetic(26.0, theta, 0.5),
         "y = r·θ with r = 4 mm",
     );
     row(
@@ -255,7 +271,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "abstract",
         "4 cm".into(),
         format!("{:.0} mm (2R)", 2.0 * f.aero.wing_length_mm),
-        judge(40.0, 2.0 * f.aero.wing_length_mm, 0.5),
+        arithmetic(40.0, 2.0 * f.aero.wing_length_mm, 0.5),
         "",
     );
     row(
@@ -263,7 +279,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§II-F",
         "150 µN·m (2 × 75)".into(),
         format!("{:.0} µN·m/rad", l.steel_spring.stiffness),
-        Verdict::Match,
+        arithmetic(150.0, l.steel_spring.stiffness, 0.5),
         "",
     );
     row(
@@ -337,7 +353,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "abstract",
         "2.3 g/W".into(),
         format!("{:.3} g/W", grams_per_watt(1.35, 59.8)),
-        Verdict::Match,
+        arithmetic(2.3, grams_per_watt(1.35, 59.8), 0.05),
         "138 mg / 59.8 mW",
     );
     let total: f64 = f.coil.mass_mg
@@ -354,25 +370,37 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "Table III",
         "133 mg".into(),
         format!("{total:.0} mg"),
-        judge(133.0, total, 0.5),
+        arithmetic(133.0, total, 0.5),
         "",
     );
     row("wing mass", "§II-D, §IV vs Table III", "40 mg (§II-D) / 47 mg (Table III)".into(), format!("{:.0} mg used for I_wing", 2.0 * f.flywheel.wing_mass_mg), Verdict::PaperInconsistent,
         "Table III's 47 mg wing assembly presumably includes the hub; I_wing uses the 40 mg of §II-D");
     row(
-        "scaled to 260 mg: lift-to-power",
+        "scaled to 260 mg: lift-to-power, the paper's arithmetic",
         "§IV",
         "3.6 g/W".into(),
         format!("{:.2} g/W", 2.3 * 4f64.powf(1.0 / 3.0)),
-        Verdict::Match,
-        "2.3 × (2²)^(1/3) = 3.65",
+        arithmetic(3.6, 2.3 * 4f64.powf(1.0 / 3.0), 0.05),
+        "2.3 × (2²)^(1/3) = 3.65: the paper's scaling rule applied to its own 2.3 g/W",
+    );
+    row(
+        "scaled to 260 mg: lift-to-power, spinwing's model",
+        "§IV",
+        "3.6 g/W".into(),
+        format!(
+            "{:.2} g/W (the scaled robot simulated; the unscaled one: {:.2})",
+            scaled.lift_to_power_g_per_w, m.lift_to_power_g_per_w
+        ),
+        judge(3.6, scaled.lift_to_power_g_per_w, 0.05),
+        "`spinwing scale --mass-factor 2`: with the coil kept at resonance the wing-tip speed \
+         stays about the same, so lift grows with the wing area at most, while power grows too",
     );
     row(
         "RoboFly lift-to-power",
         "§I",
         "0.6 g/W".into(),
         format!("{:.2} g/W", 190.0 / 300.0),
-        Verdict::Match,
+        arithmetic(0.6, 190.0 / 300.0, 0.05),
         "190 mg / 300 mW",
     );
     row(
@@ -380,7 +408,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics) -> Vec<Row> {
         "§I",
         "2.4 g/W".into(),
         format!("{:.2} g/W", 260.0 / 120.0),
-        Verdict::PaperInconsistent,
+        arithmetic(2.4, 260.0 / 120.0, 0.05),
         "260 mg / 120 mW = 2.17 g/W, not 2.4",
     );
     row(

@@ -22,7 +22,7 @@ use crate::laws::{LawError, Laws};
 use crate::params::{read_robot, ParamError, RobotFile};
 use crate::reduced::{ReducedError, ReducedSettings};
 use crate::rigid::{RigidError, RigidRun, RigidSettings};
-use crate::trace::{Metrics, ModelKind, Trace};
+use crate::trace::{Metrics, ModelKind, Provenance, Trace};
 
 /// Why a robot could not be built: its file, or the physics its numbers imply.
 #[derive(Debug, thiserror::Error)]
@@ -74,6 +74,8 @@ pub struct Robot {
     pub file: RobotFile,
     /// Where the parameters came from (`printed`, `calibrated` or a path), for reports.
     pub origin: String,
+    /// Every `key=value` override applied to the file, in order, for reports.
+    pub overrides: Vec<String>,
     /// The physical laws with their derived constants (B(y) table, drag factor b, τ_losses).
     pub laws: Arc<Laws>,
     /// Every part's dimensions and placement: what the rigid bodies and the meshes are built from.
@@ -90,7 +92,9 @@ impl Robot {
 
     /// Parses TOML text, applies overrides, checks and builds the laws.
     pub fn from_toml(origin: &str, text: &str, overrides: &[String]) -> Result<Self, RobotError> {
-        Self::from_file(origin, RobotFile::from_toml(origin, text, overrides)?)
+        let mut robot = Self::from_file(origin, RobotFile::from_toml(origin, text, overrides)?)?;
+        robot.overrides = overrides.to_vec();
+        Ok(robot)
     }
 
     /// Checks parsed parameters and builds the laws.
@@ -101,6 +105,7 @@ impl Robot {
         Ok(Self {
             file,
             origin: origin.to_string(),
+            overrides: Vec::new(),
             laws: Arc::new(laws),
             geometry: Arc::new(geometry),
         })
@@ -109,7 +114,36 @@ impl Robot {
     /// Returns a copy with more overrides applied (checked again, laws rebuilt).
     pub fn with_overrides(&self, overrides: &[String]) -> Result<Self, RobotError> {
         let file = self.file.with_overrides(&self.origin, overrides)?;
-        Self::from_file(&self.origin, file)
+        let mut robot = Self::from_file(&self.origin, file)?;
+        robot.overrides = self.overrides.clone();
+        robot.overrides.extend_from_slice(overrides);
+        Ok(robot)
+    }
+
+    /// What a run of `model` on this robot records about itself.
+    #[must_use]
+    pub fn provenance(&self, model: ModelKind) -> Provenance {
+        let s = &self.file.simulation;
+        let (model_name, step) = match model {
+            ModelKind::Reduced => (
+                "reduced".to_string(),
+                format!("adaptive step, rtol {:e}", s.rtol),
+            ),
+            ModelKind::Rigid => (
+                format!("rigid ({} ratchet)", self.file.ratchet.kind.name()),
+                format!("{} µs step", s.rigid_step_us),
+            ),
+        };
+        Provenance {
+            spinwing_version: Provenance::version(),
+            robot_name: self.file.name.clone(),
+            robot_origin: self.origin.clone(),
+            overrides: self.overrides.clone(),
+            model: model_name,
+            step,
+            duration_s: s.duration_s,
+            output_rate_hz: s.output_rate_hz,
+        }
     }
 
     /// The robot file as TOML text (what `calibrate` writes and reports embed).
@@ -151,12 +185,10 @@ impl Robot {
         model: ModelKind,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trace, SimError> {
-        let mut trace = match model {
+        Ok(match model {
             ModelKind::Reduced => self.run_reduced(&self.reduced_settings(), progress)?,
             ModelKind::Rigid => self.run_rigid(&self.rigid_settings(), progress)?.trace,
-        };
-        trace.robot = self.file.name.clone();
-        Ok(trace)
+        })
     }
 
     /// Runs the reduced model with explicit settings.
@@ -166,7 +198,7 @@ impl Robot {
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trace, ReducedError> {
         let mut trace = crate::reduced::simulate(&self.laws, settings, progress)?;
-        trace.robot = self.file.name.clone();
+        trace.provenance = self.provenance(ModelKind::Reduced);
         Ok(trace)
     }
 
@@ -178,17 +210,40 @@ impl Robot {
     ) -> Result<RigidRun, RigidError> {
         let mut run =
             crate::rigid::simulate(&self.file, &self.laws, &self.geometry, settings, progress)?;
-        run.trace.robot = self.file.name.clone();
+        run.trace.provenance = self.provenance(ModelKind::Rigid);
         Ok(run)
     }
 
     /// Computes the steady-state metrics of a trace of this robot (window and coil stop from the
-    /// robot file).
+    /// robot file), with the warnings that need the robot's laws to explain (wings that do not
+    /// spin: where the coil resonates against where the drive pushes it).
     #[must_use]
     pub fn metrics(&self, trace: &Trace) -> Metrics {
-        trace.metrics(
+        let mut m = trace.metrics(
             self.file.simulation.steady_cycles,
             self.file.structure.max_coil_angle_deg,
-        )
+        );
+        if !m.spun_up {
+            let l = &self.laws;
+            let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
+            let k = l.titanium_spring.stiffness;
+            m.warnings.insert(
+                0,
+                format!(
+                    "the wings do not spin up (f_wing {:.3} rev/s): the coil rings at {:.1} Hz \
+                     (its resonance is {:.1} Hz alone, {:.1} Hz against the steel spring) but \
+                     the drive pushes it at {:.1} Hz, and an open-loop square wave cannot pull a \
+                     resonance that far (README \"Calibration\"); tune \
+                     titanium_spring.stiffness (the calibrated robot's is 955) or \
+                     drive.frequency_hz (2·f_coil)",
+                    m.f_wing_rev_s,
+                    m.coil_frequency_hz,
+                    hz(k),
+                    hz(k + l.steel_spring.stiffness),
+                    m.drive_coil_frequency_hz
+                ),
+            );
+        }
+        m
     }
 }

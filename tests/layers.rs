@@ -13,7 +13,8 @@ const LAYERS: &[&[&str]] = &[
     &["geometry"],
     &["reduced", "rigid"],
     &["robot"],
-    &["render", "plot", "paper", "study"],
+    &["study", "paper"],
+    &["render", "plot"],
     &["video"],
 ];
 

@@ -45,9 +45,9 @@ fn sweep_point_equals_a_single_simulate_run() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(dir.path().join("sw/sweep.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let row: Vec<&str> = lines.nth(1).unwrap().split(',').collect();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header = sweep::csv_cells(lines.next().unwrap());
+    let row = sweep::csv_cells(lines.nth(1).unwrap());
     assert_eq!(row[1], "3.0");
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("sim/metrics.json")).unwrap())
@@ -56,10 +56,14 @@ fn sweep_point_equals_a_single_simulate_run() {
     for (h, cell) in header.iter().zip(&row) {
         let v = h.split('.').try_fold(&json, |node, part| node.get(part));
         if let Some(v) = v {
-            let expected = if v.is_null() {
-                String::new()
-            } else {
-                v.to_string()
+            let expected = match v {
+                serde_json::Value::Null => String::new(),
+                serde_json::Value::Array(items) => items
+                    .iter()
+                    .map(|i| i.as_str().unwrap().to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+                v => v.to_string(),
             };
             assert_eq!(*cell, expected, "column {h}");
             compared += 1;
@@ -104,7 +108,8 @@ fn shards_merged_equal_the_unsharded_sweep() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let all = std::fs::read_to_string(dir.path().join("all/sweep.csv")).unwrap();
     let merged = std::fs::read_to_string(dir.path().join("merged.csv")).unwrap();
-    assert_eq!(all.lines().count(), 7);
+    assert_eq!(all.lines().filter(|l| !l.starts_with('#')).count(), 7);
+    assert!(all.starts_with("# written by spinwing"), "{all}");
     assert_eq!(all, merged);
 }
 

@@ -5,6 +5,7 @@ mod demo;
 mod laws;
 mod layers;
 mod params;
+mod reading;
 mod reduced;
 mod render;
 mod rigid;

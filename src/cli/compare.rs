@@ -29,6 +29,9 @@ pub struct Row {
     pub reduced: f64,
     /// Rigid model's value.
     pub rigid: f64,
+    /// Whether a relative difference means anything: not for quantities that are ~0 by nature
+    /// (the ledger's residual), circular (a phase) or a count of the window.
+    pub relative_meaningful: bool,
 }
 
 impl Row {
@@ -38,10 +41,11 @@ impl Row {
         self.rigid - self.reduced
     }
 
-    /// (rigid − reduced) / |reduced|, or NaN where the reduced value is 0.
+    /// (rigid − reduced) / |reduced|, or NaN where that means nothing (see
+    /// [`Row::relative_meaningful`]) or the reduced value is 0.
     #[must_use]
     pub fn relative(&self) -> f64 {
-        if self.reduced == 0.0 {
+        if !self.relative_meaningful || self.reduced == 0.0 {
             f64::NAN
         } else {
             self.difference() / self.reduced.abs()
@@ -55,12 +59,13 @@ type MetricOf = fn(&Metrics) -> f64;
 /// The metrics both models are compared on.
 #[must_use]
 pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
-    let get: [(&'static str, MetricOf); 20] = [
+    let get: [(&'static str, MetricOf); 21] = [
         ("f_wing_rev_s", |m| m.f_wing_rev_s),
         ("f_wing_min_rev_s", |m| m.f_wing_min_rev_s),
         ("f_wing_max_rev_s", |m| m.f_wing_max_rev_s),
         ("ripple_pct", |m| m.ripple_pct),
         ("engaged_fraction", |m| m.engaged_fraction),
+        ("engagements_per_cycle", |m| m.engagements_per_cycle),
         ("coil_frequency_hz", |m| m.coil_frequency_hz),
         ("coil_phase_deg", |m| m.coil_phase_deg),
         ("theta_coil_max_deg", |m| m.theta_coil_max_deg),
@@ -82,16 +87,29 @@ pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
             metric,
             reduced: f(a),
             rigid: f(b),
+            relative_meaningful: !matches!(
+                metric,
+                "ledger_residual_relative" | "coil_phase_deg" | "window_cycles"
+            ),
         })
         .collect()
 }
 
-/// Formats the rows as a Markdown table.
+/// Formats the rows as a Markdown table, under what produced them.
 #[must_use]
-pub fn markdown(robot: &str, rows: &[Row]) -> String {
+pub fn markdown(reduced: &Metrics, rigid: &Metrics, rows: &[Row]) -> String {
     let mut s = format!(
-        "# reduced vs rigid: {robot}\n\n| metric | reduced | rigid | difference | relative |\n|---|---:|---:|---:|---:|\n"
+        "# reduced vs rigid: {}\n\n- reduced: {}\n- rigid: {}\n",
+        reduced.provenance.robot_name,
+        reduced.provenance.summary(),
+        rigid.provenance.summary()
     );
+    for (model, m) in [("reduced", reduced), ("rigid", rigid)] {
+        for w in &m.warnings {
+            s += &format!("- **WARNING ({model})**: {w}\n");
+        }
+    }
+    s += "\n| metric | reduced | rigid | difference | relative |\n|---|---:|---:|---:|---:|\n";
     for r in rows {
         s += &format!(
             "| {} | {:.6} | {:.6} | {:+.6} | {} |\n",
@@ -106,8 +124,10 @@ pub fn markdown(robot: &str, rows: &[Row]) -> String {
         "\nNotes: the rigid model's shaft has inertia (`rigid.shaft_inertia_mg_mm2`), the reduced \
           model's none; the two agree as it falls. Between main engagements such a shaft rings on \
           the steel spring and its backswings touch the ring briefly (chatter): \
-          `engaged_fraction` counts those steps too. The ledger residual is relative to the \
-          electrical energy drawn over the window.\n";
+          `engaged_fraction` counts those steps too, and `engagements_per_cycle` counts the \
+          catches. The ledger residual is already relative to the electrical energy drawn over \
+          the window, a phase is circular and the window a count: their rows give the absolute \
+          difference only.\n";
     s
 }
 
@@ -132,8 +152,11 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
     write_run(&a.out.join("rigid"), &rigid, &mb)?;
     let csv = a.out.join("compare.csv");
     write_atomic(&csv, |w| {
+        write!(w, "{}", ma.provenance.comment_lines())?;
+        writeln!(w, "# rigid model: {}", mb.provenance.summary())?;
         writeln!(w, "metric,reduced,rigid,difference,relative")?;
         for r in &rows {
+            let rel = r.relative();
             writeln!(
                 w,
                 "{},{},{},{},{}",
@@ -141,13 +164,17 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
                 r.reduced,
                 r.rigid,
                 r.difference(),
-                r.relative()
+                if rel.is_finite() {
+                    rel.to_string()
+                } else {
+                    String::new()
+                }
             )?;
         }
         Ok(())
     })?;
     let md_path = a.out.join("compare.md");
-    let md = markdown(&robot.file.name, &rows);
+    let md = markdown(&ma, &mb, &rows);
     write_bytes(&md_path, md.as_bytes())?;
     let png_path = a.out.join("compare.png");
     let png = compare_overlay_png(&[&reduced, &rigid], &OverlayStyle::default())?;

@@ -87,7 +87,8 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         let dir = a.out.join(name);
         write_run(&dir, &trace, &m)?;
         summary.push_str(&format!(
-            "### {what}\n\n```text\n{}```\n\n",
+            "### {what}\n\n{}\n\n```text\n{}```\n\n",
+            m.provenance.summary(),
             metrics_table(&m)
         ));
         entries.push(Entry {
@@ -235,9 +236,13 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     }
 
     // The index.
-    let mut md = String::from(
-        "# spinwing demo outputs\n\nWritten by `cargo run --release -- demo` (the paper's robot, calibrated preset, \
-         unless stated). Regenerate with the same command.\n\n## Files\n\n| file | what it shows |\n|---|---|\n",
+    let mut md = format!(
+        "# spinwing demo outputs\n\nWritten by `cargo run --release -- demo --duration {}` with \
+         spinwing {} (the paper's robot, calibrated preset, unless stated; every run's robot, \
+         overrides, model and step are in its metrics.json and in the Metrics section below). \
+         Regenerate with the same command.\n\n## Files\n\n| file | what it shows |\n|---|---|\n",
+        a.duration,
+        spinwing::trace::Provenance::version()
     );
     for e in &entries {
         let r = rel(&a.out, &e.path);

@@ -7,6 +7,7 @@
 mod args;
 mod compare;
 mod demo;
+mod keys;
 mod plot;
 mod render;
 mod simulate;
@@ -58,6 +59,9 @@ pub enum Command {
     /// Render a simulation as a video or image sequence: slow motion, stroboscopic, or the ratchet
     /// debug view (3D close-up beside live plots).
     Video(video::VideoArgs),
+    /// List every robot-file key with its unit, value, range and source (and the paper's symbols
+    /// for it); `spinwing keys stiffness` lists the matching ones.
+    Keys(keys::KeysArgs),
 }
 
 /// Parses the command line and runs the command.
@@ -83,6 +87,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Render(a) => render::run_render(&a)?,
         Command::Snapshots(a) => drop(render::run_snapshots(&a)?),
         Command::Video(a) => video::run(&a)?,
+        Command::Keys(a) => keys::run(&a)?,
     };
     Ok(ExitCode::SUCCESS)
 }

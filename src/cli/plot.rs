@@ -54,12 +54,20 @@ pub fn run_paper(a: &PaperArgs) -> anyhow::Result<Vec<PathBuf>> {
     ensure_dir(&a.out)?;
     let mc = cal.metrics(&simulate(&cal, ModelKind::Reduced)?);
     let mp = printed.metrics(&simulate(&printed, ModelKind::Reduced)?);
-    let rows = spinwing::paper::table(&cal, &mc, &mp);
+    let scaled = spinwing::study::scale::scale_robot(&cal, 2.0, 0.0)?;
+    let ms = scaled.metrics(&simulate(&scaled, ModelKind::Reduced)?);
+    let rows = spinwing::paper::table(&cal, &mc, &mp, &ms);
     print!("{}", spinwing::paper::text(&rows));
     let md = a.out.join("paper.md");
     let json = a.out.join("paper.json");
-    let header = "# The paper's numbers beside spinwing's\n\nCalibrated robot, reduced model, steady window of the last 100 coil cycles of 2 s \
-                  (`spinwing paper`). Verdicts: match = within the paper's rounding or 2 %; close = within 10 %.\n\n";
+    let header = format!(
+        "# The paper's numbers beside spinwing's\n\n{} (`spinwing paper`). Verdicts: match = \
+         spinwing's model or law within the paper's rounding or 2 %; close = within 10 %; \
+         DIFFERS = more; fitted = the model was fitted to this number; arithmetic = the paper's \
+         own arithmetic redone, not a model result; paper inconsistent = the paper's own numbers \
+         disagree.\n\n",
+        mc.provenance.summary()
+    );
     write_bytes(
         &md,
         format!("{header}{}", spinwing::paper::markdown(&rows)).as_bytes(),

@@ -15,28 +15,23 @@ pub struct SimulateArgs {
     pub out: PathBuf,
 }
 
-/// Formats the metrics as an aligned text table.
+/// Formats the metrics as an aligned text table, warnings first.
 #[must_use]
 pub fn metrics_table(m: &Metrics) -> String {
-    let mut rows: Vec<(&str, String)> = vec![
-        ("steady window", format!("{:.3}–{:.3} s ({} coil cycles)", m.window_start_s, m.window_end_s, m.window_cycles)),
+    let mut rows: Vec<(&str, String)> = m.warnings.iter().map(|w| ("WARNING", w.clone())).collect();
+    let steady = &m.steady_state;
+    rows.extend([
+        ("steady window", format!("{:.3}–{:.3} s ({} coil cycles; {}: block means drift {:+.3} %, spread {:.3} %)", m.window_start_s, m.window_end_s, m.window_cycles, if steady.steady { "steady" } else { "NOT steady" }, steady.drift_pct, steady.spread_pct)),
         ("coil frequency", format!("{:.3} Hz (drive/2 = {:.3} Hz, phase {:.1}° ± {:.2}°, {})", m.coil_frequency_hz, m.drive_coil_frequency_hz, m.coil_phase_deg, m.coil_phase_spread_deg, if m.phase_locked { "locked" } else { "NOT locked" })),
         ("f_wing", format!("{:.3} rev/s (min {:.3}, max {:.3}, ripple ±{:.2} %)", m.f_wing_rev_s, m.f_wing_min_rev_s, m.f_wing_max_rev_s, m.ripple_pct)),
-        ("engaged", format!("{:.3} of a cycle ({:.3} ms per cycle)", m.engaged_fraction, m.engaged_ms_per_cycle)),
+        ("engaged", format!("{:.3} of a cycle ({:.3} ms per cycle, {:.2} engagements per cycle)", m.engaged_fraction, m.engaged_ms_per_cycle, m.engagements_per_cycle)),
         ("θ_coil", format!("max {:.2}°, min {:.2}° (|min| − max = {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg, m.theta_coil_asymmetry_deg)),
         ("θ_con max", format!("{:.2}°", m.theta_con_max_deg)),
         ("powers", format!("P_mech {:.3} mW, P_heat {:.3} mW, P_net {:.3} mW, P_aero {:.3} mW, P_loss {:.3} mW", m.p_mech_mw, m.p_heat_mw, m.p_net_mw, m.p_aero_mw, m.p_loss_mw)),
         ("lift", format!("{:.4} mN = {:.1} mg, {:.3} g/W", m.lift_mn, m.lift_mg, m.lift_to_power_g_per_w)),
         ("spin-up t95", m.t95_s.map_or("never (the wings do not spin up)".into(), |t| format!("{t:.3} s"))),
         ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
-    ];
-    if m.coil_hits_stop {
-        rows.push((
-            "WARNING",
-            "the coil swings past the 30° stop of §II-F: the real arm would hit the support base"
-                .into(),
-        ));
-    }
+    ]);
     let w = rows
         .iter()
         .map(|(k, _)| k.chars().count())
@@ -65,13 +60,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let trace = simulate(&robot, model)?;
     let m = robot.metrics(&trace);
     write_run(&a.out, &trace, &m)?;
-    println!(
-        "{} model, robot `{}` ({}), {:.3} s:",
-        model,
-        robot.file.name,
-        robot.origin,
-        trace.end_time() / 1000.0
-    );
+    println!("{}:", m.provenance.summary());
     print!("{}", metrics_table(&m));
     println!(
         "wrote {} and {}",

@@ -4,7 +4,8 @@ use super::args::{progress_bar, RobotArgs, RunArgs};
 use super::simulate::metrics_table;
 use spinwing::output::{ensure_dir, ensure_parent, write_atomic, write_bytes};
 use spinwing::study::calibrate::{calibrate, FitParam, Target};
-use spinwing::study::sweep::{self, Row, Shard, Vary};
+use spinwing::study::select::{select, Condition, Goal};
+use spinwing::study::sweep::{self, Shard, Vary};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -19,20 +20,17 @@ pub struct SweepArgs {
     /// Run only the deterministic slice `i/n` of the grid (points whose index ≡ i mod n).
     #[arg(long)]
     pub shard: Option<String>,
+    /// A constraint on the points: `metric>value` (or >=, <, <=) on any column of metrics.json,
+    /// e.g. `--where 'lift_mg>133'` (repeatable; all must hold).
+    #[arg(long = "where", value_name = "METRIC>VALUE")]
+    pub conditions: Vec<String>,
+    /// Print (and mark on the plots) the point meeting the constraints with the largest value of
+    /// METRIC (`min:METRIC` for the smallest).
+    #[arg(long, value_name = "METRIC")]
+    pub best: Option<String>,
     /// Output folder: sweep.csv (or sweep-shard-i-of-n.csv) and plots.
     #[arg(long, default_value = "renders/sweep")]
     pub out: PathBuf,
-}
-
-fn column(rows: &[Row], name: &str) -> Vec<Option<f64>> {
-    rows.iter()
-        .map(|r| {
-            r.metrics
-                .iter()
-                .find(|(k, _)| k == name)
-                .and_then(|(_, v)| v.parse().ok())
-        })
-        .collect()
 }
 
 /// Runs `sweep`.
@@ -48,6 +46,12 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         .map(Shard::parse)
         .transpose()?
         .unwrap_or_else(Shard::all);
+    let conditions: Vec<Condition> = a
+        .conditions
+        .iter()
+        .map(|c| Condition::parse(c))
+        .collect::<Result<_, _>>()?;
+    let goal = a.best.as_deref().map(Goal::parse).transpose()?;
     let base = a.run.load(&[])?;
     let model = a.run.model();
     base.check(model)?;
@@ -75,8 +79,24 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         format!("sweep-shard-{}-of-{}.csv", shard.index, shard.count)
     };
     let csv = a.out.join(&name);
-    write_atomic(&csv, |w| sweep::write_csv(&varies, &rows, w))?;
+    let comment = sweep::csv_header_comment(&base.provenance(model), &varies, shard);
+    write_atomic(&csv, |w| sweep::write_csv(&comment, &varies, &rows, w))?;
     let mut written = vec![csv];
+    let sel = select(&rows, &conditions, goal.as_ref());
+    if shard.count == 1 {
+        let caption = format!(
+            "{}; {}",
+            base.provenance(model).summary(),
+            varies
+                .iter()
+                .map(|v| format!("--vary {}={}", v.key, v.values.join(",")))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+        written.extend(spinwing::plot::sweep::write_plots(
+            &a.out, &caption, &varies, &rows, &sel,
+        )?);
+    }
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     println!(
         "{} points ({} failed) with the {model} model in {:.2} s on {} threads",
@@ -85,100 +105,55 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads()
     );
-    if shard.count == 1 {
-        written.extend(sweep_plots(&a.out, &varies, &rows)?);
+    if !conditions.is_empty() {
+        println!(
+            "{} of {} points meet {}",
+            sel.passes.iter().filter(|&&p| p).count(),
+            rows.len(),
+            a.conditions.join(" and ")
+        );
+    }
+    if let Some(g) = &goal {
+        match sel.best {
+            Some(i) => {
+                let r = &rows[i];
+                println!(
+                    "best ({} {}): point {} with {}",
+                    match g {
+                        Goal::Max(_) => "largest",
+                        Goal::Min(_) => "smallest",
+                    },
+                    g.metric(),
+                    r.point.index,
+                    r.point.overrides().join(" ")
+                );
+                for (k, v) in r.metrics.iter().filter(|(k, _)| {
+                    k == g.metric()
+                        || conditions.iter().any(|c| &c.metric == k)
+                        || [
+                            "f_wing_rev_s",
+                            "lift_mg",
+                            "p_net_mw",
+                            "lift_to_power_g_per_w",
+                            "warnings",
+                        ]
+                        .contains(&k.as_str())
+                }) {
+                    println!("  {k} = {v}");
+                }
+            }
+            None => println!("best: no point meets the constraints"),
+        }
     }
     for p in &written {
         println!("wrote {}", p.display());
     }
-    Ok(written)
-}
-
-/// Plots of a whole sweep: resonance curve (when the drive frequency is swept), f_wing against
-/// the first parameter otherwise, lift against power with g/W iso-lines, and a heatmap of f_wing
-/// and of lift-to-power for two-parameter grids.
-fn sweep_plots(
-    out: &std::path::Path,
-    varies: &[Vary],
-    rows: &[Row],
-) -> anyhow::Result<Vec<PathBuf>> {
-    let mut written = Vec::new();
-    let f_wing = column(rows, "f_wing_rev_s");
-    let lift = column(rows, "lift_mn");
-    let p_net = column(rows, "p_net_mw");
-    let num = |s: &str| s.parse::<f64>().ok();
-    // Lines: x = the drive frequency if swept, else the first key; one line per other combination.
-    let xi = varies
-        .iter()
-        .position(|v| v.key == "drive.frequency_hz")
-        .unwrap_or(0);
-    let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
-    for (r, f) in rows.iter().zip(&f_wing) {
-        let (Some(x), Some(f)) = (num(&r.point.values[xi].1), *f) else {
-            continue;
-        };
-        let label: Vec<String> = r
-            .point
-            .values
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| *i != xi)
-            .map(|(_, (k, v))| format!("{k}={v}"))
-            .collect();
-        let label = label.join(", ");
-        match lines.iter_mut().find(|l| l.0 == label) {
-            Some(l) => l.1.push((x, f)),
-            None => lines.push((label, vec![(x, f)])),
-        }
-    }
-    let key = &varies[xi].key;
-    let (stem, title) = if key == "drive.frequency_hz" {
-        (
-            "resonance",
-            "Resonance curve: wing speed against drive frequency".to_string(),
-        )
-    } else {
-        ("f-wing", format!("Wing speed against {key}"))
-    };
-    written.extend(
-        spinwing::plot::sweep::curve(&title, key, "f_wing (rev/s)", lines)
-            .write(&out.join(stem))?,
-    );
-    let pts: Vec<(f64, f64)> = p_net
-        .iter()
-        .zip(&lift)
-        .filter_map(|(p, l)| Some(((*p)?, (*l)?)))
-        .collect();
-    written.extend(spinwing::plot::sweep::lift_vs_power(&pts).write(&out.join("lift-vs-power"))?);
-    if varies.len() == 2 {
-        let xs: Vec<f64> = varies[1].values.iter().filter_map(|v| num(v)).collect();
-        let ys: Vec<f64> = varies[0].values.iter().filter_map(|v| num(v)).collect();
-        if xs.len() == varies[1].values.len() && ys.len() == varies[0].values.len() {
-            for (metric, stem, title) in [
-                ("f_wing_rev_s", "heatmap-f-wing", "f_wing (rev/s)"),
-                (
-                    "lift_to_power_g_per_w",
-                    "heatmap-lift-to-power",
-                    "lift-to-power (g/W)",
-                ),
-            ] {
-                let col = column(rows, metric);
-                let grid: Vec<Vec<Option<f64>>> = (0..ys.len())
-                    .map(|iy| (0..xs.len()).map(|ix| col[iy * xs.len() + ix]).collect())
-                    .collect();
-                let png = spinwing::plot::sweep::heatmap_png(
-                    title,
-                    &xs,
-                    &ys,
-                    &varies[1].key,
-                    &varies[0].key,
-                    &grid,
-                )?;
-                let p = out.join(format!("{stem}.png"));
-                write_bytes(&p, &png)?;
-                written.push(p);
-            }
-        }
+    if failed == rows.len() && !rows.is_empty() {
+        anyhow::bail!(
+            "every point of the sweep failed (first: {}); see the status column of {}",
+            rows[0].status,
+            written[0].display()
+        );
     }
     Ok(written)
 }
@@ -196,6 +171,16 @@ pub struct MergeArgs {
 
 /// Runs `sweep-merge`.
 pub fn run_merge(a: &MergeArgs) -> anyhow::Result<()> {
+    // The merged file must not overwrite one of the shards it is made from.
+    let out = std::fs::canonicalize(&a.out).ok();
+    for p in &a.shards {
+        if out.is_some() && std::fs::canonicalize(p).ok() == out {
+            anyhow::bail!(super::BadInput(format!(
+                "--out {} is one of the shards being merged: choose another file",
+                a.out.display()
+            )));
+        }
+    }
     let mut files = Vec::new();
     for p in &a.shards {
         let text = std::fs::read_to_string(p).map_err(|e| sweep::SweepError::Merge {
@@ -230,6 +215,9 @@ pub struct CalibrateArgs {
     /// Grid points per parameter in the initial scan.
     #[arg(long, default_value_t = 21)]
     pub grid: usize,
+    /// How close (relative) every target must be reached for the robot file to be written.
+    #[arg(long, default_value_t = 1e-3)]
+    pub tolerance: f64,
     /// The robot file to write with the fitted values.
     #[arg(long, default_value = "renders/calibrated-fit.toml")]
     pub out: PathBuf,
@@ -266,39 +254,84 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         "fit after {} model runs (cost ½Σr² = {:.3e}, relative residuals):",
         fit.evaluations, fit.cost
     );
+    let was = |k: &str| spinwing::study::metric_value_of_key(&base, k).unwrap_or_default();
     for (k, v, e) in &fit.params {
-        let start = spinwing::study::metric_value_of_key(&base, k)
-            .map(|s| format!(" (was {s})"))
-            .unwrap_or_default();
         match e {
-            Some(e) => println!("  {k} = {v:.6} ± {e:.3}{start}"),
+            Some(e) => println!("  {k} = {v:.6} ± {e:.3} (was {})", was(k)),
             None => println!(
-                "  {k} = {v:.6}{start} (uncertainty undetermined: as many targets as parameters)"
+                "  {k} = {v:.6} (was {}; uncertainty undetermined: as many targets as parameters)",
+                was(k)
             ),
         }
     }
     println!("targets:");
+    let mut missed = Vec::new();
     for (m, t, got) in &fit.residuals {
-        println!(
-            "  {m}: target {t}, model {got:.5} ({:+.3} %)",
-            100.0 * (got - t) / t
-        );
+        let off = if *t != 0.0 { (got - t) / t.abs() } else { *got };
+        println!("  {m}: target {t}, model {got:.5} ({:+.3} %)", 100.0 * off);
+        if off.is_nan() || off.abs() > a.tolerance {
+            missed.push(format!(
+                "{m} = {got:.5} against {t} ({:+.3} %)",
+                100.0 * off
+            ));
+        }
     }
-    let mut text = format!(
-        "# Written by `spinwing calibrate` from `{}`: fitted {} to {}.\n",
+    println!("the fitted robot:");
+    print!("{}", metrics_table(&fit.metrics));
+    if !missed.is_empty() {
+        anyhow::bail!(super::BadInput(format!(
+            "calibrate did not reach its targets within --tolerance {} ({}): nothing written to \
+             {}; widen the --fit bounds, fit another key, or check that the target is reachable",
+            a.tolerance,
+            missed.join(", "),
+            a.out.display()
+        )));
+    }
+    // The written file is the starting file's text with the fitted (and --set) lines changed in
+    // place: every other line, and every citation, as it was.
+    let (_, source) = spinwing::params::read_robot(&a.run.robot.robot)?;
+    let targets_text = fit
+        .residuals
+        .iter()
+        .map(|(m, t, _)| format!("{m} = {t}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut edits: Vec<spinwing::params::edit::Edit> = base
+        .overrides
+        .iter()
+        .filter_map(|o| o.split_once('='))
+        .map(|(k, v)| spinwing::params::edit::Edit {
+            key: spinwing::params::resolve_alias(k.trim()).to_string(),
+            value: was(spinwing::params::resolve_alias(k.trim())),
+            note: format!("SET (--set {}={}) when calibrating", k.trim(), v.trim()),
+        })
+        .collect();
+    for (k, v, _) in &fit.params {
+        edits.retain(|e| e.key != *k);
+        edits.push(spinwing::params::edit::Edit {
+            key: k.clone(),
+            value: format!("{v:.6}"),
+            note: format!(
+                "FITTED by spinwing calibrate to {targets_text} (was {})",
+                was(k)
+            ),
+        });
+    }
+    let body = spinwing::params::edit::edit_text(&source, &edits)?;
+    let text = format!(
+        "# Written by `spinwing calibrate` from `{}`: fitted {} to {targets_text} with the {} \
+         model.\n# {}\n# Lines marked FITTED (or SET) changed; every other line is the source's.\n{body}",
         a.run.robot.robot,
         fit.params
             .iter()
             .map(|(k, v, _)| format!("{k} = {v:.6}"))
             .collect::<Vec<_>>()
             .join(", "),
-        fit.residuals
-            .iter()
-            .map(|(m, t, _)| format!("{m} = {t}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        model,
+        fit.metrics.provenance.summary(),
     );
-    text.push_str(&fit.robot.to_toml()?);
+    // What is written must load back as the fitted robot.
+    spinwing::robot::Robot::from_toml(&a.out.display().to_string(), &text, &[])?;
     write_bytes(&a.out, text.as_bytes())?;
     println!("wrote {}", a.out.display());
     Ok(())

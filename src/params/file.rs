@@ -199,6 +199,17 @@ pub enum RatchetKind {
     Toothed,
 }
 
+impl RatchetKind {
+    /// The kind's name in the robot file.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ideal => "ideal",
+            Self::Toothed => "toothed",
+        }
+    }
+}
+
 /// The one-way ratchet between the coil's ring and the inner shaft, §II-E: the ring's zig-zag
 /// teeth and the Kapton beams glued into the shaft that catch them. The toothed ratchet's catch
 /// positions follow from both counts: some beam meets a valley every 2π/lcm(beams, ring_teeth).

@@ -110,6 +110,7 @@ impl RobotFile {
                             .unwrap_or_default(),
                 })?;
         check_renamed(origin, &value)?;
+        fill_optional_tables(&mut value);
         for o in overrides {
             apply_override(&mut value, o)?;
         }
@@ -160,6 +161,28 @@ impl RobotFile {
     }
 }
 
+/// Puts the defaults of the optional tables (`[rigid]`, `[geometry]`) into a file that omits
+/// them, so their keys can be overridden and listed like any other.
+fn fill_optional_tables(value: &mut toml::Value) {
+    let Some(root) = value.as_table_mut() else {
+        return;
+    };
+    for (name, default) in [
+        (
+            "rigid",
+            toml::Value::try_from(super::file::RigidParams::default()),
+        ),
+        (
+            "geometry",
+            toml::Value::try_from(super::file::GeometryParams::default()),
+        ),
+    ] {
+        if let (false, Ok(d)) = (root.contains_key(name), default) {
+            root.insert(name.to_string(), d);
+        }
+    }
+}
+
 /// Sets `key.path=value` in a TOML tree. The key must already exist (so a typo is an error, not a
 /// silently ignored new key); the value is read as TOML (`2.5`, `"toothed"`, `true`) or, failing
 /// that, as a bare string (`toothed`).
@@ -171,7 +194,7 @@ pub fn apply_override(root: &mut toml::Value, text: &str) -> Result<(), ParamErr
     let (path, raw) = text
         .split_once('=')
         .ok_or_else(|| err("expected key.path=value".into()))?;
-    let path = path.trim();
+    let path = super::keys::resolve_alias(path.trim());
     let raw = raw.trim();
     if path.is_empty() {
         return Err(err("empty key".into()));
@@ -186,6 +209,16 @@ pub fn apply_override(root: &mut toml::Value, text: &str) -> Result<(), ParamErr
         .ok()
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+    let known = super::keys::leaf_keys(root);
+    let near = || {
+        super::suggest::did_you_mean(
+            path,
+            known
+                .iter()
+                .map(String::as_str)
+                .chain(super::keys::ALIASES.iter().map(|(a, _)| *a)),
+        )
+    };
     let mut node = root;
     let parts: Vec<&str> = path.split('.').collect();
     for (i, part) in parts.iter().enumerate() {
@@ -193,9 +226,12 @@ pub fn apply_override(root: &mut toml::Value, text: &str) -> Result<(), ParamErr
             .as_table_mut()
             .ok_or_else(|| err(format!("`{}` is not a table", parts[..i].join("."))))?;
         if i + 1 == parts.len() {
-            let slot = table
-                .get_mut(*part)
-                .ok_or_else(|| err(format!("no key `{path}` in the robot file")))?;
+            let slot = table.get_mut(*part).ok_or_else(|| {
+                err(format!(
+                    "no key `{path}` in the robot file{}; `spinwing keys` lists them all",
+                    near()
+                ))
+            })?;
             // An integer written where a float is expected (or the reverse) keeps the file's type.
             *slot = match (&*slot, parsed) {
                 (toml::Value::Float(_), toml::Value::Integer(i)) => toml::Value::Float(i as f64),
@@ -205,8 +241,9 @@ pub fn apply_override(root: &mut toml::Value, text: &str) -> Result<(), ParamErr
         }
         node = table.get_mut(*part).ok_or_else(|| {
             err(format!(
-                "no table `{}` in the robot file",
-                parts[..=i].join(".")
+                "no table `{}` in the robot file{}; `spinwing keys` lists every key",
+                parts[..=i].join("."),
+                near()
             ))
         })?;
     }

@@ -10,8 +10,11 @@
 //! assert_eq!(file.drive.voltage_v, 2.5);
 //! ```
 
+pub mod edit;
 mod file;
+mod keys;
 mod load;
+pub mod suggest;
 mod validate;
 
 pub use self::file::{
@@ -19,7 +22,11 @@ pub use self::file::{
     GeometryParams, LossParams, MagnetParams, RatchetKind, RatchetParams, RigidParams, RobotFile,
     SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams,
 };
+pub use self::keys::{key_table, leaf_keys, resolve_alias, KeyInfo, ALIASES};
 pub use self::load::{apply_override, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED};
+pub use self::validate::{
+    fmt_value, rules, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S, MAX_TABLE_POINTS, MAX_TRACE_SAMPLES,
+};
 
 /// Why a robot file could not become a checked [`RobotFile`].
 #[derive(Debug, thiserror::Error)]

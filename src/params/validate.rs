@@ -1,19 +1,60 @@
-//! Range checks for every field of a [`RobotFile`], each error naming the key path.
+//! Range checks for every field of a [`RobotFile`], each error naming the key path; and the
+//! bounds on the work a file asks for (samples, table points, drive cycles), checked before
+//! anything is allocated or run. Every rule is recorded with its key as it is applied, so
+//! [`rules`] can list each key's accepted range (`spinwing keys`) from the one set of checks.
 
 use super::file::{BScale, RobotFile};
 use super::ParamError;
 
-/// Collects the first out-of-range value, with its dotted key path.
+/// The most trace samples a run may keep: duration × output rate (chosen: 10 million, 2 GB of
+/// samples; a 2 s run at 10 kHz keeps 20 001).
+pub const MAX_TRACE_SAMPLES: f64 = 1.0e7;
+/// The most points of the B(y) table (chosen: 100 000, ~2.5 s to tabulate; the presets use 801).
+pub const MAX_TABLE_POINTS: u32 = 100_000;
+/// The most square-wave half-periods a run may span: the reduced model takes at least eight
+/// steps in each (chosen: 1e7, ≈ 10 s of solver work; 2 s at 500 Hz is 2000).
+pub const MAX_DRIVE_HALF_PERIODS: f64 = 1.0e7;
+/// The longest run, s (chosen: 600, ten minutes of simulated time).
+pub const MAX_DURATION_S: f64 = 600.0;
+
+/// Formats a value for a message: short, with an exponent when very large or small (never a
+/// 309-digit number).
+#[must_use]
+pub fn fmt_value(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
+/// `a > b` is false (so true for NaN: the finiteness rules catch NaN, these only bound).
+fn not_above(a: f64, b: f64) -> bool {
+    !matches!(a.partial_cmp(&b), Some(std::cmp::Ordering::Greater))
+}
+
+/// `a ≥ b` is false.
+fn not_at_least(a: f64, b: f64) -> bool {
+    !matches!(
+        a.partial_cmp(&b),
+        Some(std::cmp::Ordering::Greater | std::cmp::Ordering::Equal)
+    )
+}
+
+/// Collects the first failure, and every rule applied, with its dotted key path.
 struct Checker {
     error: Option<ParamError>,
+    rules: Vec<(String, String)>,
 }
 
 impl Checker {
-    fn fail(&mut self, key: &str, value: String, expected: &str) {
-        if self.error.is_none() {
+    /// Records the rule `expected` of `key` and fails when `ok` is false.
+    fn require(&mut self, ok: bool, key: &str, value: impl FnOnce() -> String, expected: &str) {
+        self.rules.push((key.to_string(), expected.to_string()));
+        if !ok && self.error.is_none() {
             self.error = Some(ParamError::OutOfRange {
                 key: key.to_string(),
-                value,
+                value: value(),
                 expected: expected.to_string(),
             });
         }
@@ -21,43 +62,101 @@ impl Checker {
 
     /// Requires a finite value strictly above zero.
     fn positive(&mut self, key: &str, v: f64) {
-        if !(v.is_finite() && v > 0.0) {
-            self.fail(key, v.to_string(), "a finite number > 0");
-        }
+        self.require(
+            v.is_finite() && v > 0.0,
+            key,
+            || fmt_value(v),
+            "a finite number > 0",
+        );
     }
 
     /// Requires a finite value at or above zero.
     fn non_negative(&mut self, key: &str, v: f64) {
-        if !(v.is_finite() && v >= 0.0) {
-            self.fail(key, v.to_string(), "a finite number ≥ 0");
-        }
+        self.require(
+            v.is_finite() && v >= 0.0,
+            key,
+            || fmt_value(v),
+            "a finite number ≥ 0",
+        );
     }
 
     /// Requires a finite value in the open interval (lo, hi).
     fn between(&mut self, key: &str, v: f64, lo: f64, hi: f64) {
-        if !(v.is_finite() && v > lo && v < hi) {
-            self.fail(
-                key,
-                v.to_string(),
-                &format!("a number strictly between {lo} and {hi}"),
-            );
-        }
+        self.require(
+            v.is_finite() && v > lo && v < hi,
+            key,
+            || fmt_value(v),
+            &format!("a number strictly between {lo} and {hi}"),
+        );
+    }
+
+    /// Requires a value at most `hi` (NaN is caught by the other rules).
+    fn at_most(&mut self, key: &str, v: f64, hi: f64, unit: &str) {
+        self.require(
+            not_above(v, hi),
+            key,
+            || fmt_value(v),
+            &format!("at most {}{unit}", fmt_value(hi)),
+        );
     }
 
     /// Requires an integer at or above `lo`.
     fn at_least(&mut self, key: &str, v: u32, lo: u32) {
-        if v < lo {
-            self.fail(key, v.to_string(), &format!("an integer ≥ {lo}"));
-        }
+        self.require(
+            v >= lo,
+            key,
+            || v.to_string(),
+            &format!("an integer ≥ {lo}"),
+        );
+    }
+
+    /// Requires an integer at most `hi`.
+    fn at_most_count(&mut self, key: &str, v: u32, hi: u32) {
+        self.require(
+            v <= hi,
+            key,
+            || v.to_string(),
+            &format!("an integer ≤ {hi}"),
+        );
+    }
+
+    /// Requires `v > below` (a part that must be larger than another), `what` saying so and
+    /// naming the other value, so the message names both keys whichever one the user changed.
+    fn above(&mut self, key: &str, v: f64, below: f64, what: &str) {
+        self.require(
+            !(v.is_finite() && below.is_finite() && v <= below),
+            key,
+            || fmt_value(v),
+            &format!("{what}, here {}", fmt_value(below)),
+        );
     }
 }
 
 /// Checks every field of `f`; the first failure is returned with its key path.
 pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
-    let mut c = Checker { error: None };
+    let c = run(f);
+    match c.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// Every rule the checks apply, as (key, expected), in the order applied (a key may have
+/// several).
+#[must_use]
+pub fn rules(f: &RobotFile) -> Vec<(String, String)> {
+    run(f).rules
+}
+
+fn run(f: &RobotFile) -> Checker {
+    let mut c = Checker {
+        error: None,
+        rules: Vec::new(),
+    };
     let a = &f.aero;
     c.positive("aero.air_density_mg_per_mm3", a.air_density_mg_per_mm3);
     c.positive("aero.wing_length_mm", a.wing_length_mm);
+    c.at_most("aero.wing_length_mm", a.wing_length_mm, 1000.0, " mm");
     c.positive("aero.aspect_ratio", a.aspect_ratio);
     c.between("aero.angle_of_attack_deg", a.angle_of_attack_deg, 0.0, 90.0);
     c.between("aero.center_of_pressure", a.center_of_pressure, 0.0, 1.0);
@@ -71,6 +170,7 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
         a.drag_coefficient_amplitude,
     );
     c.at_least("aero.wing_count", a.wing_count, 1);
+    c.at_most_count("aero.wing_count", a.wing_count, 16);
     // C_D > 0 at the file's angle of attack is the aero law's check (`laws::Aero::new`).
 
     let k = &f.coil;
@@ -79,13 +179,12 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
     c.positive("coil.wire_diameter_mm", k.wire_diameter_mm);
     c.positive("coil.inner_diameter_mm", k.inner_diameter_mm);
     c.positive("coil.outer_diameter_mm", k.outer_diameter_mm);
-    if k.outer_diameter_mm <= k.inner_diameter_mm {
-        c.fail(
-            "coil.outer_diameter_mm",
-            k.outer_diameter_mm.to_string(),
-            "larger than coil.inner_diameter_mm",
-        );
-    }
+    c.above(
+        "coil.outer_diameter_mm",
+        k.outer_diameter_mm,
+        k.inner_diameter_mm,
+        "larger than coil.inner_diameter_mm",
+    );
     c.positive("coil.height_mm", k.height_mm);
     c.positive("coil.resistance_ohm", k.resistance_ohm);
     c.positive("coil.paper_average_radius_mm", k.paper_average_radius_mm);
@@ -95,23 +194,28 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
 
     let m = &f.magnet;
     c.positive("magnet.diameter_mm", m.diameter_mm);
+    c.require(
+        not_at_least(m.diameter_mm, k.inner_diameter_mm),
+        "magnet.diameter_mm",
+        || fmt_value(m.diameter_mm),
+        &format!(
+            "smaller than coil.inner_diameter_mm, here {} (the magnet sits in the coil's bore)",
+            fmt_value(k.inner_diameter_mm)
+        ),
+    );
     c.positive("magnet.height_mm", m.height_mm);
     c.positive("magnet.remanence_t", m.remanence_t);
+    c.at_most("magnet.remanence_t", m.remanence_t, 10.0, " T");
     c.positive("magnet.mass_mg", m.mass_mg);
-    if m.diameter_mm >= k.inner_diameter_mm {
-        c.fail(
-            "magnet.diameter_mm",
-            m.diameter_mm.to_string(),
-            "smaller than coil.inner_diameter_mm (the magnet sits in the coil's bore)",
-        );
-    }
 
     c.non_negative("drive.voltage_v", f.drive.voltage_v);
+    c.at_most("drive.voltage_v", f.drive.voltage_v, 1000.0, " V");
     c.positive("drive.frequency_hz", f.drive.frequency_hz);
 
     let ff = &f.field_fit;
     if let BScale::Value(v) = ff.b_scale {
         c.positive("field_fit.b_scale", v);
+        c.at_most("field_fit.b_scale", v, 1000.0, "");
     }
     c.positive("field_fit.y_max_mm", ff.y_max_mm);
     c.positive("field_fit.coil_frequency_hz", ff.coil_frequency_hz);
@@ -119,13 +223,17 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
     c.positive("field_fit.p_mech_mw", ff.p_mech_mw);
     c.positive("field_fit.table_half_range_mm", ff.table_half_range_mm);
     c.at_least("field_fit.table_points", ff.table_points, 16);
-    if ff.y_max_mm >= ff.table_half_range_mm {
-        c.fail(
-            "field_fit.y_max_mm",
-            ff.y_max_mm.to_string(),
-            "smaller than field_fit.table_half_range_mm",
-        );
-    }
+    c.at_most_count("field_fit.table_points", ff.table_points, MAX_TABLE_POINTS);
+    c.require(
+        not_at_least(ff.y_max_mm, ff.table_half_range_mm),
+        "field_fit.y_max_mm",
+        || fmt_value(ff.y_max_mm),
+        &format!(
+            "smaller than field_fit.table_half_range_mm, here {} (the table spans the prescribed \
+             swing)",
+            fmt_value(ff.table_half_range_mm)
+        ),
+    );
 
     let ti = &f.titanium_spring;
     c.positive("titanium_spring.stiffness", ti.stiffness);
@@ -136,6 +244,7 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
         180.0,
     );
     c.at_least("titanium_spring.beams", ti.beams, 1);
+    c.at_most_count("titanium_spring.beams", ti.beams, 100);
     c.positive("titanium_spring.beam_length_mm", ti.beam_length_mm);
     c.positive("titanium_spring.beam_width_mm", ti.beam_width_mm);
     c.positive("titanium_spring.beam_thickness_mm", ti.beam_thickness_mm);
@@ -167,13 +276,13 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
         180.0,
     );
     c.at_least("steel_spring.beams", st.beams, 1);
-    if st.glued_beams >= st.beams {
-        c.fail(
-            "steel_spring.glued_beams",
-            st.glued_beams.to_string(),
-            "fewer than steel_spring.beams",
-        );
-    }
+    c.at_most_count("steel_spring.beams", st.beams, 100);
+    c.require(
+        st.glued_beams < st.beams,
+        "steel_spring.glued_beams",
+        || st.glued_beams.to_string(),
+        "fewer than steel_spring.beams",
+    );
     c.positive("steel_spring.beam_length_mm", st.beam_length_mm);
     c.positive("steel_spring.beam_width_mm", st.beam_width_mm);
     c.positive("steel_spring.beam_thickness_mm", st.beam_thickness_mm);
@@ -195,15 +304,32 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
         90.0,
     );
 
+    check_simulation(&mut c, f);
+
+    c.require(
+        f.rigid.shaft_inertia_mg_mm2.is_finite() && f.rigid.shaft_inertia_mg_mm2 != 0.0,
+        "rigid.shaft_inertia_mg_mm2",
+        || fmt_value(f.rigid.shaft_inertia_mg_mm2),
+        "a finite number > 0, or < 0 for the shaft's own shape",
+    );
+    c.positive(
+        "rigid.min_steps_per_spring_period",
+        f.rigid.min_steps_per_spring_period,
+    );
+    check_geometry(&mut c, f);
+    c
+}
+
+/// The simulation settings, and the work they ask for.
+fn check_simulation(c: &mut Checker, f: &RobotFile) {
     let sim = &f.simulation;
     c.positive("simulation.duration_s", sim.duration_s);
-    if sim.duration_s.is_finite() && sim.duration_s > 600.0 {
-        c.fail(
-            "simulation.duration_s",
-            sim.duration_s.to_string(),
-            "at most 600 s",
-        );
-    }
+    c.at_most(
+        "simulation.duration_s",
+        sim.duration_s,
+        MAX_DURATION_S,
+        " s",
+    );
     c.between(
         "simulation.initial_coil_angle_deg",
         sim.initial_coil_angle_deg,
@@ -212,50 +338,52 @@ pub(super) fn check(f: &RobotFile) -> Result<(), ParamError> {
     );
     c.between("simulation.rtol", sim.rtol, 1e-14, 1e-2);
     c.positive("simulation.output_rate_hz", sim.output_rate_hz);
-    if sim.output_rate_hz.is_finite() && sim.output_rate_hz > 1.0e6 {
-        c.fail(
-            "simulation.output_rate_hz",
-            sim.output_rate_hz.to_string(),
-            "at most 1e6 Hz",
-        );
-    }
-    c.at_least("simulation.steady_cycles", sim.steady_cycles, 1);
-    c.positive("simulation.rigid_step_us", sim.rigid_step_us);
-
-    if !f.rigid.shaft_inertia_mg_mm2.is_finite() || f.rigid.shaft_inertia_mg_mm2 == 0.0 {
-        c.fail(
-            "rigid.shaft_inertia_mg_mm2",
-            f.rigid.shaft_inertia_mg_mm2.to_string(),
-            "a finite number > 0, or < 0 for the shaft's own shape",
-        );
-    }
-    c.positive(
-        "rigid.min_steps_per_spring_period",
-        f.rigid.min_steps_per_spring_period,
+    c.at_most(
+        "simulation.output_rate_hz",
+        sim.output_rate_hz,
+        1.0e6,
+        " Hz",
     );
-    check_geometry(&mut c, f);
-
-    match c.error {
-        Some(e) => Err(e),
-        None => Ok(()),
-    }
+    c.at_least("simulation.steady_cycles", sim.steady_cycles, 1);
+    c.at_most_count("simulation.steady_cycles", sim.steady_cycles, 1_000_000);
+    c.positive("simulation.rigid_step_us", sim.rigid_step_us);
+    // The work: bounded before any table is built or sample allocated.
+    let samples = sim.duration_s * sim.output_rate_hz;
+    c.require(
+        not_above(samples, MAX_TRACE_SAMPLES),
+        "simulation.output_rate_hz",
+        || fmt_value(sim.output_rate_hz),
+        &format!(
+            "at most {} samples in all: simulation.duration_s × simulation.output_rate_hz \
+             (here {} s × {} Hz = {} samples, {:.1} GB) exceeds the limit; lower either",
+            fmt_value(MAX_TRACE_SAMPLES),
+            fmt_value(sim.duration_s),
+            fmt_value(sim.output_rate_hz),
+            fmt_value(samples),
+            samples * 200.0 / 1e9
+        ),
+    );
+    let half_periods = 2.0 * f.drive.frequency_hz * sim.duration_s;
+    c.require(
+        not_above(half_periods, MAX_DRIVE_HALF_PERIODS),
+        "drive.frequency_hz",
+        || fmt_value(f.drive.frequency_hz),
+        &format!(
+            "at most {} square-wave half-periods in a run: 2 × drive.frequency_hz × \
+             simulation.duration_s (here {}) exceeds the limit; lower either",
+            fmt_value(MAX_DRIVE_HALF_PERIODS),
+            fmt_value(half_periods)
+        ),
+    );
 }
 
 /// The ratchet's counts and dimensions, and that ring, teeth, shaft and beams fit together.
 fn check_ratchet(c: &mut Checker, f: &RobotFile) {
     let r = &f.ratchet;
     c.at_least("ratchet.beams", r.beams, 1);
-    if r.beams > 100 {
-        c.fail("ratchet.beams", r.beams.to_string(), "at most 100");
-    }
+    c.at_most_count("ratchet.beams", r.beams, 100);
     c.at_least("ratchet.ring_teeth", r.ring_teeth, 3);
-    if r.ring_teeth > 500 {
-        c.fail(
-            "ratchet.ring_teeth",
-            r.ring_teeth.to_string(),
-            "at most 500",
-        );
-    }
+    c.at_most_count("ratchet.ring_teeth", r.ring_teeth, 500);
     for (key, v) in [
         ("ratchet.shaft_diameter_mm", r.shaft_diameter_mm),
         ("ratchet.shaft_height_mm", r.shaft_height_mm),
@@ -273,9 +401,7 @@ fn check_ratchet(c: &mut Checker, f: &RobotFile) {
         ("ratchet.ring_height_mm", r.ring_height_mm),
     ] {
         c.positive(key, v);
-        if v.is_finite() && v > 100.0 {
-            c.fail(key, v.to_string(), "at most 100 mm");
-        }
+        c.at_most(key, v, 100.0, " mm");
     }
     c.positive("ratchet.shaft_mass_mg", r.shaft_mass_mg);
     c.positive("ratchet.ring_mass_mg", r.ring_mass_mg);
@@ -286,30 +412,25 @@ fn check_ratchet(c: &mut Checker, f: &RobotFile) {
         1.0,
     );
     c.between("ratchet.beam_lean_deg", r.beam_lean_deg, 0.0, 85.0);
-    let mut order = |key: &str, v: f64, below: f64, what: &str| {
-        if v.is_finite() && below.is_finite() && v <= below {
-            c.fail(key, v.to_string(), what);
-        }
-    };
-    order(
+    c.above(
         "ratchet.ring_tooth_tip_diameter_mm",
         r.ring_tooth_tip_diameter_mm,
         r.shaft_diameter_mm,
         "larger than ratchet.shaft_diameter_mm (the hills clear the shaft)",
     );
-    order(
+    c.above(
         "ratchet.ring_tooth_root_diameter_mm",
         r.ring_tooth_root_diameter_mm,
         r.ring_tooth_tip_diameter_mm,
         "larger than ratchet.ring_tooth_tip_diameter_mm",
     );
-    order(
+    c.above(
         "ratchet.ring_outer_diameter_mm",
         r.ring_outer_diameter_mm,
         r.ring_tooth_root_diameter_mm,
         "larger than ratchet.ring_tooth_root_diameter_mm",
     );
-    order(
+    c.above(
         "ratchet.shaft_height_mm",
         r.shaft_height_mm,
         r.beam_height_mm,
@@ -320,7 +441,7 @@ fn check_ratchet(c: &mut Checker, f: &RobotFile) {
 /// Range checks of the `[geometry]` section, and that its parts fit together.
 fn check_geometry(c: &mut Checker, f: &RobotFile) {
     let g = &f.geometry;
-    let positives = [
+    let lengths = [
         ("geometry.cf_rod_diameter_mm", g.cf_rod_diameter_mm),
         ("geometry.kapton_tube_length_mm", g.kapton_tube_length_mm),
         (
@@ -353,14 +474,10 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         ("geometry.wing_hub_height_mm", g.wing_hub_height_mm),
         ("geometry.wing_root_radius_mm", g.wing_root_radius_mm),
     ];
-    for (key, v) in positives {
+    for (key, v) in lengths {
         c.positive(key, v);
-    }
-    // A drawing scale sanity bound: the whole robot is ~40 mm across.
-    for (key, v) in positives {
-        if v.is_finite() && v > 100.0 {
-            c.fail(key, v.to_string(), "at most 100 mm");
-        }
+        // A drawing scale sanity bound: the whole robot is ~40 mm across.
+        c.at_most(key, v, 100.0, " mm");
     }
     c.between(
         "geometry.magnet_post_angle_deg",
@@ -368,44 +485,39 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         -180.0,
         180.0,
     );
-    if g.wing_root_radius_mm.is_finite() && g.wing_root_radius_mm >= 0.9 * f.aero.wing_length_mm {
-        c.fail(
-            "geometry.wing_root_radius_mm",
-            g.wing_root_radius_mm.to_string(),
-            "less than 0.9 × aero.wing_length_mm",
-        );
-    }
-    let mut order = |key: &str, v: f64, below: f64, what: &str| {
-        if v.is_finite() && below.is_finite() && v <= below {
-            c.fail(key, v.to_string(), what);
-        }
-    };
-    order(
+    c.require(
+        !(g.wing_root_radius_mm.is_finite()
+            && g.wing_root_radius_mm >= 0.9 * f.aero.wing_length_mm),
+        "geometry.wing_root_radius_mm",
+        || fmt_value(g.wing_root_radius_mm),
+        "less than 0.9 × aero.wing_length_mm",
+    );
+    c.above(
         "geometry.kapton_tube_inner_diameter_mm",
         g.kapton_tube_inner_diameter_mm,
         g.cf_rod_diameter_mm,
         "larger than geometry.cf_rod_diameter_mm (the rod turns in the tube)",
     );
-    order(
+    c.above(
         "geometry.kapton_tube_outer_diameter_mm",
         g.kapton_tube_outer_diameter_mm,
         g.kapton_tube_inner_diameter_mm,
         "larger than geometry.kapton_tube_inner_diameter_mm",
     );
-    order(
+    c.above(
         "geometry.titanium_beam_radius_mm",
         g.titanium_beam_radius_mm,
         f.titanium_spring.beam_width_mm / 2.0 + g.kapton_tube_outer_diameter_mm / 2.0,
         "larger than half titanium_spring.beam_width_mm plus the Kapton tube radius",
     );
-    order(
+    c.above(
         "geometry.steel_beam_radius_mm",
         g.steel_beam_radius_mm,
         f.steel_spring.beam_width_mm / 2.0 + g.kapton_tube_outer_diameter_mm / 2.0,
         "larger than half steel_spring.beam_width_mm plus the Kapton tube radius",
     );
     let coil_inner = f.coil.arm_radius_mm - f.coil.outer_diameter_mm / 2.0;
-    order(
+    c.above(
         "coil.arm_radius_mm",
         coil_inner,
         f.ratchet.ring_outer_diameter_mm / 2.0,

@@ -42,8 +42,12 @@ struct Channel {
 enum PerCycle {
     /// Its largest and smallest value (an oscillation's envelope).
     Envelope,
-    /// Its mean (a speed's cycle mean, the engaged share of a cycle).
+    /// Its mean over the cycle's samples (a speed's cycle mean).
     Mean,
+    /// The share of the cycle's time the ratchet was engaged, from the cumulative engaged time:
+    /// the same definition as the `engaged_fraction` metric (a mean of the sampled 0/1 state
+    /// would alias with the rigid model's sub-sample chatter).
+    EngagedShare,
 }
 
 const CHANNELS: [Channel; 4] = [
@@ -69,7 +73,7 @@ const CHANNELS: [Channel; 4] = [
         title: "ratchet engaged",
         unit: "0/1",
         get: |s| s.engaged,
-        per_cycle: PerCycle::Mean,
+        per_cycle: PerCycle::EngagedShare,
     },
 ];
 
@@ -120,13 +124,23 @@ pub fn compare_overlay_png(
             }
             let pad = 0.05 * (hi - lo).max(1e-9);
             let caption = if whole {
-                let how = match ch.per_cycle {
-                    PerCycle::Envelope => "max and min",
-                    PerCycle::Mean => "mean",
-                };
+                match ch.per_cycle {
+                    PerCycle::Envelope => format!(
+                        "{} ({}), whole run: max and min of each coil cycle",
+                        ch.title, ch.unit
+                    ),
+                    PerCycle::Mean => format!(
+                        "{} ({}), whole run: mean of each coil cycle",
+                        ch.title, ch.unit
+                    ),
+                    PerCycle::EngagedShare => {
+                        "ratchet engaged: share of each coil cycle's time (engaged_fraction)".into()
+                    }
+                }
+            } else if ch.per_cycle == PerCycle::EngagedShare {
                 format!(
-                    "{} ({}), whole run: {how} of each coil cycle",
-                    ch.title, ch.unit
+                    "ratchet state at each sample (0/1), last {} coil cycles",
+                    style.zoom_cycles
                 )
             } else {
                 format!(
@@ -191,6 +205,18 @@ pub fn compare_overlay_png(
     super::png_of_rgb(w, h, rgb)
 }
 
+/// The share of each whole coil cycle's time that the ratchet was engaged, at each cycle's middle
+/// (ms): what the compare plot's whole-run engaged panel draws, the per-cycle form of the
+/// `engaged_fraction` metric.
+#[must_use]
+pub fn engaged_share_per_cycle(tr: &Trace) -> Vec<(f64, f64)> {
+    let period = tr.coil_period_ms();
+    per_cycle(tr, &CHANNELS[3], period)
+        .into_iter()
+        .next()
+        .unwrap_or_default()
+}
+
 /// The channel condensed per coil cycle, at each cycle's middle (ms): one line (mean) or two
 /// (max, min).
 fn per_cycle(tr: &Trace, ch: &Channel, period: f64) -> Vec<Vec<(f64, f64)>> {
@@ -223,6 +249,13 @@ fn per_cycle(tr: &Trace, ch: &Channel, period: f64) -> Vec<Vec<(f64, f64)>> {
     match ch.per_cycle {
         PerCycle::Envelope => vec![max, min],
         PerCycle::Mean => vec![mean],
+        PerCycle::EngagedShare => vec![mean
+            .iter()
+            .map(|&(mid, _)| {
+                let (a, b) = (tr.at(mid - 0.5 * period), tr.at(mid + 0.5 * period));
+                (mid, (b.t_engaged - a.t_engaged) / period)
+            })
+            .collect()],
     }
 }
 

@@ -5,7 +5,7 @@ mod compare;
 mod paper_figures;
 pub mod sweep;
 
-pub use self::compare::{compare_overlay_png, OverlayStyle};
+pub use self::compare::{compare_overlay_png, engaged_share_per_cycle, OverlayStyle};
 pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
 
 use plotters::prelude::*;
@@ -81,7 +81,7 @@ pub fn register_font() {
 }
 
 /// One line of a panel.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Series {
     /// Legend text.
     pub label: String,
@@ -89,6 +89,9 @@ pub struct Series {
     pub color: RGBColor,
     /// (x, y) points, x increasing.
     pub points: Vec<(f64, f64)>,
+    /// Draw a dot at every point too (a sweep's samples, so a peak between two samples does not
+    /// hide).
+    pub markers: bool,
 }
 
 /// One chart of a figure.
@@ -108,6 +111,19 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Points drawn as dots (not joined), e.g. sweep results.
     pub scatter: Vec<Series>,
+    /// Points drawn as hollow rings (e.g. sweep points that fail a `--where` constraint).
+    pub hollow: Vec<Series>,
+    /// One point marked with a large ring and a label (e.g. a sweep's `--best` point).
+    pub highlight: Option<Highlight>,
+}
+
+/// A point marked on a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Highlight {
+    /// Where, in the panel's coordinates.
+    pub at: (f64, f64),
+    /// What it is.
+    pub label: String,
 }
 
 /// A grid of panels.
@@ -115,6 +131,8 @@ pub struct Panel {
 pub struct Figure {
     /// Title across the top.
     pub title: String,
+    /// A smaller line under the title: what produced the data ([`crate::trace::Provenance`]).
+    pub caption: String,
     /// Panel rows.
     pub rows: usize,
     /// Panel columns.
@@ -142,6 +160,89 @@ pub mod colors {
     pub const PURPLE: RGBColor = RGBColor(148, 103, 189);
     /// Grey.
     pub const GREY: RGBColor = RGBColor(110, 110, 110);
+    /// Ten distinct line colours (Tableau 10).
+    pub const PALETTE: [RGBColor; 10] = [
+        BLUE,
+        ORANGE,
+        GREEN,
+        RED,
+        PURPLE,
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        GREY,
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+}
+
+/// Breaks a caption into lines that fit `width` pixels at 13 px (≈ 7 px a character), at its
+/// `; ` separators where it can.
+#[must_use]
+pub fn wrap_caption(caption: &str, width: u32) -> Vec<String> {
+    let max = (width as usize / 7).max(20);
+    let mut lines: Vec<String> = Vec::new();
+    for part in caption.split("; ").filter(|p| !p.is_empty()) {
+        match lines.last_mut() {
+            Some(l) if l.chars().count() + 2 + part.chars().count() <= max => {
+                l.push_str("; ");
+                l.push_str(part);
+            }
+            _ => lines.push(part.to_string()),
+        }
+    }
+    // A single part longer than a line: cut it at spaces.
+    lines
+        .into_iter()
+        .flat_map(|l| {
+            let mut out = vec![String::new()];
+            for word in l.split(' ') {
+                let cur = out.last_mut().expect("never empty");
+                if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > max {
+                    out.push(word.to_string());
+                } else {
+                    if !cur.is_empty() {
+                        cur.push(' ');
+                    }
+                    cur.push_str(word);
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// `n` colours that are all different: the ten of [`colors::PALETTE`] first, then hues spread
+/// round the colour wheel at two lightnesses, so no two lines of a legend share one.
+#[must_use]
+pub fn distinct_colors(n: usize) -> Vec<RGBColor> {
+    (0..n)
+        .map(|i| {
+            if n <= colors::PALETTE.len() {
+                return colors::PALETTE[i];
+            }
+            let hue = i as f64 / n as f64;
+            let light = if i % 2 == 0 { 0.42 } else { 0.58 };
+            hsl(hue, 0.75, light)
+        })
+        .collect()
+}
+
+/// An HSL colour (hue 0–1, saturation, lightness) as RGB.
+fn hsl(h: f64, s: f64, l: f64) -> RGBColor {
+    let c = (1.0 - (2.0 * l - 1.0).abs()) * s;
+    let hp = h * 6.0;
+    let x = c * (1.0 - (hp % 2.0 - 1.0).abs());
+    let (r, g, b) = match hp as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let m = l - c / 2.0;
+    let byte = |v: f64| ((v + m).clamp(0.0, 1.0) * 255.0).round() as u8;
+    RGBColor(byte(r), byte(g), byte(b))
 }
 
 /// Reduces a dense series to at most `2·buckets` points keeping each bucket's min and max, so
@@ -226,6 +327,15 @@ where
     let root = root
         .titled(&fig.title, ("sans-serif", 22).into_font())
         .map_err(err)?;
+    let mut root = root;
+    for line in wrap_caption(&fig.caption, fig.width) {
+        root = root
+            .titled(
+                &line,
+                ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 90)),
+            )
+            .map_err(err)?;
+    }
     let areas = root.split_evenly((fig.rows, fig.cols));
     for (panel, area) in fig.panels.iter().zip(areas) {
         let ((x0, x1), (y0, y1)) = range_of(panel);
@@ -256,32 +366,70 @@ where
             // Thick polylines through dense zig-zags (ripple envelopes) grow miter spikes: draw
             // dense series one pixel wide.
             let width = if pts.len() > 1500 { 1 } else { 2 };
-            chart
+            if s.markers {
+                chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                    .map_err(err)?;
+            }
+            let drawn = chart
                 .draw_series(LineSeries::new(pts, color.stroke_width(width)))
-                .map_err(err)?
-                .label(&s.label)
-                .legend(move |(x, y)| {
+                .map_err(err)?;
+            if !s.label.is_empty() {
+                drawn.label(&s.label).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
                 });
+            }
+        }
+        for s in &panel.hollow {
+            let color = s.color;
+            let drawn = chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
+                        .map(|&p| Circle::new(p, 5, color.stroke_width(2))),
+                )
+                .map_err(err)?;
+            if !s.label.is_empty() {
+                drawn
+                    .label(&s.label)
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 5, color.stroke_width(2)));
+            }
         }
         for s in &panel.scatter {
             let color = s.color;
-            chart
+            let drawn = chart
                 .draw_series(
                     s.points
                         .iter()
                         .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
                         .map(|&p| Circle::new(p, 4, color.filled())),
                 )
+                .map_err(err)?;
+            if !s.label.is_empty() {
+                drawn
+                    .label(&s.label)
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+            }
+        }
+        if let Some(h) = &panel.highlight {
+            let c = RGBColor(0, 0, 0);
+            chart
+                .draw_series([
+                    Circle::new(h.at, 9, c.stroke_width(3)),
+                    Circle::new(h.at, 3, c.filled()),
+                ])
                 .map_err(err)?
-                .label(&s.label)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+                .label(&h.label)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 6, c.stroke_width(2)));
         }
         if panel
             .series
             .iter()
             .chain(&panel.scatter)
+            .chain(&panel.hollow)
             .any(|s| !s.label.is_empty())
+            || panel.highlight.is_some()
         {
             chart
                 .configure_series_labels()

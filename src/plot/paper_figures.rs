@@ -48,6 +48,7 @@ pub fn fig5_dynamics(trace: &Trace) -> Figure {
                 label: String::new(),
                 color,
                 points: envelope(&pts, 1200),
+                markers: false,
             }],
             ..Panel::default()
         });
@@ -59,6 +60,7 @@ pub fn fig5_dynamics(trace: &Trace) -> Figure {
                 label: String::new(),
                 color,
                 points: zoomed,
+                markers: false,
             }],
             x_range: Some((zoom, t_end)),
             ..Panel::default()
@@ -67,8 +69,9 @@ pub fn fig5_dynamics(trace: &Trace) -> Figure {
     Figure {
         title: format!(
             "Fig. 5 — full system dynamics ({} model, {})",
-            trace.model, trace.robot
+            trace.model, trace.provenance.robot_name
         ),
+        caption: trace.provenance.summary(),
         rows: 3,
         cols: 2,
         panels,
@@ -103,6 +106,7 @@ pub fn fig3_back_emf(robot: &Robot) -> Figure {
             "Fig. 3 — y = {} mm·sin(2π·{} Hz·t), ±{} V: P_mech {:.2} mW, P_heat {:.1} mW, P_net {:.1} mW",
             fit.y_max_mm, fit.coil_frequency_hz, fit.voltage_v, p.p_mech, p.p_heat, p.p_net
         ),
+        caption: robot.provenance(crate::trace::ModelKind::Reduced).robot_summary(),
         rows: 2,
         cols: 1,
         panels: vec![
@@ -110,14 +114,14 @@ pub fn fig3_back_emf(robot: &Robot) -> Figure {
                 title: "(a) back-emf".into(),
                 x_label: "t (ms)".into(),
                 y_label: "V_emf (V)".into(),
-                series: vec![Series { label: String::new(), color: colors::BLUE, points: emf }],
+                series: vec![Series { label: String::new(), color: colors::BLUE, points: emf, markers: false }],
                 ..Panel::default()
             },
             Panel {
                 title: "(b) coil current".into(),
                 x_label: "t (ms)".into(),
                 y_label: "I_coil (mA)".into(),
-                series: vec![Series { label: String::new(), color: colors::ORANGE, points: cur }],
+                series: vec![Series { label: String::new(), color: colors::ORANGE, points: cur, markers: false }],
                 ..Panel::default()
             },
         ],

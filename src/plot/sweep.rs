@@ -1,21 +1,15 @@
-//! Plots of a sweep: resonance curve, lift against power with g/W iso-lines, and a heatmap.
+//! Plots of a sweep: the wing speed against a swept key (the resonance curve when the drive
+//! frequency is swept), lift against power with lines of constant g/W, and heatmaps of two-key
+//! grids; each marks the sample points, the points that fail `--where` and the `--best` one.
 
-use super::{colors, register_font, Figure, Panel, PlotError, Series};
+use std::path::{Path, PathBuf};
+
+use super::{colors, distinct_colors, register_font, Figure, Highlight, Panel, PlotError, Series};
+use crate::output::write_bytes;
+use crate::study::select::{row_value, Selection};
+use crate::study::sweep::{Row, Vary};
 use crate::units::STANDARD_GRAVITY_M_PER_S2;
 use plotters::prelude::*;
-
-const PALETTE: [RGBColor; 10] = [
-    colors::BLUE,
-    colors::ORANGE,
-    colors::GREEN,
-    colors::RED,
-    colors::PURPLE,
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    colors::GREY,
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-];
 
 /// A perceptually ordered colour map (viridis, 5 stops, linearly interpolated), u ∈ [0, 1].
 fn viridis(u: f64) -> RGBColor {
@@ -34,16 +28,73 @@ fn viridis(u: f64) -> RGBColor {
     RGBColor(l(a.0, b.0), l(a.1, b.1), l(a.2, b.2))
 }
 
-/// f_wing (y) against one swept parameter (x), one line per value of the other parameters.
+/// An axis label for a swept key that says what it is (the drive's frequency is 2·f_coil).
+#[must_use]
+pub fn axis_label(key: &str) -> String {
+    match key {
+        "drive.frequency_hz" => {
+            "drive.frequency_hz: the square wave's frequency, 2·f_coil (Hz)".into()
+        }
+        "field_fit.coil_frequency_hz" => {
+            "field_fit.coil_frequency_hz: the coil's prescribed frequency f_coil (Hz)".into()
+        }
+        k => k.into(),
+    }
+}
+
+/// One line of a sweep's curve: the points of one combination of the other keys, each with
+/// whether it meets the constraints.
+#[derive(Debug, Clone, Default)]
+pub struct CurveLine {
+    /// Legend text (the other keys' values).
+    pub label: String,
+    /// (x, y, passes) per sample.
+    pub points: Vec<(f64, f64, bool)>,
+}
+
+/// `y_label` against one swept key, one line per combination of the others; samples marked,
+/// samples failing the constraints hollow, the best point highlighted.
 #[must_use]
 pub fn curve(
     title: &str,
+    caption: &str,
     x_label: &str,
     y_label: &str,
-    lines: Vec<(String, Vec<(f64, f64)>)>,
+    lines: &[CurveLine],
+    best: Option<Highlight>,
 ) -> Figure {
+    let colours = distinct_colors(lines.len());
+    let hollow: Vec<Series> = lines
+        .iter()
+        .zip(&colours)
+        .filter_map(|(l, &color)| {
+            let failing: Vec<(f64, f64)> = l
+                .points
+                .iter()
+                .filter(|p| !p.2)
+                .map(|p| (p.0, p.1))
+                .collect();
+            (!failing.is_empty()).then(|| Series {
+                label: String::new(),
+                color,
+                points: failing,
+                markers: false,
+            })
+        })
+        .collect();
+    let mut hollow = hollow;
+    if !hollow.is_empty() {
+        // One legend entry for all of them, in a neutral colour.
+        hollow.push(Series {
+            label: "fails --where".into(),
+            color: colors::GREY,
+            points: Vec::new(),
+            markers: false,
+        });
+    }
     Figure {
         title: title.into(),
+        caption: caption.into(),
         rows: 1,
         cols: 1,
         panels: vec![Panel {
@@ -51,14 +102,17 @@ pub fn curve(
             x_label: x_label.into(),
             y_label: y_label.into(),
             series: lines
-                .into_iter()
-                .enumerate()
-                .map(|(i, (label, points))| Series {
-                    label,
-                    color: PALETTE[i % PALETTE.len()],
-                    points,
+                .iter()
+                .zip(colours)
+                .map(|(l, color)| Series {
+                    label: l.label.clone(),
+                    color,
+                    points: l.points.iter().map(|p| (p.0, p.1)).collect(),
+                    markers: true,
                 })
                 .collect(),
+            hollow,
+            highlight: best,
             ..Panel::default()
         }],
         width: 1000,
@@ -66,26 +120,51 @@ pub fn curve(
     }
 }
 
-/// Lift (mN) against P_net (mW) for every point, with iso-lines of constant lift-to-power (g/W).
+/// The line of lift-to-power `g_per_w` (lift in mN against P_net in mW) clipped to the plot
+/// [0, p_max] × [0, lift_max]: from the origin to where it leaves the plot.
 #[must_use]
-pub fn lift_vs_power(points: &[(f64, f64)]) -> Figure {
+pub fn iso_line(g_per_w: f64, p_max: f64, lift_max: f64) -> [(f64, f64); 2] {
+    // lift[mN] = g/W · P[W] · 9.80665 mN/g
+    let slope = g_per_w / 1000.0 * STANDARD_GRAVITY_M_PER_S2;
+    let at_pmax = slope * p_max;
+    if at_pmax <= lift_max {
+        [(0.0, 0.0), (p_max, at_pmax)]
+    } else {
+        [(0.0, 0.0), (lift_max / slope, lift_max)]
+    }
+}
+
+/// Lift (mN) against P_net (mW) for every point that ran, with lines of constant lift-to-power
+/// (g/W) each drawn at its slope; points failing the constraints hollow, the best highlighted.
+#[must_use]
+pub fn lift_vs_power(
+    caption: &str,
+    points: &[(f64, f64, bool)],
+    best: Option<Highlight>,
+) -> Figure {
     let pmax = points.iter().map(|p| p.0).fold(1.0, f64::max) * 1.1;
+    let lmax = points.iter().map(|p| p.1).fold(0.1, f64::max) * 1.15;
     let series: Vec<Series> = [1.0, 1.5, 2.0, 2.5, 3.0]
         .iter()
         .enumerate()
         .map(|(i, &gw)| Series {
             label: format!("{gw} g/W"),
             color: viridis(0.15 + 0.18 * i as f64),
-            // lift[mN] = g/W · P[W] · 9.80665 mN/g
-            points: vec![
-                (0.0, 0.0),
-                (pmax, gw * pmax / 1000.0 * STANDARD_GRAVITY_M_PER_S2),
-            ],
+            points: iso_line(gw, pmax, lmax).to_vec(),
+            markers: false,
         })
         .collect();
-    let lmax = points.iter().map(|p| p.1).fold(0.1, f64::max) * 1.15;
+    let split = |pass: bool| -> Vec<(f64, f64)> {
+        points
+            .iter()
+            .filter(|p| p.2 == pass)
+            .map(|p| (p.0, p.1))
+            .collect()
+    };
+    let failing = split(false);
     Figure {
         title: "Lift against electrical power, with lines of constant lift-to-power".into(),
+        caption: caption.into(),
         rows: 1,
         cols: 1,
         panels: vec![Panel {
@@ -98,49 +177,98 @@ pub fn lift_vs_power(points: &[(f64, f64)]) -> Figure {
             scatter: vec![Series {
                 label: "sweep points".into(),
                 color: colors::RED,
-                points: points.to_vec(),
+                points: split(true),
+                markers: false,
             }],
+            hollow: if failing.is_empty() {
+                Vec::new()
+            } else {
+                vec![Series {
+                    label: "fails --where".into(),
+                    color: colors::GREY,
+                    points: failing,
+                    markers: false,
+                }]
+            },
+            highlight: best,
         }],
         width: 1000,
         height: 650,
     }
 }
 
-/// Renders a heatmap of `values[iy][ix]` over the two swept axes to PNG bytes.
-pub fn heatmap_png(
-    title: &str,
-    xs: &[f64],
-    ys: &[f64],
-    x_label: &str,
-    y_label: &str,
-    values: &[Vec<Option<f64>>],
-) -> Result<Vec<u8>, PlotError> {
+/// A heatmap of one metric over a two-key grid.
+#[derive(Debug, Clone)]
+pub struct Heatmap<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// What produced it.
+    pub caption: &'a str,
+    /// The second key's values (columns).
+    pub xs: &'a [f64],
+    /// The first key's values (rows).
+    pub ys: &'a [f64],
+    /// Column axis label.
+    pub x_label: &'a str,
+    /// Row axis label.
+    pub y_label: &'a str,
+    /// `values[iy][ix]`, `None` where the point failed to run.
+    pub values: Vec<Vec<Option<f64>>>,
+    /// `passes[iy][ix]`: the point meets the constraints (the boundary is drawn between cells
+    /// that do and cells that do not).
+    pub passes: Vec<Vec<bool>>,
+    /// The best cell (ix, iy), outlined.
+    pub best: Option<(usize, usize)>,
+}
+
+/// Ticks for a colour bar over [lo, hi]: about five round values inside it.
+fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = hi - lo;
+    if span.is_nan() || span <= 0.0 || !span.is_finite() {
+        return vec![lo];
+    }
+    let raw = span / 4.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() * step;
+    (0..)
+        .map(|k| first + f64::from(k) * step)
+        .take_while(|v| *v <= hi + 1e-9 * span)
+        .collect()
+}
+
+/// Renders a heatmap to PNG bytes.
+pub fn heatmap_png(m: &Heatmap<'_>) -> Result<Vec<u8>, PlotError> {
     register_font();
-    let (w, h) = (1000u32, 750u32);
+    let (w, h) = (1000u32, 780u32);
     let mut buf = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let err = |e: DrawingAreaErrorKind<_>| PlotError::draw(title, e);
+        let err = |e: DrawingAreaErrorKind<_>| PlotError::draw(m.title, e);
         root.fill(&WHITE).map_err(err)?;
-        let (root, bar) = root.split_horizontally(w - 130);
-        let vmin = values
-            .iter()
-            .flatten()
-            .flatten()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
-        let vmax = values
-            .iter()
-            .flatten()
-            .flatten()
-            .copied()
-            .fold(f64::NEG_INFINITY, f64::max);
+        let mut root = root;
+        for line in super::wrap_caption(m.caption, w) {
+            root = root
+                .titled(
+                    &line,
+                    ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 90)),
+                )
+                .map_err(err)?;
+        }
+        let (root, bar) = root.split_horizontally(w - 150);
+        let all = || m.values.iter().flatten().flatten().copied();
+        let vmin = all().fold(f64::INFINITY, f64::min);
+        let vmax = all().fold(f64::NEG_INFINITY, f64::max);
         let span = if vmax > vmin { vmax - vmin } else { 1.0 };
         let color = |v: f64| viridis((v - vmin) / span);
-        let nx = xs.len().max(1);
-        let ny = ys.len().max(1);
+        let nx = m.xs.len().max(1);
+        let ny = m.ys.len().max(1);
         let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 20).into_font())
+            .caption(m.title, ("sans-serif", 20).into_font())
             .margin(10)
             .x_label_area_size(40)
             .y_label_area_size(70)
@@ -158,69 +286,272 @@ pub fn heatmap_png(
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc(x_label)
-            .y_desc(y_label)
+            .x_desc(m.x_label)
+            .y_desc(m.y_label)
             .x_labels(nx + 1)
             .y_labels(ny + 1)
-            .x_label_formatter(&|x| fmt(xs, *x))
-            .y_label_formatter(&|y| fmt(ys, *y))
+            .x_label_formatter(&|x| fmt(m.xs, *x))
+            .y_label_formatter(&|y| fmt(m.ys, *y))
             .label_style(("sans-serif", 12).into_font())
             .draw()
             .map_err(err)?;
-        for (iy, row) in values.iter().enumerate() {
+        for (iy, row) in m.values.iter().enumerate() {
             for (ix, v) in row.iter().enumerate() {
                 let c = v.map(color).unwrap_or(RGBColor(200, 200, 200));
+                let (x, y) = (ix as f64, iy as f64);
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
-                        [
-                            (ix as f64 - 0.5, iy as f64 - 0.5),
-                            (ix as f64 + 0.5, iy as f64 + 0.5),
-                        ],
+                        [(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)],
                         c.filled(),
                     )))
                     .map_err(err)?;
-                if let Some(v) = v {
-                    if nx <= 12 && ny <= 12 {
+                let ink = |v: f64| {
+                    if (v - vmin) / span > 0.6 {
+                        BLACK
+                    } else {
+                        WHITE
+                    }
+                };
+                match v {
+                    Some(v) if nx <= 12 && ny <= 12 => {
                         chart
                             .draw_series(std::iter::once(Text::new(
                                 format!("{v:.3}"),
-                                (ix as f64 - 0.2, iy as f64 + 0.05),
-                                ("sans-serif", 12)
-                                    .into_font()
-                                    .color(if (v - vmin) / span > 0.6 {
-                                        &BLACK
-                                    } else {
-                                        &WHITE
-                                    }),
+                                (x - 0.2, y + 0.05),
+                                ("sans-serif", 12).into_font().color(&ink(*v)),
                             )))
                             .map_err(err)?;
                     }
+                    // Too many cells for numbers: a dot marks each sample.
+                    Some(v) => {
+                        chart
+                            .draw_series(std::iter::once(Circle::new((x, y), 2, ink(*v).filled())))
+                            .map_err(err)?;
+                    }
+                    None => {}
                 }
             }
         }
-        // Colour bar.
-        let bh = h as i32 - 160;
+        // The constraints' boundary: a thick white line between a passing and a failing cell.
+        let pass = |ix: usize, iy: usize| m.passes.get(iy).and_then(|r| r.get(ix)).copied();
+        let edge = WHITE.stroke_width(4);
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let here = pass(ix, iy);
+                if ix + 1 < nx && here != pass(ix + 1, iy) {
+                    let x = ix as f64 + 0.5;
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            vec![(x, iy as f64 - 0.5), (x, iy as f64 + 0.5)],
+                            edge,
+                        )))
+                        .map_err(err)?;
+                }
+                if iy + 1 < ny && here != pass(ix, iy + 1) {
+                    let y = iy as f64 + 0.5;
+                    chart
+                        .draw_series(std::iter::once(PathElement::new(
+                            vec![(ix as f64 - 0.5, y), (ix as f64 + 0.5, y)],
+                            edge,
+                        )))
+                        .map_err(err)?;
+                }
+            }
+        }
+        if let Some((bx, by)) = m.best {
+            let (x, y) = (bx as f64, by as f64);
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.45, y - 0.45), (x + 0.45, y + 0.45)],
+                    RGBColor(230, 20, 20).stroke_width(4),
+                )))
+                .map_err(err)?;
+        }
+        // Colour bar with labelled ticks.
+        let (top, bh) = (70, h as i32 - 180);
         for k in 0..bh {
-            let v = vmin + span * (1.0 - k as f64 / bh as f64);
+            let v = vmin + span * (1.0 - f64::from(k) / f64::from(bh));
             bar.draw(&Rectangle::new(
-                [(30, 80 + k), (60, 81 + k)],
+                [(20, top + k), (50, top + k + 1)],
                 color(v).filled(),
             ))
             .map_err(err)?;
         }
-        bar.draw(&Text::new(
-            format!("{vmax:.3}"),
-            (30, 60),
-            ("sans-serif", 13).into_font(),
-        ))
-        .map_err(err)?;
-        bar.draw(&Text::new(
-            format!("{vmin:.3}"),
-            (30, 85 + bh),
-            ("sans-serif", 13).into_font(),
-        ))
-        .map_err(err)?;
+        for t in ticks(vmin, vmin + span) {
+            let y = top + ((1.0 - (t - vmin) / span) * f64::from(bh)).round() as i32;
+            bar.draw(&PathElement::new(
+                vec![(50, y), (58, y)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(err)?;
+            bar.draw(&Text::new(
+                format!("{t}"),
+                (62, y - 7),
+                ("sans-serif", 13).into_font(),
+            ))
+            .map_err(err)?;
+        }
         root.present().map_err(err)?;
     }
     super::png_of_rgb(w, h, buf)
+}
+
+/// A swept value as a number, if it is one.
+fn num(s: &str) -> Option<f64> {
+    s.parse::<f64>().ok()
+}
+
+/// Writes every plot of a sweep into `out`; returns the files written. `caption` says what
+/// produced the sweep.
+pub fn write_plots(
+    out: &Path,
+    caption: &str,
+    varies: &[Vary],
+    rows: &[Row],
+    sel: &Selection,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let mut written = Vec::new();
+    let best_label = |r: &Row| {
+        format!(
+            "--best: {}",
+            r.point
+                .values
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    // Lines: x = the drive frequency if swept, else the first key; one line per other combination.
+    let xi = varies
+        .iter()
+        .position(|v| v.key == "drive.frequency_hz")
+        .unwrap_or(0);
+    let mut lines: Vec<CurveLine> = Vec::new();
+    let mut best_pt = None;
+    for (k, r) in rows.iter().enumerate() {
+        let (Some(x), Some(f)) = (num(&r.point.values[xi].1), row_value(r, "f_wing_rev_s")) else {
+            continue;
+        };
+        let label: Vec<String> = r
+            .point
+            .values
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != xi)
+            .map(|(_, (k, v))| format!("{k}={v}"))
+            .collect();
+        let label = label.join(", ");
+        let p = (x, f, sel.passes[k]);
+        match lines.iter_mut().find(|l| l.label == label) {
+            Some(l) => l.points.push(p),
+            None => lines.push(CurveLine {
+                label,
+                points: vec![p],
+            }),
+        }
+        if sel.best == Some(k) {
+            best_pt = Some(Highlight {
+                at: (x, f),
+                label: best_label(r),
+            });
+        }
+    }
+    let key = &varies[xi].key;
+    let (stem, title) = if key == "drive.frequency_hz" {
+        (
+            "resonance",
+            "Resonance curve: wing speed against the drive frequency".to_string(),
+        )
+    } else {
+        ("f-wing", format!("Wing speed against {key}"))
+    };
+    written.extend(
+        curve(
+            &title,
+            caption,
+            &axis_label(key),
+            "f_wing (rev/s)",
+            &lines,
+            best_pt,
+        )
+        .write(&out.join(stem))?,
+    );
+    let mut pts = Vec::new();
+    let mut best_lp = None;
+    for (k, r) in rows.iter().enumerate() {
+        if let (Some(p), Some(l)) = (row_value(r, "p_net_mw"), row_value(r, "lift_mn")) {
+            pts.push((p, l, sel.passes[k]));
+            if sel.best == Some(k) {
+                best_lp = Some(Highlight {
+                    at: (p, l),
+                    label: best_label(r),
+                });
+            }
+        }
+    }
+    written.extend(lift_vs_power(caption, &pts, best_lp).write(&out.join("lift-vs-power"))?);
+    if varies.len() == 2 {
+        let xs: Vec<f64> = varies[1].values.iter().filter_map(|v| num(v)).collect();
+        let ys: Vec<f64> = varies[0].values.iter().filter_map(|v| num(v)).collect();
+        if xs.len() == varies[1].values.len() && ys.len() == varies[0].values.len() {
+            let nx = xs.len();
+            let at = |iy: usize, ix: usize| iy * nx + ix;
+            for (metric, stem, title) in [
+                ("f_wing_rev_s", "heatmap-f-wing", "f_wing (rev/s)"),
+                (
+                    "lift_to_power_g_per_w",
+                    "heatmap-lift-to-power",
+                    "lift-to-power (g/W)",
+                ),
+            ] {
+                let (xl, yl) = (axis_label(&varies[1].key), axis_label(&varies[0].key));
+                let map = Heatmap {
+                    title,
+                    caption,
+                    xs: &xs,
+                    ys: &ys,
+                    x_label: &xl,
+                    y_label: &yl,
+                    values: (0..ys.len())
+                        .map(|iy| {
+                            (0..nx)
+                                .map(|ix| row_value(&rows[at(iy, ix)], metric))
+                                .collect()
+                        })
+                        .collect(),
+                    passes: (0..ys.len())
+                        .map(|iy| (0..nx).map(|ix| sel.passes[at(iy, ix)]).collect())
+                        .collect(),
+                    best: sel.best.map(|b| (b % nx, b / nx)),
+                };
+                let p = out.join(format!("{stem}.png"));
+                write_bytes(&p, &heatmap_png(&map)?)?;
+                written.push(p);
+            }
+        }
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn iso_lines_keep_their_slope_inside_the_plot() {
+        for gw in [1.0, 2.0, 3.0] {
+            let [a, b] = iso_line(gw, 100.0, 0.5);
+            let slope = (b.1 - a.1) / (b.0 - a.0);
+            assert!((slope - gw * 9.806_65e-3).abs() < 1e-12);
+            assert!(b.0 <= 100.0 + 1e-12 && b.1 <= 0.5 + 1e-12);
+        }
+    }
+
+    #[test]
+    fn colour_bar_ticks_are_round_and_inside() {
+        let t = ticks(1.83, 2.61);
+        assert!(t.len() >= 3 && t.len() <= 9, "{t:?}");
+        assert!(t.iter().all(|v| *v >= 1.83 && *v <= 2.61));
+    }
 }

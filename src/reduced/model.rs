@@ -169,7 +169,15 @@ fn active_events(mode: Mode) -> ([Event; 2], usize) {
 }
 
 /// Builds the trace sample for state `y` at time `t`.
-fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) -> Sample {
+fn sample(
+    l: &Laws,
+    mode: Mode,
+    v_s: f64,
+    t: f64,
+    y: &[f64; N],
+    t_engaged: f64,
+    engagements: u64,
+) -> Sample {
     let engaged = mode.ratchet == RatchetState::Engaged;
     let ww = if mode.stuck { 0.0 } else { y[WW] };
     let theta_con = if engaged { y[TCON].max(0.0) } else { 0.0 };
@@ -194,6 +202,7 @@ fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], t_engaged: f64) 
         e_loss: y[ELOSS],
         e_kinetic: 0.5 * l.i_coil * y[WC] * y[WC] + 0.5 * l.i_wing * ww * ww,
         t_engaged,
+        engagements: engagements as f64,
         ..Sample::default()
     })
 }
@@ -225,9 +234,10 @@ pub fn simulate(
     let mut h = 1e-3_f64.min(h_max);
     let n_samples = (t_end / dt_out).floor() as usize + 1;
     let mut samples = Vec::with_capacity(n_samples);
-    samples.push(sample(l, mode, v_s, 0.0, &y, 0.0));
+    samples.push(sample(l, mode, v_s, 0.0, &y, 0.0, 0));
     // Engaged time accumulates exactly, step by step (mode switches end steps).
     let mut t_engaged = 0.0;
+    let mut engagements = 0u64;
     let mut next_sample = 1usize;
     let mut f = rhs(l, mode, v_s, &y);
     let mut steps = 0u64;
@@ -318,7 +328,7 @@ pub fn simulate(
             } else {
                 0.0
             };
-            samples.push(sample(l, mode, v_s, ts, &z, t_engaged + eng));
+            samples.push(sample(l, mode, v_s, ts, &z, t_engaged + eng, engagements));
             next_sample += 1;
         }
         if mode.ratchet == RatchetState::Engaged {
@@ -333,6 +343,7 @@ pub fn simulate(
                 Event::Engage => {
                     mode.ratchet = RatchetState::Engaged;
                     y[TCON] = 0.0;
+                    engagements += 1;
                 }
                 Event::Release => {
                     mode.ratchet = RatchetState::Free;
@@ -366,7 +377,7 @@ pub fn simulate(
     progress(1.0);
     Ok(Trace {
         model: ModelKind::Reduced,
-        robot: String::new(),
+        provenance: Default::default(),
         drive_frequency_hz: act.drive_frequency * 1000.0,
         samples,
     })

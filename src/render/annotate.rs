@@ -54,9 +54,68 @@ impl Renderer {
                 std::slice::from_ref(c),
             );
         }
-        if let Some(tl) = &frame.overlay.timeline {
-            tl.draw(img, (h * 0.12).clamp(24.0, 90.0) as u32);
+        let strip = (h * 0.12).clamp(24.0, 90.0);
+        if frame.overlay.spring {
+            let above = if frame.overlay.timeline.is_some() {
+                strip
+            } else {
+                0.0
+            };
+            self.draw_spring_legend(img, px, h - above);
         }
+        if let Some(tl) = &frame.overlay.timeline {
+            tl.draw(img, strip as u32);
+        }
+    }
+
+    /// The key to the steel spring's colouring: a bar from relaxed to its rotation limit, at the
+    /// bottom right above `bottom` (pixels).
+    fn draw_spring_legend(&self, img: &mut RgbaImage, px: f32, bottom: f32) {
+        let w = img.width() as f32;
+        let (bar_w, bar_h) = ((w * 0.22).clamp(120.0, 320.0), px * 0.7);
+        let x0 = w - bar_w - px;
+        let y0 = bottom - px * 3.2;
+        canvas::fill_rect(
+            img,
+            (x0 - px * 0.5) as i32,
+            (y0 - px * 1.6) as i32,
+            (bar_w + px) as i32,
+            (px * 3.3) as i32,
+            [0, 0, 0, 150],
+        );
+        canvas::draw_text(
+            img,
+            x0,
+            y0 - px * 1.4,
+            px * 0.8,
+            [255, 255, 255, 255],
+            "steel spring colour: θ_con",
+        );
+        let n = bar_w as i32;
+        for i in 0..n {
+            let c = canvas::deflection_color(i as f32 / (n - 1).max(1) as f32);
+            let srgb = c.map(|v| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0) as u8);
+            canvas::fill_rect(
+                img,
+                x0 as i32 + i,
+                y0 as i32,
+                1,
+                bar_h as i32,
+                [srgb[0], srgb[1], srgb[2], 255],
+            );
+        }
+        let small = px * 0.7;
+        canvas::draw_text(img, x0, y0 + bar_h + 2.0, small, [255, 255, 255, 255], "0°");
+        let limit = format!("{:.0}° (limit)", self.max_steel_deg);
+        let lw = canvas::text_width(&limit, small);
+        canvas::draw_text(
+            img,
+            x0 + bar_w - lw,
+            y0 + bar_h + 2.0,
+            small,
+            [255, 255, 255, 255],
+            &limit,
+        );
     }
 
     /// Draws an arc with an arrowhead at 0.6 R, from just ahead of the first wing

@@ -72,6 +72,7 @@ struct State {
     e_aero: f64,
     e_loss: f64,
     t_engaged: f64,
+    engagements: u64,
 }
 
 fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
@@ -93,6 +94,7 @@ fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
         e_loss: s.e_loss,
         e_kinetic: (0..3).map(|i| 0.5 * izz[i] * s.omega[i] * s.omega[i]).sum(),
         t_engaged: s.t_engaged,
+        engagements: s.engagements as f64,
         ..Sample::default()
     })
 }
@@ -269,6 +271,9 @@ pub fn simulate(
         let engaged = impulse < 0.0;
         if engaged {
             s.t_engaged += dt;
+            if !s.engaged {
+                s.engagements += 1;
+            }
         }
         s.engaged = engaged;
         s.ratchet_torque = -impulse / dt;
@@ -295,6 +300,7 @@ pub fn simulate(
                     t: t_s,
                     engaged: b.engaged,
                     v_s: b.v_s,
+                    engagements: b.engagements,
                     ..Sample::lerp(&a, &b, u)
                 };
                 samples.push(x);
@@ -312,7 +318,7 @@ pub fn simulate(
     Ok(RigidRun {
         trace: Trace {
             model: ModelKind::Rigid,
-            robot: String::new(),
+            provenance: Default::default(),
             drive_frequency_hz: act.drive_frequency * 1000.0,
             samples,
         },

@@ -83,7 +83,7 @@ impl FitParam {
             return Err(err("bounds must be finite with lo < hi"));
         }
         Ok(Self {
-            key: key.trim().into(),
+            key: crate::params::resolve_alias(key.trim()).into(),
             lo,
             hi,
         })
@@ -113,11 +113,15 @@ impl Target {
             .trim()
             .parse()
             .map_err(|_| err("value is not a number".into()))?;
+        if !value.is_finite() {
+            return Err(err("the target must be a finite number".into()));
+        }
         let metric = k.trim().to_string();
         let names = metric_names();
         if !names.contains(&metric) {
             return Err(err(format!(
-                "no metric `{metric}`; metrics are: {}",
+                "no metric `{metric}`{}; metrics are: {}",
+                crate::params::suggest::did_you_mean(&metric, names.iter().map(String::as_str)),
                 names.join(", ")
             )));
         }
@@ -138,6 +142,8 @@ pub struct FitResult {
     pub evaluations: usize,
     /// The robot with the fitted values.
     pub robot: Robot,
+    /// Its metrics (with their warnings).
+    pub metrics: crate::trace::Metrics,
 }
 
 struct Problem<'a> {
@@ -242,6 +248,22 @@ pub fn calibrate(
         return Err(CalibrateError::Nothing(
             "give at least one --target metric=value",
         ));
+    }
+    for (i, p) in params.iter().enumerate() {
+        if params[..i].iter().any(|q| q.key == p.key) {
+            return Err(CalibrateError::Fit {
+                text: format!("{}={}:{}", p.key, p.lo, p.hi),
+                message: format!("`{}` is given twice: fit each key once", p.key),
+            });
+        }
+    }
+    for (i, t) in targets.iter().enumerate() {
+        if targets[..i].iter().any(|u| u.metric == t.metric) {
+            return Err(CalibrateError::Target {
+                text: format!("{}={}", t.metric, t.value),
+                message: format!("`{}` is given twice: give each target once", t.metric),
+            });
+        }
     }
     // Every key must exist and accept both bounds.
     for p in params {
@@ -391,5 +413,6 @@ pub fn calibrate(
         cost: c,
         evaluations: evals,
         robot,
+        metrics: m,
     })
 }

@@ -3,6 +3,7 @@
 
 pub mod calibrate;
 pub mod scale;
+pub mod select;
 pub mod sweep;
 
 use crate::robot::{Robot, SimError};
@@ -12,14 +13,18 @@ use crate::trace::{Metrics, Sample, Trace};
 pub type Runner<'a> = dyn Fn(&Robot) -> Result<Trace, SimError> + Sync + 'a;
 
 /// Flattens metrics into `(column, value)` pairs: nested fields as `ledger.e_in_uj`, values as
-/// JSON text (numbers in their shortest round-trip form, `null` for none). Columns are in
-/// alphabetical order, the same for every run.
+/// JSON text (numbers in their shortest round-trip form, `null` for none), lists (the warnings)
+/// as their items joined by `; `. Columns are in alphabetical order, the same for every run. The
+/// provenance is left out: a table of runs states it once (the sweep CSV's header comment).
 #[must_use]
 pub fn flatten_metrics(m: &Metrics) -> Vec<(String, String)> {
     fn walk(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
         match v {
             serde_json::Value::Object(map) => {
-                for (k, v) in map {
+                for (k, v) in map
+                    .iter()
+                    .filter(|(k, _)| !(prefix.is_empty() && *k == "provenance"))
+                {
                     let key = if prefix.is_empty() {
                         k.clone()
                     } else {
@@ -29,6 +34,14 @@ pub fn flatten_metrics(m: &Metrics) -> Vec<(String, String)> {
                 }
             }
             serde_json::Value::Null => out.push((prefix.to_string(), String::new())),
+            serde_json::Value::Array(items) => out.push((
+                prefix.to_string(),
+                items
+                    .iter()
+                    .map(|i| i.as_str().map_or_else(|| i.to_string(), str::to_string))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            )),
             other => out.push((prefix.to_string(), other.to_string())),
         }
     }
@@ -68,7 +81,7 @@ pub fn metric_names() -> Vec<String> {
     ];
     let trace = Trace {
         model: crate::trace::ModelKind::Reduced,
-        robot: String::new(),
+        provenance: Default::default(),
         drive_frequency_hz: 500.0,
         samples,
     };

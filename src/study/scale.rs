@@ -128,5 +128,7 @@ pub fn scale_robot(
     ] {
         *len *= s;
     }
-    Robot::from_file(&format!("{} scaled ×{mass_factor}", base.origin), f)
+    let mut scaled = Robot::from_file(&format!("{} scaled ×{mass_factor}", base.origin), f)?;
+    scaled.overrides = base.overrides.clone();
+    Ok(scaled)
 }

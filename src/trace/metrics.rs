@@ -25,9 +25,41 @@ pub struct Ledger {
     pub residual_relative: f64,
 }
 
+/// Whether the steady window is steady: the window's wing speed in blocks of whole coil cycles.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SteadyState {
+    /// Blocks the window is cut into (of whole coil cycles each).
+    pub blocks: u32,
+    /// Mean wing speed of the last block less that of the first, percent of the window's mean
+    /// (of 1 rev/s when slower): the run is still spinning up or down.
+    pub drift_pct: f64,
+    /// Highest less lowest block mean, percent of the window's mean (of 1 rev/s when slower):
+    /// the speed wanders from block to block.
+    pub spread_pct: f64,
+    /// |drift| ≤ [`SteadyState::MAX_DRIFT_PCT`] and spread ≤ [`SteadyState::MAX_SPREAD_PCT`].
+    pub steady: bool,
+}
+
+impl SteadyState {
+    /// Largest |drift| of a steady window, percent (chosen: ten times the calibrated robot's
+    /// ripple-free drift over its last 0.4 s of a 2 s run, which is ≪ 0.01 %; a spin-up still
+    /// under way at 1 s shows several percent).
+    pub const MAX_DRIFT_PCT: f64 = 0.5;
+    /// Largest spread of block means of a steady window, percent (chosen: as the drift).
+    pub const MAX_SPREAD_PCT: f64 = 1.0;
+    /// Blocks a window is cut into when it has enough cycles (chosen: 5 of 20 cycles for the
+    /// default 100-cycle window).
+    pub const BLOCKS: u32 = 5;
+}
+
 /// Steady-state metrics (over `window_*`) and spin-up, in report units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
+    /// What produced the trace (robot, overrides, model, step, version).
+    pub provenance: super::Provenance,
+    /// Every warning about these numbers (not steady, coil past its stop, wings not spinning, …):
+    /// read them before the numbers.
+    pub warnings: Vec<String>,
     /// Start of the steady window, s.
     pub window_start_s: f64,
     /// End of the steady window, s.
@@ -52,8 +84,12 @@ pub struct Metrics {
     pub f_wing_max_rev_s: f64,
     /// Ripple ±(max − min)/(2·mean), percent.
     pub ripple_pct: f64,
-    /// Fraction of the window with the ratchet engaged.
+    /// Fraction of the window's time with the ratchet engaged (the time integral of the
+    /// `engaged` channel; for the rigid model this counts the shaft's brief chatter catches too).
     pub engaged_fraction: f64,
+    /// Engagements (free → engaged) per coil cycle: 1 for a clean catch each cycle, more when the
+    /// ratchet chatters.
+    pub engagements_per_cycle: f64,
     /// Engaged time per coil cycle, ms.
     pub engaged_ms_per_cycle: f64,
     /// Largest coil angle, degrees.
@@ -86,8 +122,41 @@ pub struct Metrics {
     pub t95_s: Option<f64>,
     /// The coil passes the mechanical stop (structure.max_coil_angle_deg, §II-F).
     pub coil_hits_stop: bool,
+    /// Whether the window is steady.
+    pub steady_state: SteadyState,
     /// Energy ledger over the window.
     pub ledger: Ledger,
+}
+
+/// Cuts the window of `cycles` coil cycles from `t_start` into blocks of whole cycles and
+/// compares their mean wing speeds (each from the wing angle advanced over the block).
+fn steady_state(trace: &Trace, t_start: f64, cycles: u32, period: f64) -> SteadyState {
+    let blocks = SteadyState::BLOCKS.min(cycles).max(1);
+    let per = f64::from(cycles / blocks) * period;
+    let means: Vec<f64> = (0..blocks)
+        .map(|b| {
+            let t0 = t_start + f64::from(b) * per;
+            let (a, z) = (trace.at(t0), trace.at(t0 + per));
+            rev_per_s_from_rad_per_ms((z.theta_wing - a.theta_wing) / per)
+        })
+        .collect();
+    let mean = means.iter().sum::<f64>() / means.len() as f64;
+    let scale = mean.abs().max(1.0);
+    let drift_pct = 100.0 * (means[means.len() - 1] - means[0]) / scale;
+    let (lo, hi) = means
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &m| {
+            (l.min(m), h.max(m))
+        });
+    let spread_pct = 100.0 * (hi - lo) / scale;
+    SteadyState {
+        blocks,
+        drift_pct,
+        spread_pct,
+        steady: blocks >= 2
+            && drift_pct.abs() <= SteadyState::MAX_DRIFT_PCT
+            && spread_pct <= SteadyState::MAX_SPREAD_PCT,
+    }
 }
 
 /// Refines an extremum found at sample `i` by a parabola through its neighbours.
@@ -182,6 +251,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let p_aero = mean(|x| x.e_aero);
     let p_loss = mean(|x| x.e_loss);
     let engaged_fraction = mean(|x| x.t_engaged);
+    let engagements_per_cycle = (last.engagements - first.engagements) / f64::from(cycles);
 
     // Lift is ∝ ω²: average it over the window's samples (trapezoidal).
     let mut lift_int = 0.0;
@@ -223,6 +293,8 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let d_spring = last.e_spring - first.e_spring;
     let residual = e_in - (e_heat + e_aero + e_loss + d_kin + d_spring);
 
+    let steady_state = steady_state(trace, t_start, cycles, period);
+
     let theta_max = refined_max(win, |x| x.theta_coil) * deg;
     let theta_min = -refined_max(win, |x| -x.theta_coil) * deg;
     let lift_to_power = if p_in > 0.0 {
@@ -230,7 +302,44 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     } else {
         0.0
     };
+    let spun_up = f_wing > 1.0;
+    let coil_hits_stop = theta_max.max(theta_min.abs()) > max_coil_angle_deg;
+    let mut warnings = Vec::new();
+    if cycles < steady_cycles {
+        warnings.push(format!(
+            "the run is too short for the steady window of {steady_cycles} coil cycles \
+             (simulation.steady_cycles) after as long a spin-up: these metrics cover only the \
+             last {cycles}; simulate at least {:.3} s",
+            2.0 * f64::from(steady_cycles) * period / 1000.0
+        ));
+    }
+    if steady_state.blocks < 2 {
+        warnings.push(
+            "the steady window is one coil cycle: too short to tell whether the run is steady"
+                .into(),
+        );
+    } else if !steady_state.steady {
+        warnings.push(format!(
+            "not at steady state: the wing speed's {}-block means drift {:+.2} % and spread \
+             {:.2} % over the window (steady: ≤ {} % and ≤ {} %): the run is still spinning up or \
+             never settles; read these numbers as a snapshot, or simulate longer",
+            steady_state.blocks,
+            steady_state.drift_pct,
+            steady_state.spread_pct,
+            SteadyState::MAX_DRIFT_PCT,
+            SteadyState::MAX_SPREAD_PCT
+        ));
+    }
+    if coil_hits_stop {
+        warnings.push(format!(
+            "the coil swings to {:.1}°, past the {max_coil_angle_deg}° stop of §II-F \
+             (structure.max_coil_angle_deg): the real arm would hit the support base",
+            theta_max.max(theta_min.abs())
+        ));
+    }
     Metrics {
+        provenance: trace.provenance.clone(),
+        warnings,
         window_start_s: first.t / 1000.0,
         window_end_s: last.t / 1000.0,
         window_cycles: cycles,
@@ -245,6 +354,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         f_wing_max_rev_s: f_max,
         ripple_pct,
         engaged_fraction,
+        engagements_per_cycle,
         engaged_ms_per_cycle: engaged_fraction * period,
         theta_coil_max_deg: theta_max,
         theta_coil_min_deg: theta_min,
@@ -258,9 +368,10 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         lift_mn: lift,
         lift_mg: milligrams_force_from_mn(lift),
         lift_to_power_g_per_w: lift_to_power,
-        spun_up: f_wing > 1.0,
+        spun_up,
         t95_s: t95,
-        coil_hits_stop: theta_max.max(theta_min.abs()) > max_coil_angle_deg,
+        coil_hits_stop,
+        steady_state,
         ledger: Ledger {
             e_in_uj: e_in,
             e_heat_uj: e_heat,

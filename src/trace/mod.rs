@@ -1,9 +1,11 @@
 //! Time series of a simulation: the [`Trace`] both models produce, and its [`Metrics`].
 
 mod metrics;
+mod provenance;
 mod sample;
 
-pub use self::metrics::{Ledger, Metrics};
+pub use self::metrics::{Ledger, Metrics, SteadyState};
+pub use self::provenance::Provenance;
 pub use self::sample::{Column, Sample, COLUMNS};
 
 use std::io::Write;
@@ -32,8 +34,8 @@ impl std::fmt::Display for ModelKind {
 pub struct Trace {
     /// The model that produced it.
     pub model: ModelKind,
-    /// Name of the robot simulated.
-    pub robot: String,
+    /// What produced it (robot, overrides, model, step, version).
+    pub provenance: Provenance,
     /// Square-wave drive frequency, Hz (the coil is expected at half of it).
     pub drive_frequency_hz: f64,
     /// Samples, time increasing, starting at t = 0.

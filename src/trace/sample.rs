@@ -55,12 +55,15 @@ pub struct Sample {
     pub e_spring: f64,
     /// Cumulative time the ratchet has been engaged, ms.
     pub t_engaged: f64,
+    /// Cumulative number of engagements (free → engaged switches) since t = 0: more than one per
+    /// coil cycle means the ratchet chatters.
+    pub engagements: f64,
 }
 
 impl Sample {
     /// Blends two samples at fraction `u` ∈ [0, 1]: continuous channels linearly (angles are
-    /// unwrapped, so this is exact for them to first order), the discrete ones (`engaged`, `v_s`)
-    /// taken from `a` so a blend never mixes two ratchet states.
+    /// unwrapped, so this is exact for them to first order), the discrete ones (`engaged`, `v_s`,
+    /// `engagements`) taken from `a` so a blend never mixes two ratchet states.
     #[must_use]
     pub fn lerp(a: &Sample, b: &Sample, u: f64) -> Sample {
         let l = |x: f64, y: f64| x + (y - x) * u;
@@ -89,6 +92,7 @@ impl Sample {
             e_kinetic: l(a.e_kinetic, b.e_kinetic),
             e_spring: l(a.e_spring, b.e_spring),
             t_engaged: l(a.t_engaged, b.t_engaged),
+            engagements: a.engagements,
         }
     }
 }
@@ -200,5 +204,9 @@ pub const COLUMNS: &[Column] = &[
     Column {
         header: "t_engaged_ms",
         get: |s| s.t_engaged,
+    },
+    Column {
+        header: "engagements",
+        get: |s| s.engagements,
     },
 ];

@@ -86,6 +86,16 @@ impl DebugPanel {
             let (lo, hi) = (lo - pad, hi + pad);
             let x_of = |t: f64| left + ((t - t0) / (t1 - t0)) as f32 * (right - left);
             let y_of = |v: f64| y1 - ((v - lo) / (hi - lo)) as f32 * (y1 - y0);
+            // Time ticks: faint lines across the strip (labelled under the last strip).
+            for t in time_ticks(t0, t1) {
+                let x = x_of(t);
+                draw_line(
+                    &mut base,
+                    (x, y0 + 1.0),
+                    (x, y1 - 1.0),
+                    [225, 225, 225, 255],
+                );
+            }
             for w in samples.windows(2) {
                 draw_line(
                     &mut base,
@@ -102,31 +112,52 @@ impl DebugPanel {
                 [30, 30, 30, 255],
                 name,
             );
+            // The strip's y-limits, inside it at the left edge.
             draw_text(
                 &mut base,
-                4.0,
-                y0 + 2.0,
+                left + 4.0,
+                y0 + 18.0,
                 12.0,
                 [90, 90, 90, 255],
                 &format!("{hi:.1}"),
             );
             draw_text(
                 &mut base,
-                4.0,
-                y1 - 14.0,
+                left + 4.0,
+                y1 - 15.0,
                 12.0,
                 [90, 90, 90, 255],
                 &format!("{lo:.1}"),
             );
             strips.push((y0, y1));
         }
+        // Time tick labels along the bottom, ms from the window's start.
+        let last_strip_bottom = strips.last().map_or(top, |s: &(f32, f32)| s.1);
+        let x_of = |t: f64| left + ((t - t0) / (t1 - t0)) as f32 * (right - left);
+        for t in time_ticks(t0, t1) {
+            let x = x_of(t);
+            draw_line(
+                &mut base,
+                (x, last_strip_bottom),
+                (x, last_strip_bottom + 4.0),
+                [60, 60, 60, 255],
+            );
+            draw_text(
+                &mut base,
+                x - 10.0,
+                last_strip_bottom + 5.0,
+                12.0,
+                [60, 60, 60, 255],
+                &format!("{:.2}", t - t0),
+            );
+        }
         draw_text(
             &mut base,
             left,
-            height as f32 - 24.0,
-            14.0,
+            height as f32 - 16.0,
+            13.0,
             [60, 60, 60, 255],
-            "time →   (cursor: this frame)",
+            &format!("ms after t = {:.4} s   (cursor: this frame)", t0 / 1000.0),
         );
         Self {
             base,
@@ -163,6 +194,25 @@ impl DebugPanel {
         }
         img
     }
+}
+
+/// About five round tick times (ms) inside [t0, t1].
+fn time_ticks(t0: f64, t1: f64) -> Vec<f64> {
+    let span = t1 - t0;
+    if span.is_nan() || span <= 0.0 {
+        return Vec::new();
+    }
+    let raw = span / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    (1..)
+        .map(|k| t0 + f64::from(k) * step)
+        .take_while(|t| *t < t1)
+        .collect()
 }
 
 /// Places `left` and `right` side by side (same height).
