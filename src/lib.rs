@@ -27,7 +27,7 @@
 //! use spinwing::trace::ModelKind;
 //! let robot = Robot::load("calibrated", &["simulation.duration_s=0.2".into()]).unwrap();
 //! let trace = robot.simulate(ModelKind::Reduced, &mut |_| {}).unwrap();
-//! let m = robot.metrics(&trace);
+//! let m = robot.metrics(&trace).unwrap();
 //! assert!(m.coil_frequency_hz > 240.0);
 //! ```
 #![warn(missing_docs)]

@@ -6,27 +6,53 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     // Die quietly like other Unix tools when stdout is a closed pipe (`spinwing … | head`),
-    // instead of panicking on the failed print.
+    // instead of panicking on the failed print. Every command writes its files before it prints,
+    // so nothing is lost. (The video encoder's thread blocks SIGPIPE for itself, so a broken pipe
+    // to ffmpeg is an error it reports, not a silent death.)
     #[cfg(unix)]
     // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     // Mesa's EGL complains on stderr ("XDG_RUNTIME_DIR is invalid or not set") on headless
-    // machines; give it a private runtime folder, as a desktop session would. Done before any
-    // thread starts, so changing the environment is sound.
+    // machines; give it a private runtime folder, as a desktop session would, when the variable is
+    // unset or names no usable folder. Done before any thread starts, so changing the environment
+    // is sound.
     #[cfg(unix)]
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir =
-            std::env::temp_dir().join(format!("spinwing-runtime-{}", unsafe { libc::getuid() }));
-        if std::fs::create_dir_all(&dir).is_ok() {
-            #[cfg(unix)]
-            {
+    {
+        let usable = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| {
+            use std::os::unix::fs::MetadataExt;
+            std::fs::metadata(&d).is_ok_and(|m| {
+                // SAFETY: getuid has no preconditions.
+                m.is_dir() && m.uid() == unsafe { libc::getuid() } && m.mode() & 0o077 == 0
+            })
+        });
+        if !usable {
+            // SAFETY: getuid has no preconditions.
+            let uid = unsafe { libc::getuid() };
+            let dir = std::env::temp_dir().join(format!("spinwing-runtime-{uid}"));
+            if std::fs::create_dir_all(&dir).is_ok() {
                 use std::os::unix::fs::PermissionsExt;
                 let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+                // SAFETY: no other thread exists yet.
+                unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
             }
-            std::env::set_var("XDG_RUNTIME_DIR", &dir);
         }
+    }
+    // SIGINT and SIGTERM: remove every temporary file and staging folder, then exit as the
+    // signal would have (128 + its number).
+    #[cfg(unix)]
+    if let Ok(mut signals) = signal_hook::iterator::Signals::new([
+        signal_hook::consts::SIGINT,
+        signal_hook::consts::SIGTERM,
+    ]) {
+        std::thread::spawn(move || {
+            if let Some(sig) = signals.forever().next() {
+                spinwing::output::remove_temporaries();
+                eprintln!("interrupted: temporary files removed, nothing half-written left");
+                std::process::exit(128 + sig);
+            }
+        });
     }
     match cli::run() {
         Ok(code) => code,

@@ -11,7 +11,7 @@
 //! use spinwing::trace::ModelKind;
 //! let robot = Robot::load("calibrated", &["simulation.duration_s=0.2".into()]).unwrap();
 //! let trace = robot.simulate(ModelKind::Reduced, &mut |_| {}).unwrap();
-//! let m = robot.metrics(&trace);
+//! let m = robot.metrics(&trace).unwrap();
 //! assert!(m.coil_frequency_hz > 240.0);
 //! ```
 
@@ -46,6 +46,20 @@ pub enum SimError {
     /// The rigid-body model.
     #[error(transparent)]
     Rigid(#[from] RigidError),
+    /// A robot of a study's point could not be built.
+    #[error(transparent)]
+    Robot(#[from] RobotError),
+    /// A model's state, or a metric, became NaN or infinite: parameters far outside the range
+    /// the robot can have. Nothing is reported as a result.
+    #[error("{what} became non-finite (NaN or infinite){at}: {likely}")]
+    NonFinite {
+        /// What: the model's state, or which metric.
+        what: String,
+        /// When, if a time is known (" at t = … ms").
+        at: String,
+        /// The keys most likely at fault.
+        likely: String,
+    },
 }
 
 impl crate::InputError for RobotError {
@@ -62,6 +76,8 @@ impl crate::InputError for SimError {
         match self {
             Self::Reduced(e) => e.is_input_error(),
             Self::Rigid(e) => e.is_input_error(),
+            Self::Robot(e) => e.is_input_error(),
+            Self::NonFinite { .. } => true,
         }
     }
 }
@@ -185,10 +201,88 @@ impl Robot {
         model: ModelKind,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trace, SimError> {
-        Ok(match model {
-            ModelKind::Reduced => self.run_reduced(&self.reduced_settings(), progress)?,
-            ModelKind::Rigid => self.run_rigid(&self.rigid_settings(), progress)?.trace,
-        })
+        let result = match model {
+            ModelKind::Reduced => self
+                .run_reduced(&self.reduced_settings(), progress)
+                .map_err(SimError::from),
+            ModelKind::Rigid => self
+                .run_rigid(&self.rigid_settings(), progress)
+                .map(|r| r.trace)
+                .map_err(SimError::from),
+        };
+        result.map_err(|e| self.explain(e))
+    }
+
+    /// Turns a model's non-finite state into [`SimError::NonFinite`] naming the likely keys.
+    fn explain(&self, e: SimError) -> SimError {
+        let t = match &e {
+            SimError::Reduced(ReducedError::NonFinite { t_ms })
+            | SimError::Rigid(RigidError::NonFinite { t_ms }) => *t_ms,
+            _ => return e,
+        };
+        SimError::NonFinite {
+            what: "the model's state".into(),
+            at: format!(" at t = {t:.3} ms"),
+            likely: self.suspects(),
+        }
+    }
+
+    /// The keys furthest from the calibrated preset's values (more than ×100 or ÷100 off, or of
+    /// the other sign), worst first: where a NaN most likely comes from.
+    #[must_use]
+    pub fn suspects(&self) -> String {
+        let reference = crate::params::read_robot("calibrated")
+            .ok()
+            .and_then(|(o, t)| RobotFile::from_toml(&o, &t, &[]).ok());
+        let (Some(reference), Ok(mine)) = (reference, toml::Value::try_from(&self.file)) else {
+            return "check the parameters".into();
+        };
+        let Ok(theirs) = toml::Value::try_from(&reference) else {
+            return "check the parameters".into();
+        };
+        let mut far: Vec<(f64, String)> = Vec::new();
+        for key in crate::params::leaf_keys(&mine) {
+            let get = |v: &toml::Value| {
+                key.split('.')
+                    .try_fold(v, |n, p| n.get(p))
+                    .and_then(|n| n.as_float().or(n.as_integer().map(|i| i as f64)))
+            };
+            let (Some(a), Some(b)) = (get(&mine), get(&theirs)) else {
+                continue;
+            };
+            let off = if a == b {
+                0.0
+            } else if b == 0.0 || a == 0.0 || a.signum() != b.signum() {
+                f64::INFINITY
+            } else {
+                (a / b).abs().ln().abs()
+            };
+            if off > 100f64.ln() {
+                far.push((
+                    off,
+                    format!(
+                        "{key} = {} (calibrated: {})",
+                        crate::params::fmt_value(a),
+                        crate::params::fmt_value(b)
+                    ),
+                ));
+            }
+        }
+        far.sort_by(|x, y| y.0.total_cmp(&x.0));
+        if far.is_empty() {
+            "no key is more than ×100 from the calibrated robot's; check the overrides and the \
+             step"
+                .into()
+        } else {
+            format!(
+                "likely {}",
+                far.into_iter()
+                    .take(3)
+                    .map(|f| f.1)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
     }
 
     /// Runs the reduced model with explicit settings.
@@ -216,13 +310,29 @@ impl Robot {
 
     /// Computes the steady-state metrics of a trace of this robot (window and coil stop from the
     /// robot file), with the warnings that need the robot's laws to explain (wings that do not
-    /// spin: where the coil resonates against where the drive pushes it).
-    #[must_use]
-    pub fn metrics(&self, trace: &Trace) -> Metrics {
+    /// spin: where the coil resonates against where the drive pushes it; a ratchet kind the
+    /// reduced model does not have). A metric that comes out NaN or infinite is an error.
+    pub fn metrics(&self, trace: &Trace) -> Result<Metrics, SimError> {
         let mut m = trace.metrics(
             self.file.simulation.steady_cycles,
             self.file.structure.max_coil_angle_deg,
         );
+        if let Some(field) = m.first_non_finite() {
+            return Err(SimError::NonFinite {
+                what: format!("the metric `{field}`"),
+                at: String::new(),
+                likely: self.suspects(),
+            });
+        }
+        if trace.model == ModelKind::Reduced
+            && self.file.ratchet.kind != crate::params::RatchetKind::Ideal
+        {
+            m.warnings.push(format!(
+                "ratchet.kind = {} applies to the rigid model only: the reduced model always uses \
+                 the ideal clutch of Eq. (13)",
+                self.file.ratchet.kind.name()
+            ));
+        }
         if !m.spun_up {
             let l = &self.laws;
             let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
@@ -244,6 +354,6 @@ impl Robot {
                 ),
             );
         }
-        m
+        Ok(m)
     }
 }

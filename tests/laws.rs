@@ -104,7 +104,7 @@ fn the_loss_torque_drains_6_mw_at_47_rev_s() {
     //! steady window; the speed comes from the wing angle advanced. ±1e-6: the two are integrated
     //! by different quadratures of the same step.
     let r = robot();
-    let m = r.metrics(&reduced(&r));
+    let m = r.metrics(&reduced(&r)).unwrap();
     let expected = 6.0 * m.f_wing_rev_s / 47.0;
     assert!(
         rel(m.p_loss_mw, expected) < 1e-6,

@@ -111,7 +111,7 @@ fn engaged_has_one_definition_in_metrics_and_plots() {
     )
     .unwrap();
     let t = r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap();
-    let m = r.metrics(&t);
+    let m = r.metrics(&t).unwrap();
     let shares = spinwing::plot::engaged_share_per_cycle(&t);
     let window: Vec<f64> = shares
         .iter()
@@ -169,7 +169,9 @@ fn an_unsteady_run_is_flagged_and_a_steady_one_is_not() {
         ],
     )
     .unwrap();
-    let m = toothed.metrics(&toothed.simulate(ModelKind::Rigid, &mut |_| {}).unwrap());
+    let m = toothed
+        .metrics(&toothed.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
+        .unwrap();
     assert!(!m.steady_state.steady, "{:?}", m.steady_state);
     assert!(
         m.warnings.iter().any(|w| w.contains("not at steady state")),
@@ -177,7 +179,9 @@ fn an_unsteady_run_is_flagged_and_a_steady_one_is_not() {
         m.warnings
     );
     let cal = Robot::load("calibrated", &[]).unwrap();
-    let m = cal.metrics(&cal.simulate(ModelKind::Reduced, &mut |_| {}).unwrap());
+    let m = cal
+        .metrics(&cal.simulate(ModelKind::Reduced, &mut |_| {}).unwrap())
+        .unwrap();
     assert!(m.steady_state.steady, "{:?}", m.steady_state);
     assert!(
         m.warnings.iter().all(|w| !w.contains("steady")),

@@ -23,6 +23,21 @@ pub struct RobotArgs {
     pub set: Vec<String>,
 }
 
+/// Checks a time flag (seconds) lies in `[lo, hi]` (`lo` excluded when `open_lo`), naming the
+/// flag and printing the value short.
+pub fn check_seconds(flag: &str, v: f64, lo: f64, open_lo: bool, hi: f64) -> anyhow::Result<()> {
+    let low_ok = if open_lo { v > lo } else { v >= lo };
+    if v.is_finite() && low_ok && v <= hi {
+        Ok(())
+    } else {
+        anyhow::bail!(BadInput(format!(
+            "{flag} {}: expected seconds {}{lo} to {hi}",
+            spinwing::params::fmt_value(v),
+            if open_lo { "above " } else { "from " },
+        )))
+    }
+}
+
 impl RobotArgs {
     /// Loads and checks the robot: `--set` first, then `simulation.duration_s` when a duration
     /// (seconds) is given, then `extra` overrides.
@@ -50,8 +65,18 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
-    /// Loads the robot with the duration and `extra` overrides applied.
+    /// Loads the robot with the duration and `extra` overrides applied (`--duration` checked
+    /// first, so its error names the flag).
     pub fn load(&self, extra: &[String]) -> anyhow::Result<Robot> {
+        if let Some(d) = self.duration {
+            check_seconds(
+                "--duration (simulation.duration_s)",
+                d,
+                0.0,
+                true,
+                spinwing::params::MAX_DURATION_S,
+            )?;
+        }
         self.robot.load(self.duration, extra)
     }
 

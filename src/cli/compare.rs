@@ -2,7 +2,7 @@
 
 use super::args::{simulate, RobotArgs};
 use super::simulate::write_run;
-use spinwing::output::{ensure_dir, write_atomic, write_bytes};
+use spinwing::output::{check_dir, FileSet};
 use spinwing::plot::{compare_overlay_png, OverlayStyle};
 use spinwing::trace::{Metrics, ModelKind};
 use std::path::PathBuf;
@@ -13,7 +13,7 @@ pub struct CompareArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Simulated time, seconds (default: the robot file's simulation.duration_s).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Output folder.
     #[arg(long, default_value = "renders/compare")]
@@ -141,17 +141,26 @@ fn fmt_relative(x: f64) -> String {
 
 /// Runs `compare`.
 pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
+    if let Some(d) = a.duration {
+        super::args::check_seconds(
+            "--duration (simulation.duration_s)",
+            d,
+            0.0,
+            true,
+            spinwing::params::MAX_DURATION_S,
+        )?;
+    }
     let robot = a.robot.load(a.duration, &[])?;
     robot.check(ModelKind::Rigid)?;
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let reduced = simulate(&robot, ModelKind::Reduced)?;
     let rigid = simulate(&robot, ModelKind::Rigid)?;
-    let (ma, mb) = (robot.metrics(&reduced), robot.metrics(&rigid));
+    let (ma, mb) = (robot.metrics(&reduced)?, robot.metrics(&rigid)?);
     let rows = rows(&ma, &mb);
-    write_run(&a.out.join("reduced"), &reduced, &ma)?;
-    write_run(&a.out.join("rigid"), &rigid, &mb)?;
-    let csv = a.out.join("compare.csv");
-    write_atomic(&csv, |w| {
+    let mut set = FileSet::begin(&a.out)?;
+    write_run(&mut set, "reduced/", &reduced, &ma)?;
+    write_run(&mut set, "rigid/", &rigid, &mb)?;
+    let csv = set.write("compare.csv", |w| {
         write!(w, "{}", ma.provenance.comment_lines())?;
         writeln!(w, "# rigid model: {}", mb.provenance.summary())?;
         writeln!(w, "metric,reduced,rigid,difference,relative")?;
@@ -173,12 +182,11 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
         }
         Ok(())
     })?;
-    let md_path = a.out.join("compare.md");
     let md = markdown(&ma, &mb, &rows);
-    write_bytes(&md_path, md.as_bytes())?;
-    let png_path = a.out.join("compare.png");
+    let md_path = set.write_bytes("compare.md", md.as_bytes())?;
     let png = compare_overlay_png(&[&reduced, &rigid], &OverlayStyle::default())?;
-    write_bytes(&png_path, &png)?;
+    let png_path = set.write_bytes("compare.png", &png)?;
+    set.commit()?;
     print!("{md}");
     println!(
         "wrote {}, {}, {}, and the traces in {} and {}",

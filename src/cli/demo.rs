@@ -5,7 +5,7 @@ use super::args::{simulate, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs
 use super::plot::{run_paper, run_plot, PaperArgs, PlotArgs};
 use super::simulate::{metrics_table, write_run};
 use super::video::VideoArgs;
-use spinwing::output::{ensure_dir, write_bytes};
+use spinwing::output::{check_dir, ensure_dir, write_bytes, FileSet};
 use spinwing::trace::ModelKind;
 use std::path::{Path, PathBuf};
 
@@ -54,7 +54,7 @@ fn rel(out: &Path, p: &Path) -> String {
 /// Runs the demo.
 pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let dur = vec![format!("simulation.duration_s={}", a.duration)];
     let cal = RobotArgs {
         robot: "calibrated".into(),
@@ -83,9 +83,11 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         eprintln!("[demo] simulating the {what} …");
         let robot = args.load(None, &[])?;
         let trace = simulate(&robot, ModelKind::Reduced)?;
-        let m = robot.metrics(&trace);
+        let m = robot.metrics(&trace)?;
         let dir = a.out.join(name);
-        write_run(&dir, &trace, &m)?;
+        let mut set = FileSet::begin(&dir)?;
+        write_run(&mut set, "", &trace, &m)?;
+        set.commit()?;
         summary.push_str(&format!(
             "### {what}\n\n{}\n\n```text\n{}```\n\n",
             m.provenance.summary(),
@@ -259,6 +261,8 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     md.push_str("## Metrics\n\n");
     md.push_str(&summary);
     let index = a.out.join("README.md");
+    // The index last: it lists what the demo made, as a manifest of the run.
+    ensure_dir(&a.out)?;
     write_bytes(&index, md.as_bytes())?;
     for e in &entries {
         anyhow::ensure!(e.path.exists(), "demo did not produce {}", e.path.display());

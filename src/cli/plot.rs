@@ -1,7 +1,7 @@
 //! `spinwing plot` and `spinwing paper`: the paper's figures and its numbers beside ours.
 
 use super::args::{simulate, RobotArgs, RunArgs};
-use spinwing::output::{ensure_dir, write_bytes};
+use spinwing::output::{check_dir, FileSet};
 use spinwing::trace::ModelKind;
 use std::path::PathBuf;
 
@@ -19,10 +19,12 @@ pub struct PlotArgs {
 pub fn run_plot(a: &PlotArgs) -> anyhow::Result<Vec<PathBuf>> {
     let robot = a.run.load(&[])?;
     robot.check(a.run.model())?;
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let trace = simulate(&robot, a.run.model())?;
-    let mut written = spinwing::plot::fig5_dynamics(&trace).write(&a.out.join("fig5-dynamics"))?;
-    written.extend(spinwing::plot::fig3_back_emf(&robot).write(&a.out.join("fig3-back-emf"))?);
+    let mut set = FileSet::begin(&a.out)?;
+    spinwing::plot::fig5_dynamics(&trace).write_into(&mut set, "fig5-dynamics")?;
+    spinwing::plot::fig3_back_emf(&robot).write_into(&mut set, "fig3-back-emf")?;
+    let written = set.commit()?;
     for p in &written {
         println!("wrote {}", p.display());
     }
@@ -51,15 +53,12 @@ pub fn run_paper(a: &PaperArgs) -> anyhow::Result<Vec<PathBuf>> {
     };
     let cal = load("calibrated")?;
     let printed = load("printed")?;
-    ensure_dir(&a.out)?;
-    let mc = cal.metrics(&simulate(&cal, ModelKind::Reduced)?);
-    let mp = printed.metrics(&simulate(&printed, ModelKind::Reduced)?);
+    check_dir(&a.out)?;
+    let mc = cal.metrics(&simulate(&cal, ModelKind::Reduced)?)?;
+    let mp = printed.metrics(&simulate(&printed, ModelKind::Reduced)?)?;
     let scaled = spinwing::study::scale::scale_robot(&cal, 2.0, 0.0)?;
-    let ms = scaled.metrics(&simulate(&scaled, ModelKind::Reduced)?);
+    let ms = scaled.metrics(&simulate(&scaled, ModelKind::Reduced)?)?;
     let rows = spinwing::paper::table(&cal, &mc, &mp, &ms);
-    print!("{}", spinwing::paper::text(&rows));
-    let md = a.out.join("paper.md");
-    let json = a.out.join("paper.json");
     let header = format!(
         "# The paper's numbers beside spinwing's\n\n{} (`spinwing paper`). Verdicts: match = \
          spinwing's model or law within the paper's rounding or 2 %; close = within 10 %; \
@@ -68,11 +67,15 @@ pub fn run_paper(a: &PaperArgs) -> anyhow::Result<Vec<PathBuf>> {
          disagree.\n\n",
         mc.provenance.summary()
     );
-    write_bytes(
-        &md,
+    // The files first, then the table: `spinwing paper | head` still writes everything.
+    let mut set = FileSet::begin(&a.out)?;
+    let md = set.write_bytes(
+        "paper.md",
         format!("{header}{}", spinwing::paper::markdown(&rows)).as_bytes(),
     )?;
-    write_bytes(&json, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+    let json = set.write_json("paper.json", &rows)?;
+    set.commit()?;
+    print!("{}", spinwing::paper::text(&rows));
     println!("wrote {} and {}", md.display(), json.display());
     Ok(vec![md, json])
 }

@@ -7,7 +7,7 @@ use anyhow::Context;
 use image::RgbaImage;
 
 use super::args::{progress_bar, simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs};
-use spinwing::output::{ensure_dir, ensure_parent, write_bytes, OutputError};
+use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet, OutputError};
 use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
 use spinwing::trace::{Sample, Trace};
 
@@ -20,7 +20,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value_t = ModelArg::Reduced)]
     pub model: ModelArg,
     /// Time to show, seconds (the model is simulated up to it).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub at: f64,
     /// Camera preset.
     #[arg(long, value_enum, default_value_t = CameraArg::Hero)]
@@ -58,12 +58,19 @@ pub(super) fn open_renderer(
     Ok(Renderer::new(robot, opts)?)
 }
 
+/// Encodes an image as PNG, naming `what` if that fails.
+fn png_bytes(what: &Path, img: &RgbaImage) -> anyhow::Result<Vec<u8>> {
+    spinwing::output::png::encode_rgba(img).map_err(|source| {
+        OutputError::Encode {
+            what: what.display().to_string(),
+            source,
+        }
+        .into()
+    })
+}
+
 fn write_png(path: &Path, img: &RgbaImage) -> anyhow::Result<()> {
-    let bytes = spinwing::output::png::encode_rgba(img).map_err(|source| OutputError::Encode {
-        what: path.display().to_string(),
-        source,
-    })?;
-    Ok(write_bytes(path, &bytes)?)
+    Ok(write_bytes(path, &png_bytes(path, img)?)?)
 }
 
 /// Checks an image size given on the command line (bad input: exit code 2).
@@ -78,12 +85,14 @@ pub(super) fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
 
 /// Runs `render`.
 pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
-    if !(a.at.is_finite() && a.at >= 0.0) {
-        anyhow::bail!(BadInput(format!(
-            "--at {}: expected a time ≥ 0 in seconds",
-            a.at
-        )));
-    }
+    // The run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
+    super::args::check_seconds(
+        "--at",
+        a.at,
+        0.0,
+        false,
+        spinwing::params::MAX_DURATION_S - 0.002,
+    )?;
     check_size(a.image.width, a.image.height)?;
     if a.out.extension().and_then(|e| e.to_str()) != Some("png") {
         anyhow::bail!(BadInput(format!(
@@ -96,7 +105,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let robot = a.robot.load(Some(duration_s), &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
-    ensure_parent(&a.out)?;
+    check_file(&a.out)?;
     let trace = simulate(&robot, model)?;
     let t = a.at * 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
@@ -116,6 +125,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         overlay,
     };
     let img = renderer.render(&frame).context("rendering")?;
+    ensure_parent(&a.out)?;
     write_png(&a.out, &img)?;
     println!(
         "wrote {} ({}×{}, camera {}, t = {:.4} s, {})",
@@ -193,7 +203,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     }
     let robot = a.run.load(&[])?;
     robot.check(a.run.model())?;
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let trace = simulate(&robot, a.run.model())?;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let layout = robot.geometry.clone();
@@ -302,14 +312,15 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let pb = progress_bar(jobs.len() as u64, "snapshots");
     let names: Vec<String> = jobs.iter().map(|j| j.0.clone()).collect();
     let mut strip: Vec<RgbaImage> = Vec::new();
-    let out = a.out.clone();
+    let mut set = FileSet::begin(&a.out)?;
     let first_strip = names
         .iter()
         .position(|n| n.starts_with("cycle-"))
         .unwrap_or(names.len());
     renderer
         .render_stream(jobs.into_iter().map(|j| j.1), |i, img| {
-            write_png(&out.join(&names[i]), &img)?;
+            let path = set.final_path(&names[i]);
+            set.write_bytes(&names[i], &png_bytes(&path, &img)?)?;
             if i >= first_strip {
                 strip.push(img);
             }
@@ -319,8 +330,9 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         .context("rendering the snapshots")?;
     pb.finish_and_clear();
     let sheet = contact_sheet(&strip, &strip_labels, 4);
-    let sheet_path = a.out.join("cycle-sheet.png");
-    write_png(&sheet_path, &sheet)?;
+    let sheet_path = set.final_path("cycle-sheet.png");
+    set.write_bytes("cycle-sheet.png", &png_bytes(&sheet_path, &sheet)?)?;
+    set.commit()?;
     println!(
         "wrote {} images and {} into {} (cycle from t = {:.3} ms, period {:.3} ms; {})",
         names.len(),

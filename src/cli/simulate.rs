@@ -1,7 +1,7 @@
 //! `spinwing simulate`: one model, one robot → trace.csv + metrics.json + a printed table.
 
 use super::args::{simulate, RunArgs};
-use spinwing::output::{ensure_dir, write_atomic, write_json};
+use spinwing::output::{check_dir, FileSet};
 use spinwing::trace::{Metrics, Trace};
 use std::path::PathBuf;
 
@@ -42,11 +42,15 @@ pub fn metrics_table(m: &Metrics) -> String {
         .collect()
 }
 
-/// Writes trace.csv and metrics.json into `out`.
-pub fn write_run(out: &std::path::Path, trace: &Trace, m: &Metrics) -> anyhow::Result<()> {
-    ensure_dir(out)?;
-    write_atomic(&out.join("trace.csv"), |w| trace.write_csv(w))?;
-    write_json(&out.join("metrics.json"), m)?;
+/// Writes `prefix`trace.csv and `prefix`metrics.json into a set of files.
+pub fn write_run(
+    set: &mut FileSet,
+    prefix: &str,
+    trace: &Trace,
+    m: &Metrics,
+) -> anyhow::Result<()> {
+    set.write(&format!("{prefix}trace.csv"), |w| trace.write_csv(w))?;
+    set.write_json(&format!("{prefix}metrics.json"), m)?;
     Ok(())
 }
 
@@ -56,10 +60,12 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let model = a.run.model();
     // Check the model's settings and the output folder before the work, so bad input fails fast.
     robot.check(model)?;
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let trace = simulate(&robot, model)?;
-    let m = robot.metrics(&trace);
-    write_run(&a.out, &trace, &m)?;
+    let m = robot.metrics(&trace)?;
+    let mut set = FileSet::begin(&a.out)?;
+    write_run(&mut set, "", &trace, &m)?;
+    set.commit()?;
     println!("{}:", m.provenance.summary());
     print!("{}", metrics_table(&m));
     println!(

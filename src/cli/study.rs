@@ -2,7 +2,7 @@
 
 use super::args::{progress_bar, RobotArgs, RunArgs};
 use super::simulate::metrics_table;
-use spinwing::output::{ensure_dir, ensure_parent, write_atomic, write_bytes};
+use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet};
 use spinwing::study::calibrate::{calibrate, FitParam, Target};
 use spinwing::study::select::{select, Condition, Goal};
 use spinwing::study::sweep::{self, Shard, Vary};
@@ -52,10 +52,11 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         .map(|c| Condition::parse(c))
         .collect::<Result<_, _>>()?;
     let goal = a.best.as_deref().map(Goal::parse).transpose()?;
+    sweep::check_grid(&varies)?;
     let base = a.run.load(&[])?;
     let model = a.run.model();
     base.check(model)?;
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let n_points = sweep::grid(&varies)
         .iter()
         .filter(|p| p.index % shard.count == shard.index)
@@ -78,9 +79,9 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
     } else {
         format!("sweep-shard-{}-of-{}.csv", shard.index, shard.count)
     };
-    let csv = a.out.join(&name);
     let comment = sweep::csv_header_comment(&base.provenance(model), &varies, shard);
-    write_atomic(&csv, |w| sweep::write_csv(&comment, &varies, &rows, w))?;
+    let mut set = FileSet::begin(&a.out)?;
+    let csv = set.write(&name, |w| sweep::write_csv(&comment, &varies, &rows, w))?;
     let mut written = vec![csv];
     let sel = select(&rows, &conditions, goal.as_ref());
     if shard.count == 1 {
@@ -94,9 +95,16 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
                 .join(" ")
         );
         written.extend(spinwing::plot::sweep::write_plots(
-            &a.out, &caption, &varies, &rows, &sel,
+            &mut set, &caption, &varies, &rows, &sel,
         )?);
     }
+    if rows.iter().all(|r| r.status != "ok") && !rows.is_empty() {
+        anyhow::bail!(
+            "every point of the sweep failed (the first: {}); nothing written",
+            rows[0].status
+        );
+    }
+    set.commit()?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     println!(
         "{} points ({} failed) with the {model} model in {:.2} s on {} threads",
@@ -148,13 +156,6 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
     for p in &written {
         println!("wrote {}", p.display());
     }
-    if failed == rows.len() && !rows.is_empty() {
-        anyhow::bail!(
-            "every point of the sweep failed (first: {}); see the status column of {}",
-            rows[0].status,
-            written[0].display()
-        );
-    }
     Ok(written)
 }
 
@@ -189,6 +190,7 @@ pub fn run_merge(a: &MergeArgs) -> anyhow::Result<()> {
         })?;
         files.push((p.display().to_string(), text));
     }
+    check_file(&a.out)?;
     let merged = sweep::merge(&files)?;
     ensure_parent(&a.out)?;
     write_bytes(&a.out, merged.as_bytes())?;
@@ -238,7 +240,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
     let base = a.run.load(&[])?;
     let model = a.run.model();
     base.check(model)?;
-    ensure_parent(&a.out)?;
+    check_file(&a.out)?;
     let pb = progress_bar(0, "calibrate");
     pb.set_length(a.grid.pow(params.len() as u32) as u64 + 40);
     let fit = calibrate(
@@ -332,6 +334,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
     );
     // What is written must load back as the fitted robot.
     spinwing::robot::Robot::from_toml(&a.out.display().to_string(), &text, &[])?;
+    ensure_parent(&a.out)?;
     write_bytes(&a.out, text.as_bytes())?;
     println!("wrote {}", a.out.display());
     Ok(())
@@ -343,7 +346,7 @@ pub struct ScaleArgs {
     #[command(flatten)]
     pub robot: RobotArgs,
     /// Mass of the scaled robot relative to the original (2 → the paper's 260 mg, §IV).
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub mass_factor: f64,
     /// The drive voltage scales as s^e with s = mass_factor^(1/3) (0: the same low voltage).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -357,10 +360,10 @@ pub struct ScaleArgs {
 pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
     let base = a.robot.load(None, &[])?;
     let scaled = spinwing::study::scale::scale_robot(&base, a.mass_factor, a.voltage_exponent)?;
-    ensure_dir(&a.out)?;
+    check_dir(&a.out)?;
     let reduced = spinwing::trace::ModelKind::Reduced;
-    let mb = base.metrics(&base.simulate(reduced, &mut |_| {})?);
-    let ms = scaled.metrics(&scaled.simulate(reduced, &mut |_| {})?);
+    let mb = base.metrics(&base.simulate(reduced, &mut |_| {})?)?;
+    let ms = scaled.metrics(&scaled.simulate(reduced, &mut |_| {})?)?;
     let claim = mb.lift_to_power_g_per_w * (a.mass_factor * a.mass_factor).cbrt();
     let mut md = format!(
         "# Scaling the robot ×{} in mass (s = {:.4})\n\nScaling laws: see `src/study/scale.rs` (lengths s, masses s³, inertias s⁵, \
@@ -392,13 +395,12 @@ pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
          The model gives {:.3} g/W.\n",
         claim, mb.lift_to_power_g_per_w, ms.lift_to_power_g_per_w
     ));
+    let mut set = FileSet::begin(&a.out)?;
+    set.write_bytes("scale.md", md.as_bytes())?;
+    set.write_bytes("scaled-robot.toml", scaled.to_toml()?.as_bytes())?;
+    set.commit()?;
     print!("{md}");
     println!("scaled robot:\n{}", metrics_table(&ms));
-    write_bytes(&a.out.join("scale.md"), md.as_bytes())?;
-    write_bytes(
-        &a.out.join("scaled-robot.toml"),
-        scaled.to_toml()?.as_bytes(),
-    )?;
     println!(
         "wrote {} and {}",
         a.out.join("scale.md").display(),

@@ -26,16 +26,16 @@ pub struct VideoArgs {
     #[arg(long, value_enum, default_value_t = CameraArg::Hero)]
     pub camera: CameraArg,
     /// Start of the window, seconds of simulated time.
-    #[arg(long, default_value_t = 1.9)]
+    #[arg(long, default_value_t = 1.9, allow_negative_numbers = true)]
     pub from: f64,
     /// End of the window, seconds.
-    #[arg(long, default_value_t = 1.912)]
+    #[arg(long, default_value_t = 1.912, allow_negative_numbers = true)]
     pub to: f64,
     /// Video frame rate, Hz.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     pub fps: f64,
     /// Slow-motion factor (200: a 4 ms coil cycle lasts 0.8 s).
-    #[arg(long, default_value_t = 200.0)]
+    #[arg(long, default_value_t = 200.0, allow_negative_numbers = true)]
     pub slowmo: f64,
     /// Stroboscopic sampling instead: one frame per coil cycle at this phase (degrees).
     #[arg(long, allow_negative_numbers = true)]

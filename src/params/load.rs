@@ -11,6 +11,9 @@ pub const PRINTED_TOML: &str = include_str!("../../assets/paper-robot.toml");
 /// The calibrated robot (`assets/calibrated-robot.toml`).
 pub const CALIBRATED_TOML: &str = include_str!("../../assets/calibrated-robot.toml");
 
+/// The largest robot file [`read_robot`] reads, bytes (chosen: 1 MiB; the presets are 12 KiB).
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
 /// The preset names [`read_robot`] accepts besides a file path, with their embedded text.
 pub const PRESETS: [(&str, &str); 2] = [("printed", PRINTED_TOML), ("calibrated", CALIBRATED_TOML)];
 
@@ -88,9 +91,27 @@ pub fn read_robot(robot: &str) -> Result<(String, String), ParamError> {
     if let Some((name, text)) = PRESETS.iter().find(|(n, _)| *n == robot) {
         return Ok(((*name).to_string(), (*text).to_string()));
     }
-    let text = std::fs::read_to_string(Path::new(robot)).map_err(|source| ParamError::Io {
+    // Read at most a little more than any robot file could be (a path like /dev/zero or a
+    // mistaken multi-gigabyte file must not be read whole).
+    use std::io::Read;
+    let io = |e: std::io::Error| ParamError::Io {
         path: robot.to_string(),
-        source,
+        cause: e.to_string(),
+    };
+    let file = std::fs::File::open(Path::new(robot)).map_err(io)?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(ParamError::TooLarge {
+            path: robot.to_string(),
+            limit: MAX_FILE_BYTES,
+        });
+    }
+    let text = String::from_utf8(bytes).map_err(|e| ParamError::Syntax {
+        origin: robot.to_string(),
+        message: format!("not UTF-8 text ({e})"),
     })?;
     Ok((robot.to_string(), text))
 }
@@ -118,12 +139,12 @@ impl RobotFile {
             let key = e.path().to_string();
             ParamError::Key {
                 origin: origin.to_string(),
+                message: plain_message(&key, &e.inner().to_string()),
                 key: if key == "." {
                     "(top level)".into()
                 } else {
                     key
                 },
-                message: e.inner().to_string(),
             }
         })?;
         file.validate()?;
@@ -139,12 +160,14 @@ impl RobotFile {
         for o in overrides {
             apply_override(&mut value, o)?;
         }
-        let file: RobotFile =
-            serde_path_to_error::deserialize(value).map_err(|e| ParamError::Key {
+        let file: RobotFile = serde_path_to_error::deserialize(value).map_err(|e| {
+            let key = e.path().to_string();
+            ParamError::Key {
                 origin: origin.to_string(),
-                key: e.path().to_string(),
-                message: e.inner().to_string(),
-            })?;
+                message: plain_message(&key, &e.inner().to_string()),
+                key,
+            }
+        })?;
         file.validate()?;
         Ok(file)
     }
@@ -181,6 +204,31 @@ fn fill_optional_tables(value: &mut toml::Value) {
             root.insert(name.to_string(), d);
         }
     }
+}
+
+/// Says what a key expects in words, instead of serde's and the TOML parser's ("untagged enum",
+/// "unit variant", "u32", a repeated "in `key`").
+fn plain_message(key: &str, message: &str) -> String {
+    // The TOML deserialiser appends "\nin `key`": the error names the key already.
+    let message = message.split("\nin `").next().unwrap_or(message).trim();
+    let expected = match key {
+        "field_fit.b_scale" => Some("a number (the factor on the geometric B(y)) or \"fit\""),
+        "ratchet.kind" => Some("one of \"ideal\", \"toothed\""),
+        _ => None,
+    };
+    let found = message
+        .split_once("invalid type: ")
+        .map(|(_, rest)| rest.split(',').next().unwrap_or(rest).trim().to_string());
+    if let Some(expected) = expected {
+        return match found {
+            Some(f) if !f.contains("variant") => format!("expected {expected}, found {f}"),
+            _ => format!("expected {expected}"),
+        };
+    }
+    message
+        .replace("expected u32", "expected a whole number ≥ 0")
+        .replace("expected f64", "expected a number")
+        .replace("expected a boolean", "expected true or false")
 }
 
 /// Sets `key.path=value` in a TOML tree. The key must already exist (so a typo is an error, not a

@@ -33,12 +33,23 @@ pub use self::validate::{
 #[non_exhaustive]
 pub enum ParamError {
     /// The file could not be read.
-    #[error("cannot read robot file {path}: {source}")]
+    #[error(
+        "cannot read robot file {path}: {cause} (--robot takes a TOML file or a preset: printed, \
+         calibrated)"
+    )]
     Io {
         /// The file.
         path: String,
-        /// The cause.
-        source: std::io::Error,
+        /// The operating system's reason.
+        cause: String,
+    },
+    /// The file is larger than any robot file.
+    #[error("robot file {path} is larger than {limit} bytes: it is not a robot file")]
+    TooLarge {
+        /// The file.
+        path: String,
+        /// The limit, bytes.
+        limit: u64,
     },
     /// The text is not valid TOML.
     #[error("{origin} is not valid TOML: {message}")]

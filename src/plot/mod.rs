@@ -9,7 +9,7 @@ pub use self::compare::{compare_overlay_png, engaged_share_per_cycle, OverlaySty
 pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
 
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Once;
 
 use crate::output::OutputError;
@@ -470,12 +470,15 @@ impl Figure {
         Ok(s)
     }
 
-    /// Writes `stem.png` and `stem.svg` atomically; returns the paths written.
-    pub fn write(&self, stem: &Path) -> Result<Vec<PathBuf>, PlotError> {
-        let png = stem.with_extension("png");
-        let svg = stem.with_extension("svg");
-        crate::output::write_bytes(&png, &self.to_png()?)?;
-        crate::output::write_bytes(&svg, self.to_svg()?.as_bytes())?;
-        Ok(vec![png, svg])
+    /// Writes `stem.png` and `stem.svg` into a set of files; returns the paths they will have.
+    pub fn write_into(
+        &self,
+        set: &mut crate::output::FileSet,
+        stem: &str,
+    ) -> Result<Vec<PathBuf>, PlotError> {
+        Ok(vec![
+            set.write_bytes(&format!("{stem}.png"), &self.to_png()?)?,
+            set.write_bytes(&format!("{stem}.svg"), self.to_svg()?.as_bytes())?,
+        ])
     }
 }

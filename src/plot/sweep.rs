@@ -2,10 +2,10 @@
 //! frequency is swept), lift against power with lines of constant g/W, and heatmaps of two-key
 //! grids; each marks the sample points, the points that fail `--where` and the `--best` one.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use super::{colors, distinct_colors, register_font, Figure, Highlight, Panel, PlotError, Series};
-use crate::output::write_bytes;
+use crate::output::FileSet;
 use crate::study::select::{row_value, Selection};
 use crate::study::sweep::{Row, Vary};
 use crate::units::STANDARD_GRAVITY_M_PER_S2;
@@ -401,10 +401,10 @@ fn num(s: &str) -> Option<f64> {
     s.parse::<f64>().ok()
 }
 
-/// Writes every plot of a sweep into `out`; returns the files written. `caption` says what
-/// produced the sweep.
+/// Writes every plot of a sweep into the set of files `out`; returns the files written.
+/// `caption` says what produced the sweep.
 pub fn write_plots(
-    out: &Path,
+    out: &mut FileSet,
     caption: &str,
     varies: &[Vary],
     rows: &[Row],
@@ -475,7 +475,7 @@ pub fn write_plots(
             &lines,
             best_pt,
         )
-        .write(&out.join(stem))?,
+        .write_into(out, stem)?,
     );
     let mut pts = Vec::new();
     let mut best_lp = None;
@@ -490,7 +490,7 @@ pub fn write_plots(
             }
         }
     }
-    written.extend(lift_vs_power(caption, &pts, best_lp).write(&out.join("lift-vs-power"))?);
+    written.extend(lift_vs_power(caption, &pts, best_lp).write_into(out, "lift-vs-power")?);
     if varies.len() == 2 {
         let xs: Vec<f64> = varies[1].values.iter().filter_map(|v| num(v)).collect();
         let ys: Vec<f64> = varies[0].values.iter().filter_map(|v| num(v)).collect();
@@ -525,9 +525,7 @@ pub fn write_plots(
                         .collect(),
                     best: sel.best.map(|b| (b % nx, b / nx)),
                 };
-                let p = out.join(format!("{stem}.png"));
-                write_bytes(&p, &heatmap_png(&map)?)?;
-                written.push(p);
+                written.push(out.write_bytes(&format!("{stem}.png"), &heatmap_png(&map)?)?);
             }
         }
     }

@@ -39,6 +39,12 @@ pub enum ReducedError {
     /// The coil swung past the end of the B(y) table.
     #[error(transparent)]
     CoilOutOfRange(#[from] CoilOutOfRange),
+    /// The state became NaN or infinite (parameters far outside the robot's range).
+    #[error("the reduced model's state became non-finite (NaN or infinite) at t = {t_ms:.3} ms")]
+    NonFinite {
+        /// When.
+        t_ms: f64,
+    },
     /// The integrator could not keep the error in bounds.
     #[error("the integrator's step fell below {h_ms:e} ms at t = {t_ms:.6} ms (a stiff or non-finite state); loosen simulation.rtol or check the parameters")]
     StepUnderflow {
@@ -360,6 +366,9 @@ pub fn simulate(
             k_half += 1;
             v_s = act.supply_in_half_period(k_half);
             changed = true;
+        }
+        if !y.iter().all(|x| x.is_finite()) {
+            return Err(ReducedError::NonFinite { t_ms: t });
         }
         l.actuator.check_coil_angle(t, y[TC])?;
         f = if changed { rhs(l, mode, v_s, &y) } else { f1 };

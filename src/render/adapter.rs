@@ -53,8 +53,36 @@ fn adapter_rank(info: &wgpu::AdapterInfo) -> (u8, u8) {
     (kind, api)
 }
 
+/// Checks `WGPU_BACKEND` (which `auto` honours) names only backends wgpu knows: wgpu itself
+/// skips unknown names silently and then finds no adapter, which would blame the machine.
+fn check_backend_env() -> Result<(), RenderError> {
+    let Ok(value) = std::env::var("WGPU_BACKEND") else {
+        return Ok(());
+    };
+    const KNOWN: [&str; 11] = [
+        "vulkan", "vk", "dx12", "d3d12", "metal", "mtl", "opengl", "gles", "gl", "webgpu", "noop",
+    ];
+    let bad: Vec<String> = value
+        .split(',')
+        .map(str::trim)
+        .filter(|b| !KNOWN.contains(&b.to_lowercase().as_str()))
+        .map(str::to_string)
+        .collect();
+    if bad.is_empty() {
+        Ok(())
+    } else {
+        Err(RenderError::BadBackendEnv {
+            value,
+            unknown: bad.join(", "),
+        })
+    }
+}
+
 /// Picks the best adapter for `backend`.
 pub(super) fn pick_adapter(backend: Backend) -> Result<wgpu::Adapter, RenderError> {
+    if backend == Backend::Auto {
+        check_backend_env()?;
+    }
     let from_env = wgpu::InstanceDescriptor::new_without_display_handle_from_env().backends;
     let backends = match backend {
         Backend::Auto => from_env,

@@ -17,6 +17,17 @@ pub enum RenderError {
         /// What was found instead.
         detail: String,
     },
+    /// `WGPU_BACKEND` names a backend that does not exist.
+    #[error(
+        "WGPU_BACKEND={value}: `{unknown}` is not a backend (vulkan, gl, metal, dx12, or a \
+         comma-separated list of them); fix or unset WGPU_BACKEND, or pass --backend"
+    )]
+    BadBackendEnv {
+        /// The variable's value.
+        value: String,
+        /// The names that are not backends.
+        unknown: String,
+    },
     /// A backend name that does not exist.
     #[error("unknown backend `{0}`: expected auto, vulkan, gl, metal or dx12")]
     UnknownBackend(String),
@@ -47,7 +58,10 @@ impl crate::InputError for RenderError {
     fn is_input_error(&self) -> bool {
         matches!(
             self,
-            Self::NoAdapter { .. } | Self::UnknownBackend(_) | Self::BadSize { .. }
+            Self::NoAdapter { .. }
+                | Self::UnknownBackend(_)
+                | Self::BadBackendEnv { .. }
+                | Self::BadSize { .. }
         )
     }
 }

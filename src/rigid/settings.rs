@@ -23,7 +23,7 @@ pub enum RigidError {
     #[error(transparent)]
     CoilOutOfRange(#[from] CoilOutOfRange),
     /// The state became non-finite (a step far too large for the parameters).
-    #[error("the rigid-body state became non-finite at t = {t_ms:.3} ms; lower simulation.rigid_step_us")]
+    #[error("the rigid-body state became non-finite (NaN or infinite) at t = {t_ms:.3} ms")]
     NonFinite {
         /// When.
         t_ms: f64,
@@ -70,6 +70,10 @@ impl RigidSettings {
     }
 }
 
+/// The most rigid steps one run may take (chosen: 2e8, ≈ 5 minutes of work at ≈ 1.6 µs a step;
+/// the calibrated robot's 2 s at 5 µs is 4e5).
+pub const MAX_STEPS: f64 = 2.0e8;
+
 /// Checks that the step resolves every spring mode and the run has at least one step; returns
 /// the inertias the model will use.
 pub fn check(
@@ -80,7 +84,7 @@ pub fn check(
 ) -> Result<BodyInertias, RigidError> {
     let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
         key: key.into(),
-        value: value.to_string(),
+        value: crate::params::fmt_value(value),
         reason,
     };
     let step_us = set.dt_ms * 1000.0;
@@ -95,7 +99,23 @@ pub fn check(
         return Err(invalid(
             "simulation.duration_s",
             set.duration_ms / 1000.0,
-            format!("must cover at least one rigid step ({step_us} µs)"),
+            format!(
+                "must cover at least one rigid step ({} µs)",
+                crate::params::fmt_value(step_us)
+            ),
+        ));
+    }
+    let steps = set.duration_ms / set.dt_ms;
+    if steps > MAX_STEPS {
+        return Err(invalid(
+            "simulation.rigid_step_us",
+            step_us,
+            format!(
+                "simulation.duration_s / simulation.rigid_step_us = {} steps exceeds the limit of \
+                 {} (≈ 1.6 µs of work each): shorten the run or lengthen the step",
+                crate::params::fmt_value(steps),
+                crate::params::fmt_value(MAX_STEPS)
+            ),
         ));
     }
     if !(set.sample_interval_ms.is_finite() && set.sample_interval_ms > 0.0) {
@@ -125,10 +145,10 @@ pub fn check(
                 "simulation.rigid_step_us",
                 step_us,
                 format!(
-                    "too large for the {what} (period {:.1} µs): the step must be at most 1/{n_min} \
-                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {:.3} µs",
-                    period * 1000.0,
-                    period * 1000.0 / n_min
+                    "too large for the {what} (period {} µs): the step must be at most 1/{n_min} \
+                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {} µs",
+                    crate::params::fmt_value(period * 1000.0),
+                    crate::params::fmt_value(period * 1000.0 / n_min)
                 ),
             ));
         }

@@ -175,7 +175,7 @@ impl Problem<'_> {
             .base
             .with_overrides(&sets)
             .ok()
-            .and_then(|r| (self.runner)(&r).ok().map(|t| r.metrics(&t)));
+            .and_then(|r| (self.runner)(&r).ok().and_then(|t| r.metrics(&t).ok()));
         self.targets
             .iter()
             .map(|t| {
@@ -391,7 +391,7 @@ pub fn calibrate(
         .map(|(p, v)| format!("{}={v}", p.key))
         .collect();
     let robot = base.with_overrides(&sets)?;
-    let m = robot.metrics(&runner(&robot)?);
+    let m = robot.metrics(&runner(&robot)?)?;
     evals += 1;
     Ok(FitResult {
         params: params

@@ -213,22 +213,67 @@ impl Point {
     }
 }
 
+/// The most points a sweep's grid may have (chosen: 100 000, about an hour of 2 s reduced runs on
+/// these 2 cores; larger studies run as shards of several grids).
+pub const MAX_POINTS: usize = 100_000;
+
+/// The number of points of the grid of `varies` (saturating).
+#[must_use]
+pub fn grid_size(varies: &[Vary]) -> usize {
+    varies
+        .iter()
+        .map(|v| v.values.len())
+        .fold(1usize, usize::saturating_mul)
+}
+
+/// Point `index` of the grid of `varies`, row-major (the first `--vary` slowest).
+#[must_use]
+pub fn point(varies: &[Vary], index: usize) -> Point {
+    let mut rest = index;
+    let mut values = vec![(String::new(), String::new()); varies.len()];
+    for (d, v) in varies.iter().enumerate().rev() {
+        let n = v.values.len();
+        values[d] = (v.key.clone(), v.values[rest % n].clone());
+        rest /= n;
+    }
+    Point { index, values }
+}
+
 /// The full grid of `varies`, row-major.
 #[must_use]
 pub fn grid(varies: &[Vary]) -> Vec<Point> {
-    let total: usize = varies.iter().map(|v| v.values.len()).product();
-    (0..total)
-        .map(|index| {
-            let mut rest = index;
-            let mut values = vec![(String::new(), String::new()); varies.len()];
-            for (d, v) in varies.iter().enumerate().rev() {
-                let n = v.values.len();
-                values[d] = (v.key.clone(), v.values[rest % n].clone());
-                rest /= n;
-            }
-            Point { index, values }
-        })
-        .collect()
+    (0..grid_size(varies)).map(|i| point(varies, i)).collect()
+}
+
+/// Checks a sweep's `--vary`s as a whole: each key once (after the paper's symbols are resolved)
+/// and the grid within [`MAX_POINTS`].
+pub fn check_grid(varies: &[Vary]) -> Result<(), SweepError> {
+    for (i, v) in varies.iter().enumerate() {
+        if varies[..i].iter().any(|w| w.key == v.key) {
+            return Err(SweepError::Vary {
+                text: format!("{}=…", v.key),
+                message: format!(
+                    "`{}` is varied twice: give each key one --vary (a list or a range)",
+                    v.key
+                ),
+            });
+        }
+    }
+    let n = grid_size(varies);
+    if n > MAX_POINTS {
+        return Err(SweepError::Vary {
+            text: varies
+                .iter()
+                .map(|v| format!("{}=({} values)", v.key, v.values.len()))
+                .collect::<Vec<_>>()
+                .join(" × "),
+            message: format!(
+                "the grid has {n} points, more than the limit of {MAX_POINTS}: use fewer values, \
+                 or split it into several sweeps"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The result of one point: its metrics as flattened columns, or why it failed.
@@ -242,8 +287,10 @@ pub struct Row {
     pub status: String,
 }
 
-/// Checks every point's parameters (so a bad key fails before any work), then runs the shard's
-/// points in parallel, calling `tick` after each. Rows come back in grid order.
+/// Checks the grid and every point's parameters (so a bad key or value fails before any work,
+/// without building any robot's laws), then runs the shard's points in parallel, building each
+/// robot as it goes, calling `tick` after each. Rows come back in grid order; a point whose robot
+/// or model fails, or whose metrics are not finite, is a failed row.
 pub fn run(
     base: &Robot,
     varies: &[Vary],
@@ -251,38 +298,39 @@ pub fn run(
     runner: &Runner<'_>,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Row>, SweepError> {
-    let points: Vec<Point> = grid(varies)
-        .into_iter()
-        .filter(|p| p.index % shard.count == shard.index)
+    check_grid(varies)?;
+    let indices: Vec<usize> = (0..grid_size(varies))
+        .filter(|i| i % shard.count == shard.index)
         .collect();
-    let robots: Vec<Robot> = points
-        .iter()
-        .map(|p| {
-            base.with_overrides(&p.overrides())
-                .map_err(|source| SweepError::Point {
-                    index: p.index,
-                    params: p.overrides().join(" "),
-                    source,
-                })
-        })
-        .collect::<Result<_, _>>()?;
-    Ok(points
+    indices.par_iter().try_for_each(|&i| {
+        let p = point(varies, i);
+        base.file
+            .with_overrides(&base.origin, &p.overrides())
+            .map(drop)
+            .map_err(|e| SweepError::Point {
+                index: p.index,
+                params: p.overrides().join(" "),
+                source: e.into(),
+            })
+    })?;
+    Ok(indices
         .into_par_iter()
-        .zip(robots.into_par_iter())
-        .map(|(point, robot)| {
-            let row = match runner(&robot) {
-                Ok(trace) => {
-                    let m = robot.metrics(&trace);
-                    Row {
-                        point,
-                        metrics: flatten_metrics(&m),
-                        status: "ok".into(),
-                    }
-                }
+        .map(|i| {
+            let point = point(varies, i);
+            let result = base
+                .with_overrides(&point.overrides())
+                .map_err(crate::robot::SimError::from)
+                .and_then(|robot| runner(&robot).and_then(|trace| robot.metrics(&trace)));
+            let row = match result {
+                Ok(m) => Row {
+                    point,
+                    metrics: flatten_metrics(&m),
+                    status: "ok".into(),
+                },
                 Err(e) => Row {
                     point,
                     metrics: Vec::new(),
-                    status: format!("{e:#}").replace([',', '\n'], ";"),
+                    status: e.to_string().replace('\n', " "),
                 },
             };
             tick();

@@ -128,6 +128,31 @@ pub struct Metrics {
     pub ledger: Ledger,
 }
 
+impl Metrics {
+    /// The first metric that is NaN or infinite (`t95_s` may be absent: the wings never spun
+    /// up), by its flattened name.
+    #[must_use]
+    pub fn first_non_finite(&self) -> Option<String> {
+        fn walk(prefix: &str, v: &serde_json::Value) -> Option<String> {
+            match v {
+                // serde writes a non-finite f64 as null.
+                serde_json::Value::Null if prefix != "t95_s" => Some(prefix.to_string()),
+                serde_json::Value::Object(map) => map.iter().find_map(|(k, v)| {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    walk(&key, v)
+                }),
+                _ => None,
+            }
+        }
+        let v = serde_json::to_value(self).ok()?;
+        walk("", &v)
+    }
+}
+
 /// Cuts the window of `cycles` coil cycles from `t_start` into blocks of whole cycles and
 /// compares their mean wing speeds (each from the wing angle advanced over the block).
 fn steady_state(trace: &Trace, t_start: f64, cycles: u32, period: f64) -> SteadyState {

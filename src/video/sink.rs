@@ -3,7 +3,7 @@
 //! name and renamed when complete; dropping an unfinished sink (an error, Ctrl-C unwinding)
 //! removes the temporary file, and a killed process leaves only the temporary name behind.
 
-use crate::output::{temp_path, write_bytes, OutputError};
+use crate::output::{register_temporary, temp_path, unregister_temporary, FileSet, OutputError};
 use image::RgbaImage;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -19,6 +19,14 @@ pub enum VideoError {
         "--format mp4 needs the `ffmpeg` program: apt-get install -y ffmpeg (or use --format gif)"
     )]
     FfmpegMissing,
+    /// `SPINWING_FFMPEG` names a program that does not run.
+    #[error("SPINWING_FFMPEG={program}: {why}; unset it to use `ffmpeg` from PATH")]
+    FfmpegEnv {
+        /// What the variable names.
+        program: String,
+        /// Why it does not run.
+        why: String,
+    },
     /// The frame times asked for are impossible (bad flags).
     #[error("{0}")]
     Timing(String),
@@ -60,7 +68,7 @@ pub enum VideoError {
 impl crate::InputError for VideoError {
     fn is_input_error(&self) -> bool {
         match self {
-            Self::FfmpegMissing | Self::Timing(_) => true,
+            Self::FfmpegMissing | Self::FfmpegEnv { .. } | Self::Timing(_) => true,
             Self::Output(e) => e.is_input_error(),
             Self::Render(e) => e.is_input_error(),
             _ => false,
@@ -101,13 +109,50 @@ pub fn ffmpeg_program() -> std::ffi::OsString {
 /// Whether the ffmpeg program runs.
 #[must_use]
 pub fn ffmpeg_available() -> bool {
-    Command::new(ffmpeg_program())
+    ffmpeg_check().is_ok()
+}
+
+/// Runs `ffmpeg -version`: Ok when it runs; an error naming `SPINWING_FFMPEG` when that variable
+/// names a program that does not run (a user who set it asked for that program), else
+/// [`VideoError::FfmpegMissing`].
+pub fn ffmpeg_check() -> Result<(), VideoError> {
+    let program = ffmpeg_program();
+    let run = Command::new(&program)
         .arg("-version")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
-        .status()
-        .map(|s| s.success())
-        .unwrap_or(false)
+        .status();
+    let why = match run {
+        Ok(s) if s.success() => return Ok(()),
+        Ok(s) => format!("`{} -version` exited with {s}", program.to_string_lossy()),
+        Err(e) => format!("cannot run it ({e})"),
+    };
+    match std::env::var_os("SPINWING_FFMPEG") {
+        Some(p) => Err(VideoError::FfmpegEnv {
+            program: p.to_string_lossy().into_owned(),
+            why,
+        }),
+        None => Err(VideoError::FfmpegMissing),
+    }
+}
+
+/// ffmpeg's own message after it stopped early: what it printed on stderr, and its exit status.
+fn ffmpeg_failure(child: &mut Child) -> VideoError {
+    use std::io::Read;
+    drop(child.stdin.take());
+    let mut err = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        let _ = e.read_to_string(&mut err);
+    }
+    let status = child
+        .wait()
+        .map_or_else(|e| e.to_string(), |s| s.to_string());
+    let err = err.trim();
+    VideoError::Ffmpeg(if err.is_empty() {
+        format!("it stopped early ({status}) and said nothing")
+    } else {
+        format!("it stopped early ({status}): {err}")
+    })
 }
 
 enum Inner {
@@ -120,7 +165,7 @@ enum Inner {
         tmp: PathBuf,
     },
     Png {
-        dir: PathBuf,
+        set: FileSet,
     },
     Done,
 }
@@ -146,12 +191,18 @@ impl VideoSink {
         fps: f64,
     ) -> Result<Self, VideoError> {
         let format = match format {
-            Format::Auto if ffmpeg_available() => Format::Mp4,
-            Format::Auto => {
-                eprintln!("note: `ffmpeg` not found, writing an animated GIF instead of MP4 (install it with: apt-get install -y ffmpeg)");
-                Format::Gif
+            Format::Auto => match ffmpeg_check() {
+                Ok(()) => Format::Mp4,
+                Err(VideoError::FfmpegMissing) => {
+                    eprintln!("note: `ffmpeg` not found, writing an animated GIF instead of MP4 (install it with: apt-get install -y ffmpeg)");
+                    Format::Gif
+                }
+                Err(e) => return Err(e),
+            },
+            Format::Mp4 => {
+                ffmpeg_check()?;
+                Format::Mp4
             }
-            Format::Mp4 if !ffmpeg_available() => return Err(VideoError::FfmpegMissing),
             f => f,
         };
         let path = match format {
@@ -161,7 +212,8 @@ impl VideoSink {
         };
         let inner = match format {
             Format::Mp4 => {
-                let tmp = temp_path(&path).with_extension("partial.mp4");
+                let tmp = temp_path(&path);
+                register_temporary(&tmp);
                 let child = Command::new(ffmpeg_program())
                     .args([
                         "-y",
@@ -209,6 +261,7 @@ impl VideoSink {
             }
             Format::Gif => {
                 let tmp = temp_path(&path);
+                register_temporary(&tmp);
                 let f = std::fs::File::create(&tmp).map_err(|source| OutputError::Write {
                     path: tmp.display().to_string(),
                     source,
@@ -220,8 +273,10 @@ impl VideoSink {
                 Inner::Gif { enc, tmp }
             }
             Format::Png => {
-                crate::output::ensure_dir(&path)?;
-                Inner::Png { dir: path.clone() }
+                let mut set = FileSet::begin(&path)?;
+                // A new sequence replaces an older one whole: no stale frames past its end.
+                set.replace_matching(|n| n.starts_with("frame_") && n.ends_with(".png"));
+                Inner::Png { set }
             }
             Format::Auto => unreachable!("resolved above"),
         };
@@ -250,27 +305,24 @@ impl VideoSink {
                     .stdin
                     .as_mut()
                     .ok_or(VideoError::Stopped("ffmpeg's stdin is closed"))?;
-                stdin
-                    .write_all(img.as_raw())
-                    .map_err(|source| VideoError::Io {
-                        what: "sending a frame to ffmpeg (did it fail? see its message above)"
-                            .into(),
-                        source,
-                    })?;
+                if stdin.write_all(img.as_raw()).is_err() {
+                    // ffmpeg stopped reading: say what it said.
+                    return Err(ffmpeg_failure(child));
+                }
             }
             Inner::Gif { enc, .. } => {
                 let delay =
                     image::Delay::from_numer_denom_ms(1000, self.fps.round().max(1.0) as u32);
                 enc.encode_frame(image::Frame::from_parts(img.clone(), 0, 0, delay))?;
             }
-            Inner::Png { dir } => {
-                let p = dir.join(format!("frame_{:05}.png", self.frames));
+            Inner::Png { set } => {
+                let name = format!("frame_{:05}.png", self.frames);
                 let bytes =
                     crate::output::png::encode_rgba(img).map_err(|source| OutputError::Encode {
-                        what: p.display().to_string(),
+                        what: set.final_path(&name).display().to_string(),
                         source,
                     })?;
-                write_bytes(&p, &bytes)?;
+                set.write_bytes(&name, &bytes)?;
             }
             Inner::Done => return Err(VideoError::Stopped("video already finished")),
         }
@@ -292,21 +344,36 @@ impl VideoSink {
                 let out = child.wait_with_output().map_err(|source| VideoError::Io {
                     what: "waiting for ffmpeg".into(),
                     source,
-                })?;
-                if !out.status.success() {
+                });
+                let done = match out {
+                    Ok(o) if o.status.success() => rename(&tmp, &self.path).map_err(Into::into),
+                    Ok(o) => Err(VideoError::Ffmpeg(format!(
+                        "it exited with {}: {}",
+                        o.status,
+                        String::from_utf8_lossy(&o.stderr).trim()
+                    ))),
+                    Err(e) => Err(e),
+                };
+                if done.is_err() {
                     let _ = std::fs::remove_file(&tmp);
-                    return Err(VideoError::Ffmpeg(
-                        String::from_utf8_lossy(&out.stderr).trim().to_string(),
-                    ));
                 }
-                rename(&tmp, &self.path)?;
+                unregister_temporary(&tmp);
+                done?;
             }
             Inner::Gif { enc, tmp } => {
                 // Dropping the encoder writes the GIF trailer and flushes the file.
                 drop(enc);
-                rename(&tmp, &self.path)?;
+                let done = rename(&tmp, &self.path);
+                if done.is_err() {
+                    let _ = std::fs::remove_file(&tmp);
+                }
+                unregister_temporary(&tmp);
+                done?;
             }
-            Inner::Png { .. } | Inner::Done => {}
+            Inner::Png { set } => {
+                set.commit()?;
+            }
+            Inner::Done => {}
         }
         Ok(Written {
             path: self.path.clone(),
@@ -322,13 +389,29 @@ impl Drop for VideoSink {
             Inner::Mp4 { mut child, tmp } => {
                 let _ = child.kill();
                 let _ = child.wait();
-                let _ = std::fs::remove_file(tmp);
+                let _ = std::fs::remove_file(&tmp);
+                unregister_temporary(&tmp);
             }
             Inner::Gif { tmp, .. } => {
-                let _ = std::fs::remove_file(tmp);
+                let _ = std::fs::remove_file(&tmp);
+                unregister_temporary(&tmp);
             }
             _ => {}
         }
+    }
+}
+
+/// Blocks SIGPIPE for the calling thread: writing to an encoder that stopped then fails with
+/// EPIPE (reported with the encoder's own message) instead of killing a process whose SIGPIPE
+/// disposition is the default (the command line's, so that `spinwing … | head` ends quietly).
+fn block_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: manipulating this thread's own signal mask with a properly initialised set.
+    unsafe {
+        let mut set: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut set);
+        libc::sigaddset(&mut set, libc::SIGPIPE);
+        libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut());
     }
 }
 
@@ -345,6 +428,7 @@ impl StreamSink {
     pub fn spawn(mut sink: VideoSink, depth: usize) -> Self {
         let (tx, rx) = mpsc::sync_channel::<RgbaImage>(depth.max(1));
         let handle = std::thread::spawn(move || {
+            block_sigpipe();
             for img in rx {
                 sink.push(&img)?;
             }
