@@ -50,15 +50,34 @@ fn main() -> ExitCode {
             if let Some(sig) = signals.forever().next() {
                 spinwing::output::remove_temporaries();
                 eprintln!("interrupted: temporary files removed, nothing half-written left");
-                std::process::exit(128 + sig);
+                // _exit: no atexit handlers or static destructors run while other threads (the
+                // renderer's, the encoder's) are still at work.
+                signal_hook::low_level::exit(128 + sig);
             }
         });
     }
     match cli::run() {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_text(&e));
             ExitCode::from(cli::exit_code(&e))
         }
     }
+}
+
+/// The error and its causes joined by ": ", each cause left out where the text before it already
+/// says it (an error that quotes its source in its own message would otherwise print it twice).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string();
+        if text.contains(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
 }

@@ -22,7 +22,7 @@ use crate::laws::{LawError, Laws};
 use crate::params::{read_robot, ParamError, RobotFile};
 use crate::reduced::{ReducedError, ReducedSettings};
 use crate::rigid::{RigidError, RigidRun, RigidSettings};
-use crate::trace::{Metrics, ModelKind, Provenance, Trace};
+use crate::trace::{Metrics, ModelKind, Provenance, SampleClock, Trace};
 
 /// Why a robot could not be built: its file, or the physics its numbers imply.
 #[derive(Debug, thiserror::Error)]
@@ -60,6 +60,21 @@ pub enum SimError {
         /// The keys most likely at fault.
         likely: String,
     },
+    /// A sample clock asks for more trace samples than one run may hold.
+    #[error(
+        "{samples} trace samples requested ({what}): more than the limit of {limit} \
+         (≈ 200 bytes each); {fix}"
+    )]
+    TooManySamples {
+        /// How many, formatted.
+        samples: String,
+        /// What multiplies into it.
+        what: String,
+        /// The limit, formatted.
+        limit: String,
+        /// How to bring it down.
+        fix: String,
+    },
 }
 
 impl crate::InputError for RobotError {
@@ -77,7 +92,7 @@ impl crate::InputError for SimError {
             Self::Reduced(e) => e.is_input_error(),
             Self::Rigid(e) => e.is_input_error(),
             Self::Robot(e) => e.is_input_error(),
-            Self::NonFinite { .. } => true,
+            Self::NonFinite { .. } | Self::TooManySamples { .. } => true,
         }
     }
 }
@@ -201,16 +216,88 @@ impl Robot {
         model: ModelKind,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trace, SimError> {
+        let clock = SampleClock::uniform(self.file.simulation.sample_interval_ms());
+        self.simulate_sampled(model, clock, progress)
+    }
+
+    /// Runs `model` with the settings of the robot file but samples recorded at `clock`'s
+    /// instants (a video's fine window), after checking that their number is bounded.
+    pub fn simulate_sampled(
+        &self,
+        model: ModelKind,
+        clock: SampleClock,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<Trace, SimError> {
+        self.check_clock(&clock)?;
         let result = match model {
             ModelKind::Reduced => self
-                .run_reduced(&self.reduced_settings(), progress)
+                .run_reduced(
+                    &ReducedSettings {
+                        clock,
+                        ..self.reduced_settings()
+                    },
+                    progress,
+                )
                 .map_err(SimError::from),
             ModelKind::Rigid => self
-                .run_rigid(&self.rigid_settings(), progress)
+                .run_rigid(
+                    &RigidSettings {
+                        clock,
+                        ..self.rigid_settings()
+                    },
+                    progress,
+                )
                 .map(|r| r.trace)
                 .map_err(SimError::from),
         };
-        result.map_err(|e| self.explain(e))
+        let trace = result.map_err(|e| self.explain(e))?;
+        // A model checks its state; a derived channel (heat, lift, an energy) can still overflow.
+        if let Some((t, column)) = trace.first_non_finite() {
+            return Err(SimError::NonFinite {
+                what: format!("the trace channel `{column}`"),
+                at: format!(" at t = {t:.3} ms"),
+                likely: self.suspects(),
+            });
+        }
+        Ok(trace)
+    }
+
+    /// Refuses a clock that would record more than [`crate::params::MAX_TRACE_SAMPLES`] samples
+    /// over the robot's run (the file's own rate is checked with the file; this catches a fine
+    /// window).
+    pub fn check_clock(&self, clock: &SampleClock) -> Result<(), SimError> {
+        let fmt = crate::params::fmt_value;
+        let n = clock.count(self.file.simulation.duration_ms());
+        let bad_interval = |dt: f64| !(dt.is_finite() && dt > 0.0);
+        if bad_interval(clock.interval_ms)
+            || clock.fine.is_some_and(|w| bad_interval(w.interval_ms))
+            || !n.is_finite()
+            || n > crate::params::MAX_TRACE_SAMPLES
+        {
+            let what = match clock.fine {
+                Some(w) => format!(
+                    "simulation.duration_s {} s at one per {} ms, and {} ms to {} ms at one per \
+                     {} ms",
+                    fmt(self.file.simulation.duration_s),
+                    fmt(clock.interval_ms),
+                    fmt(w.from_ms),
+                    fmt(w.to_ms),
+                    fmt(w.interval_ms)
+                ),
+                None => format!(
+                    "simulation.duration_s {} s × simulation.output_rate_hz {} Hz",
+                    fmt(self.file.simulation.duration_s),
+                    fmt(1000.0 / clock.interval_ms)
+                ),
+            };
+            return Err(SimError::TooManySamples {
+                samples: fmt(n),
+                what,
+                limit: fmt(crate::params::MAX_TRACE_SAMPLES),
+                fix: "shorten the run, narrow the window or lower the rate".into(),
+            });
+        }
+        Ok(())
     }
 
     /// Turns a model's non-finite state into [`SimError::NonFinite`] naming the likely keys.
@@ -333,7 +420,12 @@ impl Robot {
                 self.file.ratchet.kind.name()
             ));
         }
-        if !m.spun_up {
+        // Wings still at rest mean "they do not spin up" only after the whole steady window, or
+        // when the coil, over at least 10 cycles, does not follow the drive (the cause this
+        // explains); a shorter run has its own warning (simulate longer).
+        let long_enough = m.window_cycles >= self.file.simulation.steady_cycles
+            || (!m.phase_locked && m.window_cycles >= 10);
+        if !m.spun_up && long_enough {
             let l = &self.laws;
             let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
             let k = l.titanium_spring.stiffness;
@@ -353,6 +445,9 @@ impl Robot {
                     m.drive_coil_frequency_hz
                 ),
             );
+        }
+        for w in &mut m.warnings {
+            *w = crate::units::tidy_negative_zeros(w);
         }
         Ok(m)
     }

@@ -51,3 +51,50 @@ pub fn milligrams_force_from_mn(force_mn: f64) -> f64 {
 pub fn grams_per_watt(lift_mn: f64, power_mw: f64) -> f64 {
     grams_force_from_mn(lift_mn) / (power_mw / 1000.0)
 }
+
+/// Drops the sign of every number in `text` that is printed as zero (`-0.000`, `-0`, `-0.0e0`):
+/// a tiny negative rounded to the shown decimals reads as noise, not as a sign.
+#[must_use]
+pub fn tidy_negative_zeros(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit) {
+            let prev_ok = i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.');
+            // The mantissa: digits and at most one point.
+            let mut j = i + 1;
+            while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+                j += 1;
+            }
+            let mantissa = &text[i + 1..j];
+            let all_zero = mantissa.bytes().all(|c| c == b'0' || c == b'.');
+            if prev_ok && all_zero && mantissa.matches('.').count() <= 1 {
+                out.push_str(&text[i + 1..j]);
+                i = j;
+                continue;
+            }
+            out.push('-');
+            i += 1;
+            continue;
+        }
+        let c = text[i..].chars().next().unwrap_or(' ');
+        out.push(c);
+        i += c.len_utf8();
+    }
+    out
+}
+
+#[cfg(test)]
+mod tidy_tests {
+    use super::tidy_negative_zeros as t;
+
+    #[test]
+    fn only_zeros_lose_their_sign() {
+        assert_eq!(t("f_wing -0.000 rev/s"), "f_wing 0.000 rev/s");
+        assert_eq!(t("drift -0.00 %, (-0)"), "drift 0.00 %, (0)");
+        assert_eq!(t("-0.001 and -1.000 and 3-0"), "-0.001 and -1.000 and 3-0");
+        assert_eq!(t("θ −0.0° -0.0°"), "θ −0.0° 0.0°");
+        assert_eq!(t("1e-0"), "1e-0");
+    }
+}

@@ -4,7 +4,7 @@
 
 use spinwing::rigid::{RigidError, RigidRun, RigidSettings};
 use spinwing::robot::Robot;
-use spinwing::trace::{Metrics, Trace};
+use spinwing::trace::{Metrics, SampleClock, Trace};
 
 use std::sync::OnceLock;
 
@@ -31,7 +31,7 @@ fn pair(overrides: &[&str]) -> Pair {
         .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
         .unwrap();
     let mut set = robot.rigid_settings();
-    set.sample_interval_ms = set.dt_ms;
+    set.clock = SampleClock::uniform(set.dt_ms);
     let run = robot.run_rigid(&set, &mut |_| {}).unwrap();
     Pair {
         reduced: metrics(&robot, &reduced),
@@ -164,7 +164,7 @@ fn rigid_free_coil_keeps_period_and_amplitude() {
     let set = RigidSettings {
         duration_ms: 1001.0 * period,
         dt_ms: 0.01,
-        sample_interval_ms: 0.01,
+        clock: SampleClock::uniform(0.01),
         initial_coil_angle: 10f64.to_radians(),
         drive: false,
         ratchet: false,

@@ -2,11 +2,13 @@
 
 mod cli;
 mod demo;
+mod fuzz;
 mod laws;
 mod layers;
 mod params;
 mod reading;
 mod reduced;
+mod reliability;
 mod render;
 mod rigid;
 mod study;

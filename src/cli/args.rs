@@ -42,6 +42,13 @@ impl RobotArgs {
     /// Loads and checks the robot: `--set` first, then `simulation.duration_s` when a duration
     /// (seconds) is given, then `extra` overrides.
     pub fn load(&self, duration_s: Option<f64>, extra: &[String]) -> anyhow::Result<Robot> {
+        // The user's --set alone first, so that an override that finds no key names the flag it
+        // came from (the file's own errors are reported by the full load below).
+        if let Err(spinwing::params::ParamError::Override { text, message }) =
+            spinwing::params::check_overrides(&self.robot, &self.set)
+        {
+            anyhow::bail!(BadInput(format!("--set {text}: {message}")));
+        }
         let mut all = self.set.clone();
         if let Some(d) = duration_s {
             all.push(format!("simulation.duration_s={d}"));

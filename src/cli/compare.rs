@@ -182,7 +182,7 @@ pub fn run(a: &CompareArgs) -> anyhow::Result<()> {
         }
         Ok(())
     })?;
-    let md = markdown(&ma, &mb, &rows);
+    let md = spinwing::units::tidy_negative_zeros(&markdown(&ma, &mb, &rows));
     let md_path = set.write_bytes("compare.md", md.as_bytes())?;
     let png = compare_overlay_png(&[&reduced, &rigid], &OverlayStyle::default())?;
     let png_path = set.write_bytes("compare.png", &png)?;

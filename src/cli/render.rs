@@ -94,6 +94,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         spinwing::params::MAX_DURATION_S - 0.002,
     )?;
     check_size(a.image.width, a.image.height)?;
+    check_file(&a.out)?;
     if a.out.extension().and_then(|e| e.to_str()) != Some("png") {
         anyhow::bail!(BadInput(format!(
             "--out {}: expected a .png file",

@@ -37,9 +37,11 @@ pub fn metrics_table(m: &Metrics) -> String {
         .map(|(k, _)| k.chars().count())
         .max()
         .unwrap_or(0);
-    rows.iter()
+    let table: String = rows
+        .iter()
         .map(|(k, v)| format!("  {k:<w$}  {v}\n"))
-        .collect()
+        .collect();
+    spinwing::units::tidy_negative_zeros(&table)
 }
 
 /// Writes `prefix`trace.csv and `prefix`metrics.json into a set of files.

@@ -6,6 +6,7 @@ use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSe
 use spinwing::study::calibrate::{calibrate, FitParam, Target};
 use spinwing::study::select::{select, Condition, Goal};
 use spinwing::study::sweep::{self, Shard, Vary};
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -99,16 +100,18 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         )?);
     }
     if rows.iter().all(|r| r.status != "ok") && !rows.is_empty() {
-        anyhow::bail!(
+        // Each point fails on its own parameters: an input error (exit 2).
+        anyhow::bail!(super::BadInput(format!(
             "every point of the sweep failed (the first: {}); nothing written",
             rows[0].status
-        );
+        )));
     }
     set.commit()?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     println!(
-        "{} points ({} failed) with the {model} model in {:.2} s on {} threads",
+        "{} point{} ({} failed) with the {model} model in {:.2} s on {} threads",
         rows.len(),
+        if rows.len() == 1 { "" } else { "s" },
         failed,
         started.elapsed().as_secs_f64(),
         rayon::current_num_threads()
@@ -252,35 +255,49 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         &|| pb.inc(1),
     )?;
     pb.finish_and_clear();
-    println!(
+    // The report is printed after the file is written (or refused), so a closed stdout
+    // (`calibrate … | head -1`) cannot stop the file.
+    let mut report = String::new();
+    let fmt = spinwing::params::fmt_value;
+    let _ = writeln!(
+        report,
         "fit after {} model runs (cost ½Σr² = {:.3e}, relative residuals):",
         fit.evaluations, fit.cost
     );
     let was = |k: &str| spinwing::study::metric_value_of_key(&base, k).unwrap_or_default();
     for (k, v, e) in &fit.params {
-        match e {
-            Some(e) => println!("  {k} = {v:.6} ± {e:.3} (was {})", was(k)),
-            None => println!(
-                "  {k} = {v:.6} (was {}; uncertainty undetermined: as many targets as parameters)",
+        let _ = match e {
+            Some(e) => writeln!(report, "  {k} = {} ± {e:.3} (was {})", fmt(*v), was(k)),
+            None => writeln!(
+                report,
+                "  {k} = {} (was {}; uncertainty undetermined: as many targets as parameters)",
+                fmt(*v),
                 was(k)
             ),
-        }
+        };
     }
-    println!("targets:");
+    let _ = writeln!(report, "targets:");
     let mut missed = Vec::new();
     for (m, t, got) in &fit.residuals {
         let off = if *t != 0.0 { (got - t) / t.abs() } else { *got };
-        println!("  {m}: target {t}, model {got:.5} ({:+.3} %)", 100.0 * off);
+        let _ = writeln!(
+            report,
+            "  {m}: target {}, model {got:.5} ({:+.3} %)",
+            fmt(*t),
+            100.0 * off
+        );
         if off.is_nan() || off.abs() > a.tolerance {
             missed.push(format!(
-                "{m} = {got:.5} against {t} ({:+.3} %)",
+                "{m} = {got:.5} against {} ({:+.3} %)",
+                fmt(*t),
                 100.0 * off
             ));
         }
     }
-    println!("the fitted robot:");
-    print!("{}", metrics_table(&fit.metrics));
+    let _ = writeln!(report, "the fitted robot:");
+    report.push_str(&metrics_table(&fit.metrics));
     if !missed.is_empty() {
+        print!("{report}");
         anyhow::bail!(super::BadInput(format!(
             "calibrate did not reach its targets within --tolerance {} ({}): nothing written to \
              {}; widen the --fit bounds, fit another key, or check that the target is reachable",
@@ -312,7 +329,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         edits.retain(|e| e.key != *k);
         edits.push(spinwing::params::edit::Edit {
             key: k.clone(),
-            value: format!("{v:.6}"),
+            value: fmt(*v),
             note: format!(
                 "FITTED by spinwing calibrate to {targets_text} (was {})",
                 was(k)
@@ -326,7 +343,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         a.run.robot.robot,
         fit.params
             .iter()
-            .map(|(k, v, _)| format!("{k} = {v:.6}"))
+            .map(|(k, v, _)| format!("{k} = {}", fmt(*v)))
             .collect::<Vec<_>>()
             .join(", "),
         model,
@@ -336,6 +353,7 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
     spinwing::robot::Robot::from_toml(&a.out.display().to_string(), &text, &[])?;
     ensure_parent(&a.out)?;
     write_bytes(&a.out, text.as_bytes())?;
+    print!("{report}");
     println!("wrote {}", a.out.display());
     Ok(())
 }

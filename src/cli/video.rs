@@ -1,15 +1,13 @@
 //! `spinwing video`: a simulation as an image sequence or video — slow motion or stroboscopic,
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
-use super::args::{
-    progress_bar, simulate, BadInput, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs,
-};
+use super::args::{progress_bar, BadInput, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs};
 use super::render::{check_size, open_renderer};
 use anyhow::Context;
 use spinwing::output::ensure_parent;
 use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Timeline};
 use spinwing::robot::Robot;
-use spinwing::trace::{ModelKind, Trace};
+use spinwing::trace::{FineWindow, ModelKind, SampleClock, Trace};
 use spinwing::video::debug_panel::{side_by_side, DebugPanel};
 use spinwing::video::{frame_times, StreamSink, Timing, VideoSink, Written};
 use std::path::PathBuf;
@@ -56,22 +54,56 @@ pub struct VideoArgs {
     pub out: PathBuf,
 }
 
-/// Simulates far enough, at a sample rate fine enough for smooth poses, for a video to `to_s`.
+/// Samples inside a video's window at most (chosen: 2e6, ≈ 400 MB of trace; a strobe video over
+/// a long window gets fewer samples per frame rather than more memory).
+const MAX_WINDOW_SAMPLES: f64 = 2.0e6;
+
+/// Poses are interpolated linearly between samples: inside the window, keep them ≤ 20 µs apart
+/// (θ_coil within ~0.005°) where the budget allows (chosen).
+const POSE_INTERVAL_MS: f64 = 0.02;
+
+/// Samples before the window, ms (chosen: 10 ms, 100 a second, so a window at t = 500 s costs
+/// 50 000 samples (10 MB) more than one at t = 1 s; nothing before the window is drawn).
+const LEAD_INTERVAL_MS: f64 = 10.0;
+
+/// The sample clock for a video of frames `times` (evenly spaced): coarse up to the window,
+/// inside it a whole fraction of the frame spacing, so every frame falls on a sample.
+fn video_clock(times: &[f64], file_interval_ms: f64) -> SampleClock {
+    let (first, last) = (times[0], times[times.len() - 1]);
+    let spacing = if times.len() > 1 {
+        times[1] - times[0]
+    } else {
+        POSE_INTERVAL_MS
+    };
+    let per_frame = (spacing / POSE_INTERVAL_MS)
+        .ceil()
+        .min((MAX_WINDOW_SAMPLES / times.len() as f64).floor())
+        .max(1.0);
+    SampleClock {
+        interval_ms: file_interval_ms.max(LEAD_INTERVAL_MS),
+        fine: Some(FineWindow {
+            from_ms: first,
+            to_ms: last,
+            interval_ms: spacing / per_frame,
+        }),
+    }
+}
+
+/// Simulates up to the last frame, sampled by [`video_clock`].
 fn trace_for(
     robot_args: &RobotArgs,
     model: ModelKind,
     to_s: f64,
-    dt_frame_ms: f64,
+    times: &[f64],
 ) -> anyhow::Result<(Robot, Trace)> {
-    // Poses are interpolated linearly between samples: keep samples ≤ 20 µs apart (θ_coil within
-    // ~0.005°) or finer than the frame spacing, whichever is finer, capped at 200 kHz.
-    let rate = (1000.0 / dt_frame_ms.min(0.02)).min(200_000.0);
-    let robot = robot_args.load(
-        Some(to_s + 0.0005),
-        &[format!("simulation.output_rate_hz={rate}")],
-    )?;
+    let robot = robot_args.load(Some(to_s + 0.0005), &[])?;
     robot.check(model)?;
-    let trace = simulate(&robot, model)?;
+    let clock = video_clock(times, robot.file.simulation.sample_interval_ms());
+    let pb = progress_bar(1000, &format!("{model}"));
+    let trace = robot.simulate_sampled(model, clock, &mut |f| {
+        pb.set_position((f * 1000.0) as u64);
+    })?;
+    pb.finish_and_clear();
     Ok((robot, trace))
 }
 
@@ -96,12 +128,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         anyhow::bail!(BadInput(format!("--fps {}: need 0 < fps ≤ 240", a.fps)));
     }
     ensure_parent(&a.out)?;
-    let dt = if times.len() > 1 {
-        times[1] - times[0]
-    } else {
-        1.0
-    };
-    let (robot, trace) = trace_for(&a.robot, a.model.into(), a.to, dt)?;
+    let (robot, trace) = trace_for(&a.robot, a.model.into(), a.to, &times)?;
     let view_w = if a.debug {
         a.image.width / 2
     } else {

@@ -38,6 +38,17 @@ pub enum LawError {
         /// The largest P_mech any scale gives, mW.
         max_mw: f64,
     },
+    /// The magnet's geometric field through the coil is zero or not finite: nothing to scale.
+    #[error(
+        "key `field_fit.b_scale` = \"fit\": the magnet's geometric coupling through the coil \
+         peaks at κ = {peak_n_per_a:e} N/A, zero, too small or not finite to scale; check \
+         `magnet.remanence_t` and the magnet and coil dimensions (`magnet.diameter_mm`, \
+         `magnet.height_mm`, `coil.*`)"
+    )]
+    FieldTooWeak {
+        /// The geometric table's peak coupling, N/A.
+        peak_n_per_a: f64,
+    },
     /// The drag coefficient C_D = offset − amplitude·cos 2α (Eq. 2) is not positive.
     #[error(
         "key `aero.drag_coefficient_offset` = {offset}: C_D = offset − amplitude·cos 2α must be \
@@ -146,8 +157,13 @@ impl Laws {
             BScale::Keyword(_) => {
                 // P_mech(c) = c·A − c²·B: take the smaller root (the weak-coupling branch the
                 // paper's numbers lie on: heat ≫ mechanical power).
+                if !(a.is_finite() && b.is_finite() && b > 0.0) {
+                    return Err(LawError::FieldTooWeak {
+                        peak_n_per_a: geometric_peak.1,
+                    });
+                }
                 let disc = a * a - 4.0 * b * fit.p_mech_mw;
-                if disc < 0.0 || b <= 0.0 {
+                if disc < 0.0 {
                     return Err(LawError::FieldFit {
                         target_mw: fit.p_mech_mw,
                         max_mw: a * a / (4.0 * b),

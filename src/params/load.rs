@@ -116,6 +116,24 @@ pub fn read_robot(robot: &str) -> Result<(String, String), ParamError> {
     Ok((robot.to_string(), text))
 }
 
+/// Applies `overrides` to the robot file `robot` (a preset or path) without checking the result:
+/// the first override that is malformed or finds no key is the error ([`ParamError::Override`]);
+/// a file that does not read or parse is that error.
+pub fn check_overrides(robot: &str, overrides: &[String]) -> Result<(), ParamError> {
+    let (origin, text) = read_robot(robot)?;
+    let mut value: toml::Value = text
+        .parse()
+        .map_err(|e: toml::de::Error| ParamError::Syntax {
+            origin,
+            message: e.message().to_string(),
+        })?;
+    fill_optional_tables(&mut value);
+    for o in overrides {
+        apply_override(&mut value, o)?;
+    }
+    Ok(())
+}
+
 impl RobotFile {
     /// Parses TOML text, applies `key.path=value` overrides in order, and checks every value.
     pub fn from_toml(origin: &str, text: &str, overrides: &[String]) -> Result<Self, ParamError> {
@@ -132,21 +150,18 @@ impl RobotFile {
                 })?;
         check_renamed(origin, &value)?;
         fill_optional_tables(&mut value);
+        if overrides.is_empty() {
+            let file = deserialize(origin, value)?;
+            file.validate()?;
+            return Ok(file);
+        }
+        // The file's own structure first (every table and key present, of its type), so that a
+        // file missing a table is reported as such, not as an override that finds no table.
+        deserialize(origin, value.clone())?;
         for o in overrides {
             apply_override(&mut value, o)?;
         }
-        let file: RobotFile = serde_path_to_error::deserialize(value).map_err(|e| {
-            let key = e.path().to_string();
-            ParamError::Key {
-                origin: origin.to_string(),
-                message: plain_message(&key, &e.inner().to_string()),
-                key: if key == "." {
-                    "(top level)".into()
-                } else {
-                    key
-                },
-            }
-        })?;
+        let file = deserialize(origin, value)?;
         file.validate()?;
         Ok(file)
     }
@@ -160,14 +175,7 @@ impl RobotFile {
         for o in overrides {
             apply_override(&mut value, o)?;
         }
-        let file: RobotFile = serde_path_to_error::deserialize(value).map_err(|e| {
-            let key = e.path().to_string();
-            ParamError::Key {
-                origin: origin.to_string(),
-                message: plain_message(&key, &e.inner().to_string()),
-                key,
-            }
-        })?;
+        let file = deserialize(origin, value)?;
         file.validate()?;
         Ok(file)
     }
@@ -182,6 +190,22 @@ impl RobotFile {
     pub fn to_toml(&self) -> Result<String, ParamError> {
         toml::to_string(self).map_err(|e| ParamError::Serialize(e.to_string()))
     }
+}
+
+/// The TOML tree as a robot file; an error names the key (or says the top level).
+fn deserialize(origin: &str, value: toml::Value) -> Result<RobotFile, ParamError> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let key = e.path().to_string();
+        ParamError::Key {
+            origin: origin.to_string(),
+            message: plain_message(&key, &e.inner().to_string()),
+            key: if key == "." {
+                "(top level)".into()
+            } else {
+                key
+            },
+        }
+    })
 }
 
 /// Puts the defaults of the optional tables (`[rigid]`, `[geometry]`) into a file that omits

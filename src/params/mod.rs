@@ -23,7 +23,9 @@ pub use self::file::{
     SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams,
 };
 pub use self::keys::{key_table, leaf_keys, resolve_alias, KeyInfo, ALIASES};
-pub use self::load::{apply_override, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED};
+pub use self::load::{
+    apply_override, check_overrides, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED,
+};
 pub use self::validate::{
     fmt_value, rules, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S, MAX_TABLE_POINTS, MAX_TRACE_SAMPLES,
 };
@@ -89,8 +91,9 @@ pub enum ParamError {
         /// The accepted range.
         expected: String,
     },
-    /// A `--set key=value` override is malformed or names no key.
-    #[error("--set {text}: {message}")]
+    /// A `key=value` override (`--set`, a `--vary` point, a calibration step) is malformed or
+    /// names no key. The text is the override as given; the caller says which flag it came from.
+    #[error("`{text}`: {message}")]
     Override {
         /// The override as given.
         text: String,

@@ -86,7 +86,11 @@ impl Checker {
             v.is_finite() && v > lo && v < hi,
             key,
             || fmt_value(v),
-            &format!("a number strictly between {lo} and {hi}"),
+            &format!(
+                "a number strictly between {} and {}",
+                fmt_value(lo),
+                fmt_value(hi)
+            ),
         );
     }
 

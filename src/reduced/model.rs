@@ -15,7 +15,7 @@
 use super::dopri;
 use crate::laws::{CoilOutOfRange, Laws, RatchetState};
 use crate::params::RobotFile;
-use crate::trace::{ModelKind, Sample, Trace};
+use crate::trace::{ModelKind, Sample, SampleClock, Trace};
 
 const TC: usize = 0;
 const WC: usize = 1;
@@ -77,8 +77,8 @@ pub struct ReducedSettings {
     pub duration_ms: f64,
     /// Relative tolerance.
     pub rtol: f64,
-    /// Interval between trace samples, ms.
-    pub sample_interval_ms: f64,
+    /// When to record trace samples.
+    pub clock: SampleClock,
     /// Initial coil angle, rad.
     pub initial_coil_angle: f64,
 }
@@ -91,7 +91,7 @@ impl ReducedSettings {
         Self {
             duration_ms: s.duration_ms(),
             rtol: s.rtol,
-            sample_interval_ms: s.sample_interval_ms(),
+            clock: SampleClock::uniform(s.sample_interval_ms()),
             initial_coil_angle: s.initial_coil_angle(),
         }
     }
@@ -226,7 +226,6 @@ pub fn simulate(
     // Long enough to let the tolerance choose the step, short enough that no event function can
     // cross zero twice within one step (16 steps per coil cycle at least).
     let h_max = (2.0 * half / 16.0).min(half);
-    let dt_out = set.sample_interval_ms;
 
     let mut y = [0.0; N];
     y[TC] = set.initial_coil_angle;
@@ -238,8 +237,9 @@ pub fn simulate(
     let mut v_s = act.supply_in_half_period(k_half);
     let mut t = 0.0;
     let mut h = 1e-3_f64.min(h_max);
-    let n_samples = (t_end / dt_out).floor() as usize + 1;
-    let mut samples = Vec::with_capacity(n_samples);
+    let n_samples = set.clock.count(t_end) as usize;
+    // Capacity capped: the count is bounded by the caller's checks, and a larger one grows.
+    let mut samples = Vec::with_capacity(n_samples.min(1 << 20));
     samples.push(sample(l, mode, v_s, 0.0, &y, 0.0, 0));
     // Engaged time accumulates exactly, step by step (mode switches end steps).
     let mut t_engaged = 0.0;
@@ -320,7 +320,7 @@ pub fn simulate(
             t + h_taken
         };
         while next_sample < n_samples {
-            let ts = next_sample as f64 * dt_out;
+            let ts = set.clock.time(next_sample);
             if ts > t1 + 1e-12 {
                 break;
             }

@@ -145,8 +145,9 @@ pub fn simulate(
     } = RapierScene::new(&inertias, set, &ratchet);
     let n_steps = (set.duration_ms / dt).round().max(1.0) as u64;
     let t_end = n_steps as f64 * dt;
-    let n_samples = (t_end / set.sample_interval_ms + 1e-9).floor() as usize + 1;
-    let mut samples = Vec::with_capacity(n_samples);
+    let n_samples = set.clock.count(t_end) as usize;
+    // Capacity capped: the count is bounded by the caller's checks, and a larger one grows.
+    let mut samples = Vec::with_capacity(n_samples.min(1 << 20));
 
     let mut s = State {
         theta: [theta0, 0.0, 0.0],
@@ -286,11 +287,10 @@ pub fn simulate(
             return Err(RigidError::NonFinite { t_ms: s.t });
         }
         act.check_coil_angle(s.t, theta[ROTOR])?;
-        if next_sample < n_samples && next_sample as f64 * set.sample_interval_ms <= s.t + 1e-9 * dt
-        {
+        if next_sample < n_samples && set.clock.time(next_sample) <= s.t + 1e-9 * dt {
             let (a, b) = (sample(l, &izz, &prev), sample(l, &izz, &s));
             while next_sample < n_samples {
-                let t_s = next_sample as f64 * set.sample_interval_ms;
+                let t_s = set.clock.time(next_sample);
                 if t_s > s.t + 1e-9 * dt {
                     break;
                 }

@@ -4,6 +4,7 @@ use super::bodies::BodyInertias;
 use crate::geometry::PartGeometry;
 use crate::laws::{CoilOutOfRange, Laws};
 use crate::params::RobotFile;
+use crate::trace::SampleClock;
 
 /// Why the rigid-body model would not run, or stopped.
 #[derive(Debug, thiserror::Error)]
@@ -44,8 +45,8 @@ pub struct RigidSettings {
     pub duration_ms: f64,
     /// Time step, ms.
     pub dt_ms: f64,
-    /// Interval between trace samples, ms.
-    pub sample_interval_ms: f64,
+    /// When to record trace samples.
+    pub clock: SampleClock,
     /// Initial coil angle, rad.
     pub initial_coil_angle: f64,
     /// Apply the Lorentz torque (off: the free titanium-spring oscillator).
@@ -62,7 +63,7 @@ impl RigidSettings {
         Self {
             duration_ms: s.duration_ms(),
             dt_ms: s.rigid_step_ms(),
-            sample_interval_ms: s.sample_interval_ms(),
+            clock: SampleClock::uniform(s.sample_interval_ms()),
             initial_coil_angle: s.initial_coil_angle(),
             drive: true,
             ratchet: true,
@@ -118,10 +119,10 @@ pub fn check(
             ),
         ));
     }
-    if !(set.sample_interval_ms.is_finite() && set.sample_interval_ms > 0.0) {
+    if !(set.clock.interval_ms.is_finite() && set.clock.interval_ms > 0.0) {
         return Err(invalid(
             "simulation.output_rate_hz",
-            1000.0 / set.sample_interval_ms,
+            1000.0 / set.clock.interval_ms,
             "must be a finite number > 0".into(),
         ));
     }

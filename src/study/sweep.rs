@@ -26,7 +26,7 @@ pub enum SweepError {
         message: String,
     },
     /// A point's parameters are invalid.
-    #[error("sweep point {index} ({params}): {source}")]
+    #[error("sweep point {index} (--vary {params}): {source}")]
     Point {
         /// Its index.
         index: usize,
@@ -136,14 +136,21 @@ impl Vary {
     }
 }
 
-/// Formats a range value with at most 10 decimals and no trailing zeros (2.2142857143, 2.5, 3).
+/// Formats a range value at full precision, as the shortest text that reads back to it; a value
+/// within 2 ulp of a 15-significant-digit number is written as that number (0.1:0.5:5 gives 0.3,
+/// not the lerp's 0.30000000000000004), which moves it by no more than the lerp's own rounding.
 fn short(v: f64) -> String {
-    let s = format!("{v:.10}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
+    let snapped: f64 = format!("{v:.14e}").parse().unwrap_or(v);
+    let ulp = f64::EPSILON * v.abs();
+    let v = if (snapped - v).abs() <= 2.0 * ulp {
+        snapped
+    } else {
+        v
+    };
+    if v == 0.0 {
         "0".into()
     } else {
-        s.to_string()
+        crate::params::fmt_value(v)
     }
 }
 
@@ -618,6 +625,25 @@ mod tests {
         let v = Vary::parse("drive.frequency_hz=495, 500,505").unwrap();
         assert_eq!(v.values, ["495", "500", "505"]);
         assert!(Vary::parse("drive.voltage_v=2:3:0").is_err());
+        // Full precision: every value reads back to the lerp's value (to its rounding), tiny and
+        // huge ranges included.
+        let v = Vary::parse("drive.voltage_v=1e-12:2e-12:2").unwrap();
+        assert_eq!(v.values, ["1e-12", "2e-12"]);
+        let v = Vary::parse("a=0.1:0.5:5").unwrap();
+        assert_eq!(v.values, ["0.1", "0.2", "0.3", "0.4", "0.5"]);
+        let v = Vary::parse("a=1:2:8").unwrap();
+        for (i, s) in v.values.iter().enumerate() {
+            let exact = 1.0 + f64::from(i as u8) / 7.0;
+            let back: f64 = s.parse().unwrap();
+            assert!(
+                (back - exact).abs() <= 2.0 * f64::EPSILON * exact,
+                "{s} vs {exact}"
+            );
+        }
+        assert_eq!(
+            Vary::parse("a=-1e300:1e300:3").unwrap().values,
+            ["-1e300", "0", "1e300"]
+        );
         assert!(Vary::parse("drive.voltage_v=").is_err());
         assert!(Shard::parse("4/4").is_err());
         assert_eq!(Shard::parse("1/4").unwrap(), Shard { index: 1, count: 4 });

@@ -217,6 +217,12 @@ fn refined_max(s: &[Sample], f: impl Fn(&Sample) -> f64 + Copy) -> f64 {
     parabolic_peak(s, i, f)
 }
 
+/// Fewer samples than this per coil cycle and the trace's coil frequency, phase and extremes are
+/// not to be trusted: a warning says so (chosen: at 20 the nearest sample to a sine's peak is
+/// within cos(π/20) = 98.8 % of it before the parabola refines it; at 2 or fewer the coil frequency
+/// itself aliases).
+pub const MIN_SAMPLES_PER_COIL_CYCLE: f64 = 20.0;
+
 pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64) -> Metrics {
     let s = &trace.samples;
     let period = trace.coil_period_ms();
@@ -330,6 +336,31 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let spun_up = f_wing > 1.0;
     let coil_hits_stop = theta_max.max(theta_min.abs()) > max_coil_angle_deg;
     let mut warnings = Vec::new();
+    if t_end < period {
+        warnings.push(format!(
+            "the run ({:.3} ms) is shorter than one coil cycle ({period:.3} ms, twice the drive \
+             period of drive.frequency_hz): no number below means anything; simulate at least \
+             {:.3} s (simulation.duration_s or --duration)",
+            t_end,
+            2.0 * f64::from(steady_cycles) * period / 1000.0
+        ));
+    }
+    // Samples per coil cycle as the trace holds them (the coil's frequency, phase and extremes
+    // are read from its samples: below ~20 per cycle they alias or come out coarse).
+    let per_cycle = if t_end > 0.0 {
+        (s.len() - 1) as f64 * period / t_end
+    } else {
+        0.0
+    };
+    if per_cycle < MIN_SAMPLES_PER_COIL_CYCLE {
+        warnings.push(format!(
+            "the trace holds {per_cycle:.1} samples per coil cycle ({:.1} Hz): the coil's \
+             frequency, phase, angle extremes and θ_con are aliased or coarse at so few; set \
+             simulation.output_rate_hz to at least {:.0} Hz",
+            1000.0 / period,
+            MIN_SAMPLES_PER_COIL_CYCLE * 1000.0 / period
+        ));
+    }
     if cycles < steady_cycles {
         warnings.push(format!(
             "the run is too short for the steady window of {steady_cycles} coil cycles \

@@ -1,9 +1,11 @@
 //! Time series of a simulation: the [`Trace`] both models produce, and its [`Metrics`].
 
+mod clock;
 mod metrics;
 mod provenance;
 mod sample;
 
+pub use self::clock::{FineWindow, SampleClock};
 pub use self::metrics::{Ledger, Metrics, SteadyState};
 pub use self::provenance::Provenance;
 pub use self::sample::{Column, Sample, COLUMNS};
@@ -29,7 +31,8 @@ impl std::fmt::Display for ModelKind {
     }
 }
 
-/// A simulation's time series: samples at a fixed rate, plus what is needed to read them.
+/// A simulation's time series: samples at the times of a [`SampleClock`] (a fixed rate, or a
+/// finer one inside a window), plus what is needed to read them.
 #[derive(Debug, Clone)]
 pub struct Trace {
     /// The model that produced it.
@@ -53,6 +56,17 @@ impl Trace {
     #[must_use]
     pub fn end_time(&self) -> f64 {
         self.samples.last().map_or(0.0, |s| s.t)
+    }
+
+    /// The first sample with a NaN or infinite value, as (time ms, CSV column), if any.
+    #[must_use]
+    pub fn first_non_finite(&self) -> Option<(f64, &'static str)> {
+        self.samples.iter().find_map(|s| {
+            COLUMNS
+                .iter()
+                .find(|c| !(c.get)(s).is_finite())
+                .map(|c| (s.t, c.header))
+        })
     }
 
     /// Samples the trace at time `t` (ms), interpolating continuous channels linearly between the

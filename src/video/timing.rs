@@ -22,26 +22,52 @@ pub enum Timing {
     },
 }
 
-/// Returns the frame times (ms) in [from_ms, to_ms]; an error names the bad flag.
+/// The most frames one video may have (chosen: 1e5 frames is 55 minutes at 30 fps; at 1280×720
+/// that is ~100 GB of raw frames through the encoder, hours of rendering on a CPU).
+pub const MAX_FRAMES: f64 = 1.0e5;
+
+/// Returns the frame times (ms) in [from_ms, to_ms]; an error names the bad flag. The count is
+/// computed, and bounded by [`MAX_FRAMES`], before any list is built.
 pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>, String> {
+    let fmt = crate::params::fmt_value;
     if !(from_ms.is_finite() && to_ms.is_finite() && from_ms >= 0.0 && to_ms > from_ms) {
         return Err(format!(
             "--from/--to: need 0 ≤ from < to (got {} s to {} s)",
-            from_ms / 1000.0,
-            to_ms / 1000.0
+            fmt(from_ms / 1000.0),
+            fmt(to_ms / 1000.0)
         ));
     }
-    let times: Vec<f64> = match timing {
+    let too_many = |n: f64, flags: &str| {
+        format!(
+            "{} frames requested: more than {}; {flags}",
+            fmt(n.floor()),
+            fmt(MAX_FRAMES)
+        )
+    };
+    // The frame count, and the time of frame k.
+    let (n, time): (f64, Box<dyn Fn(usize) -> f64>) = match timing {
         Timing::SlowMotion { fps, slowmo } => {
             if !(fps.is_finite() && fps > 0.0 && fps <= 240.0) {
-                return Err(format!("--fps {fps}: need 0 < fps ≤ 240"));
+                return Err(format!("--fps {}: need 0 < fps ≤ 240", fmt(fps)));
             }
             if !(slowmo.is_finite() && slowmo > 0.0) {
-                return Err(format!("--slowmo {slowmo}: need a factor > 0"));
+                return Err(format!("--slowmo {}: need a factor > 0", fmt(slowmo)));
             }
             let dt = 1000.0 / (fps * slowmo);
-            let n = ((to_ms - from_ms) / dt + 1e-9).floor() as usize + 1;
-            (0..n).map(|k| from_ms + k as f64 * dt).collect()
+            let n = ((to_ms - from_ms) / dt + 1e-9).floor() + 1.0;
+            if !(n.is_finite() && n <= MAX_FRAMES) {
+                return Err(too_many(
+                    n,
+                    &format!(
+                        "--fps {} × --slowmo {} over --from/--to ({} s): lower --fps or \
+                         --slowmo, or narrow --from/--to",
+                        fmt(fps),
+                        fmt(slowmo),
+                        fmt((to_ms - from_ms) / 1000.0)
+                    ),
+                ));
+            }
+            (n, Box::new(move |k| from_ms + k as f64 * dt))
         }
         Timing::Strobe {
             phase_deg,
@@ -50,33 +76,45 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
             if !phase_deg.is_finite() {
                 return Err("--strobe: the phase must be a number of degrees".into());
             }
-            let frac = phase_deg.rem_euclid(360.0) / 360.0;
-            let k0 = ((from_ms / coil_period_ms) - frac).ceil().max(0.0) as u64;
-            let mut v = Vec::new();
-            let mut k = k0;
-            loop {
-                let t = (k as f64 + frac) * coil_period_ms;
-                if t > to_ms + 1e-9 {
-                    break;
-                }
-                if t >= from_ms - 1e-9 {
-                    v.push(t);
-                }
-                k += 1;
+            if !(coil_period_ms.is_finite() && coil_period_ms > 0.0) {
+                return Err(format!(
+                    "--strobe: the coil period {} ms (2 / drive.frequency_hz) is not a positive \
+                     number",
+                    fmt(coil_period_ms)
+                ));
             }
-            v
+            let frac = phase_deg.rem_euclid(360.0) / 360.0;
+            let k0 = ((from_ms / coil_period_ms) - frac).ceil().max(0.0);
+            let first = (k0 + frac) * coil_period_ms;
+            let n = if first > to_ms + 1e-9 {
+                0.0
+            } else {
+                ((to_ms + 1e-9 - first) / coil_period_ms).floor() + 1.0
+            };
+            if !(n.is_finite() && n <= MAX_FRAMES) {
+                return Err(too_many(
+                    n,
+                    &format!(
+                        "one per coil cycle ({} ms) over --from/--to ({} s): narrow --from/--to",
+                        fmt(coil_period_ms),
+                        fmt((to_ms - from_ms) / 1000.0)
+                    ),
+                ));
+            }
+            (
+                n,
+                Box::new(move |k| (k0 + k as f64 + frac) * coil_period_ms),
+            )
         }
     };
-    if times.is_empty() {
-        return Err("no frame falls between --from and --to: widen the window".into());
-    }
-    if times.len() > 100_000 {
+    if n < 1.0 {
         return Err(format!(
-            "{} frames requested: more than 100000; lower --fps/--slowmo or narrow --from/--to",
-            times.len()
+            "no frame falls between --from {} s and --to {} s: widen the window",
+            fmt(from_ms / 1000.0),
+            fmt(to_ms / 1000.0)
         ));
     }
-    Ok(times)
+    Ok((0..n as usize).map(time).collect())
 }
 
 #[cfg(test)]
