@@ -160,6 +160,24 @@ impl Robot {
                 "reduced".to_string(),
                 format!("adaptive step, rtol {:e}", s.rtol),
             ),
+            ModelKind::Rigid if self.file.ratchet.kind == crate::params::RatchetKind::Contact => {
+                let c = &self.file.contact;
+                let warm = if c.start_s > 0.0 {
+                    format!(
+                        "ideal clutch at {} µs to {} s, then ",
+                        s.rigid_step_us, c.start_s
+                    )
+                } else {
+                    String::new()
+                };
+                (
+                    "rigid (contact ratchet)".to_string(),
+                    format!(
+                        "{warm}contacts at {} µs × {} substeps",
+                        c.step_us, c.substeps
+                    ),
+                )
+            }
             ModelKind::Rigid => (
                 format!("rigid ({} ratchet)", self.file.ratchet.kind.name()),
                 format!("{} µs step", s.rigid_step_us),

@@ -30,7 +30,7 @@ pub fn metrics_table(m: &Metrics) -> String {
         ("powers", format!("P_mech {:.3} mW, P_heat {:.3} mW, P_net {:.3} mW, P_aero {:.3} mW, P_loss {:.3} mW", m.p_mech_mw, m.p_heat_mw, m.p_net_mw, m.p_aero_mw, m.p_loss_mw)),
         ("lift", format!("{:.4} mN = {:.1} mg, {:.3} g/W", m.lift_mn, m.lift_mg, m.lift_to_power_g_per_w)),
         ("spin-up t95", m.t95_s.map_or("never (the wings do not spin up)".into(), |t| format!("{t:.3} s"))),
-        ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
+        ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + ratchet {:.3} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.e_ratchet_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
     ]);
     let w = rows
         .iter()

@@ -136,9 +136,11 @@ pub struct BeamGeometry {
     pub count: u32,
     /// Radius of the roots (the shaft's rim), mm.
     pub root_radius: f64,
-    /// Lean of each beam from radial, rad, tip ahead in the drive sense.
+    /// Lean of each beam from radial, rad: > 0 tip ahead of the root in the drive sense, < 0
+    /// trailing.
     pub lean: f64,
-    /// Root-to-tip length, mm: the tip rests `clearance` inside the valleys.
+    /// Root-to-tip length, mm: the tip ball's centre rests in a valley corner, `clearance` clear
+    /// of both faces.
     pub length: f64,
     /// Thickness, mm (§II-E: 13 µm).
     pub thickness: f64,
@@ -146,8 +148,12 @@ pub struct BeamGeometry {
     pub height: f64,
     /// Height of their middle, mm (the ring's middle).
     pub center: f64,
-    /// Gap left between a resting tip and the valley, mm (chosen: 0.01).
+    /// Radius of the ball at each tip (the contact ratchet's collider), mm.
+    pub tip_radius: f64,
+    /// Gap left between a resting tip ball and the faces of its valley, mm.
     pub clearance: f64,
+    /// Pseudo-rigid-body factor γ: each beam bends about a pivot (1 − γ)·length from its root.
+    pub prbm_gamma: f64,
     /// Depth of the slot each root is glued into, mm (chosen: 0.05).
     pub slot_depth: f64,
 }
@@ -157,6 +163,50 @@ impl BeamGeometry {
     #[must_use]
     pub fn root_angle(&self, i: u32) -> f64 {
         TAU * f64::from(i) / f64::from(self.count)
+    }
+
+    /// The direction of beam `i` at rest, rad about the spin axis (root angle + lean).
+    #[must_use]
+    pub fn rest_direction(&self, i: u32) -> f64 {
+        self.root_angle(i) + self.lean
+    }
+
+    /// Beam `i`'s root in the shaft's plane (x, y), mm.
+    #[must_use]
+    pub fn root(&self, i: u32) -> glam::DVec2 {
+        glam::DVec2::from_angle(self.root_angle(i)) * self.root_radius
+    }
+
+    /// Beam `i`'s pseudo-rigid-body pivot in the shaft's plane, mm.
+    #[must_use]
+    pub fn pivot(&self, i: u32) -> glam::DVec2 {
+        self.root(i)
+            + glam::DVec2::from_angle(self.rest_direction(i))
+                * ((1.0 - self.prbm_gamma) * self.length)
+    }
+
+    /// The link length γ·length (pivot to tip), mm.
+    #[must_use]
+    pub fn link_length(&self) -> f64 {
+        self.prbm_gamma * self.length
+    }
+
+    /// The centre of beam `i`'s tip ball in the shaft's plane with its link turned `deflection`
+    /// (rad, about the spin axis) from rest, mm.
+    #[must_use]
+    pub fn tip(&self, i: u32, deflection: f64) -> glam::DVec2 {
+        self.pivot(i)
+            + glam::DVec2::from_angle(self.rest_direction(i) + deflection) * self.link_length()
+    }
+
+    /// The sense in which a deflection pulls a tip towards the axis (−1 or +1: the lean's sign).
+    #[must_use]
+    pub fn inward(&self) -> f64 {
+        if self.lean < 0.0 {
+            -1.0
+        } else {
+            1.0
+        }
     }
 }
 

@@ -14,7 +14,7 @@
 
 use std::f64::consts::PI;
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 pub use super::dimensions::{
     ArmGeometry, BaseGeometry, BeamGeometry, CoilGeometry, HubGeometry, JointGeometry,
@@ -120,20 +120,33 @@ impl PartGeometry {
                 .collect(),
         };
 
-        let profile = RatchetProfile {
+        let mut profile = RatchetProfile {
             r_hill: 0.5 * r.ring_tooth_tip_diameter_mm,
             r_valley: 0.5 * r.ring_tooth_root_diameter_mm,
             teeth: r.ring_teeth,
             steep: r.ring_steep_fraction,
+            phase: 0.0,
         };
+        // Each beam reaches from its root to where its tip ball rests in a valley corner, clear
+        // of both faces; the ring's teeth are phased so that, ring and shaft at the same angle,
+        // beam 0's tip rests in the corner of valley 0.
         let lean = r.beam_lean_deg.to_radians();
-        let clearance = 0.01;
-        let r_tip = profile.r_valley - clearance;
-        // |R + L·d̂| = r_tip with d̂ at `lean` from radial: L² + 2RL cos λ + R² − r_tip² = 0.
+        let tip_radius = f.contact.tip_radius_mm;
+        let clearance = f.contact.tip_clearance_mm;
+        let (r_seat, seat_angle) = profile
+            .seat(tip_radius + clearance)
+            .filter(|(r_s, _)| r_s.is_finite() && *r_s > shaft_radius)
+            .unwrap_or((
+                profile.r_valley - tip_radius - clearance,
+                profile.steep * profile.pitch(),
+            ));
+        // |R + L·d̂| = r_seat with d̂ at `lean` from radial: L² + 2RL cos λ + R² − r_seat² = 0.
         let c = lean.cos();
         let beam_length = -shaft_radius * c
-            + (shaft_radius * shaft_radius * c * c - shaft_radius * shaft_radius + r_tip * r_tip)
+            + (shaft_radius * shaft_radius * c * c - shaft_radius * shaft_radius + r_seat * r_seat)
                 .sqrt();
+        let tip_angle = (beam_length * lean.sin()).atan2(shaft_radius + beam_length * c);
+        profile.phase = tip_angle - seat_angle;
 
         let a = &f.aero;
         let hub_radius = 0.5 * g.wing_hub_diameter_mm;
@@ -197,7 +210,9 @@ impl PartGeometry {
                 thickness: r.beam_thickness_mm,
                 height: r.beam_height_mm,
                 center: ring_middle,
+                tip_radius,
                 clearance,
+                prbm_gamma: f.contact.prbm_gamma,
                 slot_depth: 0.05,
             },
             steel,
@@ -251,11 +266,49 @@ impl PartGeometry {
     /// The tip of beam `i` at rest, in the shaft's frame, mm.
     #[must_use]
     pub fn beam_tip(&self, i: u32) -> DVec3 {
-        let b = &self.beams;
-        let a = b.root_angle(i);
-        let root = Self::point(b.root_radius, a, b.center);
-        let dir = DVec3::new((a + b.lean).cos(), (a + b.lean).sin(), 0.0);
-        root + b.length * dir
+        let t = self.beams.tip(i, 0.0);
+        DVec3::new(t.x, t.y, Self::z(self.beams.center))
+    }
+
+    /// The clearance of beam `i`'s tip ball from the ring's teeth, mm (< 0: it overlaps them),
+    /// with the link turned `deflection` from rest and the ring turned `ring_minus_shaft` (rad)
+    /// ahead of the shaft.
+    #[must_use]
+    pub fn tip_clearance(&self, i: u32, deflection: f64, ring_minus_shaft: f64) -> f64 {
+        let tip = DVec2::from_angle(-ring_minus_shaft).rotate(self.beams.tip(i, deflection));
+        self.ring.profile.signed_distance(tip) - self.beams.tip_radius
+    }
+
+    /// How far beam `i` must bend towards the axis (rad, in the sense of
+    /// [`BeamGeometry::inward`]; 0 if it need not) for its tip ball to clear the teeth by the
+    /// resting clearance, the ring turned `ring_minus_shaft` ahead of the shaft: the pose of a
+    /// beam pressed onto a slope. `None` if no bend up to 80° clears them.
+    #[must_use]
+    pub fn clear_deflection(&self, i: u32, ring_minus_shaft: f64) -> Option<f64> {
+        let want = 0.5 * self.beams.clearance;
+        let clear = |d: f64| self.tip_clearance(i, d, ring_minus_shaft) >= want;
+        if clear(0.0) {
+            return Some(0.0);
+        }
+        let inward = self.beams.inward();
+        let step = 0.01;
+        let mut hi = 0.0;
+        while !clear(hi) {
+            hi += inward * step;
+            if hi.abs() > 1.4 {
+                return None;
+            }
+        }
+        let mut lo = hi - inward * step;
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if clear(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
     }
 }
 
@@ -270,17 +323,45 @@ mod tests {
     }
 
     #[test]
-    fn beam_tips_rest_in_the_valleys_clear_of_the_hills() {
+    fn beam_tips_rest_in_the_valley_corners_clear_of_both_faces() {
         let g = geometry();
         let p = g.ring.profile;
         for i in 0..g.beams.count {
-            let tip = g.beam_tip(i);
-            let r = tip.truncate().length();
-            assert!((r - (p.r_valley - g.beams.clearance)).abs() < 1e-12, "{r}");
-            assert!(r > p.r_hill);
+            let c = g.tip_clearance(i, 0.0, 0.0);
+            assert!(
+                (c - g.beams.clearance).abs() < 1e-9,
+                "beam {i}: clearance {c}"
+            );
+            let r = g.beam_tip(i).truncate().length();
+            assert!(r > p.r_hill && r < p.r_valley, "{r}");
+            assert_eq!(g.clear_deflection(i, 0.0), Some(0.0));
         }
-        assert!((p.radius_at(0.0) - p.r_hill).abs() < 1e-12);
-        assert!((p.radius_at(p.steep * p.pitch()) - p.r_valley).abs() < 1e-9);
+        assert!((p.radius_at(p.phase) - p.r_hill).abs() < 1e-12);
+        assert!((p.radius_at(p.phase + p.steep * p.pitch()) - p.r_valley).abs() < 1e-9);
+        // Half a pitch on, every tip is on a slope and must bend in to clear it.
+        for i in 0..g.beams.count {
+            let d = g.clear_deflection(i, 0.5 * p.pitch()).unwrap();
+            assert!(d * g.beams.inward() > 0.0, "beam {i}: {d}");
+            assert!(g.tip_clearance(i, d, 0.5 * p.pitch()) >= 0.49 * g.beams.clearance);
+        }
+    }
+
+    #[test]
+    fn the_profile_is_straight_faces_and_signed_distance_agrees_with_the_radius() {
+        let p = geometry().ring.profile;
+        let [h, v, h2] = p.pitch_corners();
+        for k in 0..200 {
+            let phi = p.phase + p.pitch() * (f64::from(k) + 0.5) / 200.0;
+            let r = p.radius_at(phi);
+            let x = DVec2::from_angle(phi - p.phase) * r;
+            // On one of the two straight faces.
+            let on = |a: DVec2, b: DVec2| ((x - a).perp_dot(b - a)).abs() < 1e-9;
+            assert!(on(h, v) || on(v, h2), "{phi}");
+            let at = DVec2::from_angle(phi);
+            assert!(p.signed_distance(at * (r - 0.01)) > 0.0);
+            assert!(p.signed_distance(at * (r + 0.01)) < 0.0);
+            assert!(p.signed_distance(at * r).abs() < 1e-9);
+        }
     }
 
     #[test]

@@ -31,6 +31,9 @@ pub struct RobotFile {
     /// Dimensions neither model's physics depends on; absent means the defaults.
     #[serde(default)]
     pub geometry: GeometryParams,
+    /// The contact-resolved ratchet (`ratchet.kind = "contact"`, rigid model); absent means the
+    /// calibrated preset's table.
+    pub contact: ContactParams,
 }
 
 /// Wing aerodynamics, paper §II-A Eq. (1)–(4).
@@ -197,6 +200,9 @@ pub enum RatchetKind {
     Ideal,
     /// Engages only at tooth positions: backlash up to one tooth pitch.
     Toothed,
+    /// The mechanism itself: the Kapton beams' tips meeting the ring's teeth through rapier
+    /// contacts (rigid model only; [`ContactParams`]).
+    Contact,
 }
 
 impl RatchetKind {
@@ -206,6 +212,7 @@ impl RatchetKind {
         match self {
             Self::Ideal => "ideal",
             Self::Toothed => "toothed",
+            Self::Contact => "contact",
         }
     }
 }
@@ -216,7 +223,7 @@ impl RatchetKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RatchetParams {
-    /// `ideal` or `toothed`.
+    /// `ideal`, `toothed` or `contact`.
     pub kind: RatchetKind,
     /// Elastic Kapton beams glued into slots on the shaft's circumference (§II-E: 10).
     pub beams: u32,
@@ -228,8 +235,9 @@ pub struct RatchetParams {
     pub beam_thickness_mm: f64,
     /// Height of each Kapton beam along the spin axis, mm (not in the paper: chosen 0.4).
     pub beam_height_mm: f64,
-    /// Lean of each Kapton beam from the radial direction, degrees, tip ahead in the drive sense
-    /// (not in the paper: chosen 55).
+    /// Lean of each Kapton beam from the radial direction, degrees: > 0 puts the tip ahead of its
+    /// root in the drive sense, < 0 behind it (trailing). Not in the paper: chosen −55, trailing,
+    /// the only sense in which the tips lock against the steep faces (DESIGN §7).
     pub beam_lean_deg: f64,
     /// Teeth of the zig-zag on the ring's inner circumference (not in the paper: chosen 20).
     pub ring_teeth: u32,
@@ -366,6 +374,62 @@ impl Default for RigidParams {
             min_steps_per_spring_period: 20.0,
         }
     }
+}
+
+/// The contact-resolved ratchet (`ratchet.kind = "contact"`): each Kapton beam a pseudo-rigid-body
+/// link (Howell 2001, §5.2) on a revolute pin on the shaft with a torsion spring, its tip a small
+/// ball that meets the ring's teeth through rapier contacts; the solver settings it needs. Not in
+/// the paper; every number is cited or chosen in the preset files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactParams {
+    /// Young's modulus of the beams' Kapton, GPa.
+    pub youngs_modulus_gpa: f64,
+    /// Density of the beams' Kapton, mg/mm³.
+    pub density_mg_per_mm3: f64,
+    /// Pseudo-rigid-body characteristic radius factor γ (pivot at (1 − γ)·L from the root).
+    pub prbm_gamma: f64,
+    /// Pseudo-rigid-body stiffness coefficient K_Θ (spring K = γ·K_Θ·E·I/L).
+    pub prbm_k_theta: f64,
+    /// Radius of the ball collider at each beam tip, mm.
+    pub tip_radius_mm: f64,
+    /// Gap between a resting tip ball and the faces of its valley, mm.
+    pub tip_clearance_mm: f64,
+    /// Friction coefficient between a tip and a steep (locking) face.
+    pub friction_steep: f64,
+    /// Friction coefficient between a tip and a gentle slope.
+    pub friction_gentle: f64,
+    /// Restitution coefficient between a tip and the ring, 0–1.
+    pub restitution: f64,
+    /// Radial depth of the ring's collider slabs behind the tooth profile, mm.
+    pub ring_backing_mm: f64,
+    /// Time step of a contact run, µs (replaces `simulation.rigid_step_us` while contacts run).
+    pub step_us: f64,
+    /// Solver substeps per step (rapier's `num_solver_iterations`).
+    pub substeps: u32,
+    /// PGS iterations per substep (rapier's `num_internal_pgs_iterations`).
+    pub pgs_iterations: u32,
+    /// Stabilisation iterations per substep (rapier's `num_internal_stabilization_iterations`).
+    pub stabilization_iterations: u32,
+    /// Natural frequency of the contacts' soft constraint, 1/ms.
+    pub contact_frequency_per_ms: f64,
+    /// Damping ratio of the contacts' soft constraint.
+    pub contact_damping_ratio: f64,
+    /// Contact prediction distance, mm (rapier's `normalized_prediction_distance` at
+    /// `length_unit` 1).
+    pub prediction_distance_mm: f64,
+    /// Reuse contacts between steps (rapier's `contact_recycling`); refused when true.
+    pub contact_recycling: bool,
+    /// A beam carries load when its tip's torque on the shaft exceeds this, µN·m.
+    pub load_threshold_unm: f64,
+    /// Guard: more tip tunnelling events (a tip passing a steep face the wrong way) than this in
+    /// a run puts a WARNING in the metrics.
+    pub max_tunnelling_events: u32,
+    /// Guard: a tip overlapping the ring by more than this, mm, puts a WARNING in the metrics.
+    pub max_overlap_mm: f64,
+    /// Warm start, s: the run is the ideal-clutch rigid model up to here, then the contact
+    /// ratchet (beams at rest) from here on; 0 runs the contact ratchet from rest.
+    pub start_s: f64,
 }
 
 /// Dimensions of the parts that neither model's physics depends on (drawing and tilt inertia

@@ -208,8 +208,8 @@ fn deserialize(origin: &str, value: toml::Value) -> Result<RobotFile, ParamError
     })
 }
 
-/// Puts the defaults of the optional tables (`[rigid]`, `[geometry]`) into a file that omits
-/// them, so their keys can be overridden and listed like any other.
+/// Puts the defaults of the optional tables (`[rigid]`, `[geometry]`, `[contact]`) into a file
+/// that omits them, so their keys can be overridden and listed like any other.
 fn fill_optional_tables(value: &mut toml::Value) {
     let Some(root) = value.as_table_mut() else {
         return;
@@ -228,6 +228,17 @@ fn fill_optional_tables(value: &mut toml::Value) {
             root.insert(name.to_string(), d);
         }
     }
+    // The contact ratchet's table: the calibrated preset's (its numbers, with their citations,
+    // live in the asset, not in code).
+    if !root.contains_key("contact") {
+        if let Some(t) = CALIBRATED_TOML
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("contact"))
+        {
+            root.insert("contact".to_string(), t);
+        }
+    }
 }
 
 /// Says what a key expects in words, instead of serde's and the TOML parser's ("untagged enum",
@@ -237,7 +248,7 @@ fn plain_message(key: &str, message: &str) -> String {
     let message = message.split("\nin `").next().unwrap_or(message).trim();
     let expected = match key {
         "field_fit.b_scale" => Some("a number (the factor on the geometric B(y)) or \"fit\""),
-        "ratchet.kind" => Some("one of \"ideal\", \"toothed\""),
+        "ratchet.kind" => Some("one of \"ideal\", \"toothed\", \"contact\""),
         _ => None,
     };
     let found = message

@@ -18,9 +18,10 @@ pub mod suggest;
 mod validate;
 
 pub use self::file::{
-    AeroParams, BScale, CoilParams, DriveParams, FieldFitParams, FitKeyword, FlywheelParams,
-    GeometryParams, LossParams, MagnetParams, RatchetKind, RatchetParams, RigidParams, RobotFile,
-    SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams,
+    AeroParams, BScale, CoilParams, ContactParams, DriveParams, FieldFitParams, FitKeyword,
+    FlywheelParams, GeometryParams, LossParams, MagnetParams, RatchetKind, RatchetParams,
+    RigidParams, RobotFile, SimulationParams, SteelSpringParams, StructureParams,
+    TitaniumSpringParams,
 };
 pub use self::keys::{key_table, leaf_keys, resolve_alias, KeyInfo, ALIASES};
 pub use self::load::{

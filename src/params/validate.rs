@@ -321,7 +321,79 @@ fn run(f: &RobotFile) -> Checker {
         f.rigid.min_steps_per_spring_period,
     );
     check_geometry(&mut c, f);
+    check_contact(&mut c, f);
     c
+}
+
+/// The contact ratchet's material, contact and solver settings (their fit with the ring and the
+/// step is checked by the rigid model, which knows the geometry).
+fn check_contact(c: &mut Checker, f: &RobotFile) {
+    let k = &f.contact;
+    for (key, v) in [
+        ("contact.youngs_modulus_gpa", k.youngs_modulus_gpa),
+        ("contact.density_mg_per_mm3", k.density_mg_per_mm3),
+        ("contact.prbm_k_theta", k.prbm_k_theta),
+        ("contact.tip_radius_mm", k.tip_radius_mm),
+        ("contact.ring_backing_mm", k.ring_backing_mm),
+        ("contact.step_us", k.step_us),
+        (
+            "contact.contact_frequency_per_ms",
+            k.contact_frequency_per_ms,
+        ),
+        ("contact.contact_damping_ratio", k.contact_damping_ratio),
+        ("contact.prediction_distance_mm", k.prediction_distance_mm),
+        ("contact.max_overlap_mm", k.max_overlap_mm),
+    ] {
+        c.positive(key, v);
+    }
+    c.at_most(
+        "contact.youngs_modulus_gpa",
+        k.youngs_modulus_gpa,
+        1e4,
+        " GPa",
+    );
+    c.at_most(
+        "contact.density_mg_per_mm3",
+        k.density_mg_per_mm3,
+        100.0,
+        " mg/mm³",
+    );
+    c.between("contact.prbm_gamma", k.prbm_gamma, 0.0, 1.0);
+    for (key, v) in [
+        ("contact.tip_clearance_mm", k.tip_clearance_mm),
+        ("contact.friction_steep", k.friction_steep),
+        ("contact.friction_gentle", k.friction_gentle),
+        ("contact.restitution", k.restitution),
+        ("contact.load_threshold_unm", k.load_threshold_unm),
+        ("contact.start_s", k.start_s),
+    ] {
+        c.non_negative(key, v);
+    }
+    c.at_most("contact.friction_steep", k.friction_steep, 10.0, "");
+    c.at_most("contact.friction_gentle", k.friction_gentle, 10.0, "");
+    c.at_most("contact.restitution", k.restitution, 1.0, "");
+    c.at_least("contact.substeps", k.substeps, 1);
+    c.at_most_count("contact.substeps", k.substeps, 64);
+    c.at_least("contact.pgs_iterations", k.pgs_iterations, 1);
+    c.at_most_count("contact.pgs_iterations", k.pgs_iterations, 64);
+    c.at_most_count(
+        "contact.stabilization_iterations",
+        k.stabilization_iterations,
+        64,
+    );
+    c.require(
+        !k.contact_recycling,
+        "contact.contact_recycling",
+        || "true".into(),
+        "false: recycled contacts (rapier's 50 µm drift threshold) let the tips tunnel through \
+         the steep faces, cut f_wing 6 % and break the energy ledger (DESIGN §7)",
+    );
+    c.require(
+        k.start_s < f.simulation.duration_s,
+        "contact.start_s",
+        || fmt_value(k.start_s),
+        "earlier than simulation.duration_s (the contact window starts inside the run)",
+    );
 }
 
 /// The simulation settings, and the work they ask for.
@@ -415,7 +487,13 @@ fn check_ratchet(c: &mut Checker, f: &RobotFile) {
         0.0,
         1.0,
     );
-    c.between("ratchet.beam_lean_deg", r.beam_lean_deg, 0.0, 85.0);
+    c.between("ratchet.beam_lean_deg", r.beam_lean_deg, -85.0, 85.0);
+    c.require(
+        r.beam_lean_deg.abs() >= 1.0,
+        "ratchet.beam_lean_deg",
+        || fmt_value(r.beam_lean_deg),
+        "at least 1° from radial either way (a radial beam has no free direction)",
+    );
     c.above(
         "ratchet.ring_tooth_tip_diameter_mm",
         r.ring_tooth_tip_diameter_mm,

@@ -389,6 +389,7 @@ pub fn simulate(
         provenance: Default::default(),
         drive_frequency_hz: act.drive_frequency * 1000.0,
         samples,
+        contact: None,
     })
 }
 

@@ -183,10 +183,11 @@ mod tests {
         assert!((b.izz[1] - file.rigid.shaft_inertia_mg_mm2).abs() < 1e-12);
         // The shapes, by hand: two 13 mg coils at 4 mm give 2·13·16 = 416, plus each coil's own
         // inertia about a transverse axis, m(3(r_i² + r_o²) + h²)/12 = 10.58, plus the ring's
-        // ½·m·(r_a² + r_o²) with r_a² = (1.6² + 1.6·1.8 + 1.8²)/3 the toothed opening's mean r²:
-        // ½·1·(2.893 + 4) = 3.447; in all 440.61.
+        // ½·m·(r_a² + r_o²) with r_a² the toothed opening's mean r², its area over π: 20 pitches
+        // of two triangles between the axis and the straight faces, ½·1.6·1.8·(sin 2.7° +
+        // sin 15.3°) each pitch, so r_a² = 2.8508 and ½·1·(2.8508 + 4) = 3.4254; in all 440.592.
         assert!(
-            (b.rotor_shape_izz - 440.614).abs() < 0.005,
+            (b.rotor_shape_izz - 440.592).abs() < 0.005,
             "{}",
             b.rotor_shape_izz
         );

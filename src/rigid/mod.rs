@@ -23,6 +23,7 @@
 //! 0.05 → −0.06 %); the Table III shaft (6.86 mg·mm²) rings at ≈ 745 Hz and costs ≈ 20 %.
 
 pub mod bodies;
+pub mod contact;
 pub mod ratchet;
 mod run;
 mod scene;

@@ -28,7 +28,7 @@ impl RatchetLimit {
     pub fn new(kind: RatchetKind, catches_per_turn: u32, phi0: f64) -> Self {
         let pitch = match kind {
             RatchetKind::Ideal => 0.0,
-            RatchetKind::Toothed => TAU / f64::from(catches_per_turn.max(1)),
+            RatchetKind::Toothed | RatchetKind::Contact => TAU / f64::from(catches_per_turn.max(1)),
         };
         Self { pitch, lo: phi0 }
     }

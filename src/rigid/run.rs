@@ -1,7 +1,8 @@
 //! The step loop of the rigid model: user torques from the shared laws, one rapier step, the
-//! ratchet's limit, energies and the trace.
+//! ratchet (a moving limit, or the contact mechanism), energies and the trace.
 //!
-//! Per step (symplectic Euler, `num_solver_iterations = 1`, DESIGN §7):
+//! Per step with a joint-limit ratchet (symplectic Euler, `num_solver_iterations = 1`,
+//! DESIGN §7):
 //! 1. read angles (`2·atan2(q.z, q.w)`, unwrapped, accumulated step by step with
 //!    [`spin_increment`]) and speeds (`angvel().z`);
 //! 2. move the ratchet's limit (see [`super::ratchet`]);
@@ -12,21 +13,29 @@
 //! 4. step; read the ratchet's limit impulse (engaged when it pushes, torque = impulse/dt);
 //! 5. accumulate energies: electrical in and heat at the step's current, mechanical work of each
 //!    dissipative torque with the step's mean speed (so each body's kinetic energy balances
-//!    its torques exactly over the step).
+//!    its torques exactly over the step), and the energy the limit absorbed: its angular impulse
+//!    times the step's mean ring–shaft slip speed (the work of an impulse in an inelastic catch).
 //!
-//! The ratchet's inelastic catches absorb a little energy that no law accounts for. It is
-//! measured as the constraint's work (ΔE_kinetic − Σ user-torque work, per step) in
-//! [`RigidDiagnostics::e_ratchet_uj`] and deliberately left out of `e_loss`: it shows in the
-//! ledger's residual, which therefore checks that it stays small.
+//! With the contact ratchet (`ratchet.kind = "contact"`, [`super::contact`]) the run is the
+//! ideal clutch up to `contact.start_s` (a warm start; 0: none), then the limit joint is removed,
+//! the beams and the ring's colliders are built with the bodies where they are, and the steps
+//! take `contact.step_us` with `contact.substeps` substeps. The springs (titanium, steel, and the
+//! beams') are then evaluated at the predicted state θ + (N−1)/(2N)·dt·ω, the only form that keeps
+//! them energy-honest under rapier's N-substep integrator (DESIGN §7); each torque's work is
+//! booked along the step's actual turn; the ratchet's dissipation is the shaft assembly's
+//! balance (the ring's contact work, less the steel spring's pull and the change of the shaft's,
+//! links' and beam springs' energy), its friction part measured at the contacts. The engaged
+//! state is "a beam carries load", the transmitted torque the sum of the tips' torques.
 
+use super::contact::{ContactRatchet, Mechanism};
 use super::ratchet::RatchetLimit;
 use super::scene::RapierScene;
 use super::settings::{check, RigidError, RigidSettings};
 use super::{ROTOR, SHAFT, WINGS};
 use crate::geometry::PartGeometry;
 use crate::laws::Laws;
-use crate::params::RobotFile;
-use crate::trace::{ModelKind, Sample, Trace};
+use crate::params::{RatchetKind, RobotFile};
+use crate::trace::{BeamSample, ContactChannels, ContactSample, ModelKind, Sample, Trace};
 use glam::{DQuat, DVec3};
 use rapier3d_f64::prelude::*;
 
@@ -41,12 +50,24 @@ pub struct RigidDiagnostics {
     /// Largest axial displacement of any moving body's centre of mass from its rest position
     /// (gravity sag), mm.
     pub max_axial_mm: f64,
-    /// Energy absorbed by the ratchet's constraint (inelastic catches), cumulative, µJ.
+    /// Energy absorbed by the ratchet (the constraint's work, ΔE_kinetic − Σ user-torque work
+    /// per step, for a joint-limit ratchet; the trace's `e_ratchet` for the contact one),
+    /// cumulative, µJ: an independent check of the trace's `e_ratchet`.
     pub e_ratchet_uj: f64,
     /// Steps taken.
     pub steps: u64,
     /// Spin-axis inertias in use (rotor, shaft, wings), mg·mm².
     pub izz: [f64; 3],
+    /// The contact ratchet's derived numbers (contact runs only).
+    pub mechanism: Option<Mechanism>,
+    /// Largest Σ tip torque − transmitted torque (the shaft assembly's momentum balance) seen in
+    /// any step, µN·m (contact runs only): how closely the contact forces read back account for
+    /// what the shaft received.
+    pub max_torque_mismatch_unm: f64,
+    /// RMS of the same over the contact steps, µN·m, beside the RMS transmitted torque.
+    pub rms_torque_mismatch_unm: f64,
+    /// RMS transmitted torque over the contact steps, µN·m.
+    pub rms_transmitted_torque_unm: f64,
 }
 
 /// A rigid run: its trace and diagnostics.
@@ -71,13 +92,20 @@ struct State {
     e_heat: f64,
     e_aero: f64,
     e_loss: f64,
+    e_ratchet: f64,
     t_engaged: f64,
     engagements: u64,
+    /// Kinetic energy of the contact ratchet's links, µJ.
+    link_kinetic: f64,
+    /// Energy in the beam springs, µJ.
+    beam_spring: f64,
+    /// The contact channels' per-step values.
+    contact: ContactSample,
 }
 
 fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
     let theta_con = s.theta[SHAFT] - s.theta[WINGS];
-    l.with_law_channels(Sample {
+    let mut x = l.with_law_channels(Sample {
         t: s.t,
         theta_coil: s.theta[ROTOR],
         omega_coil: s.omega[ROTOR],
@@ -95,8 +123,14 @@ fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
         e_kinetic: (0..3).map(|i| 0.5 * izz[i] * s.omega[i] * s.omega[i]).sum(),
         t_engaged: s.t_engaged,
         engagements: s.engagements as f64,
+        e_ratchet: s.e_ratchet,
         ..Sample::default()
-    })
+    });
+    if s.link_kinetic != 0.0 || s.beam_spring != 0.0 {
+        x.e_kinetic += s.link_kinetic;
+        x.e_spring += s.beam_spring;
+    }
+    x
 }
 
 /// The change of spin angle about z from rotation `a` to rotation `b`, rad, in (−π, π]: the
@@ -121,9 +155,35 @@ fn spin_increment(a: DQuat, b: DQuat) -> f64 {
     }
 }
 
+/// The contact mechanism while it runs, and its per-beam channels of the last two steps.
+struct ContactRun {
+    ratchet: ContactRatchet,
+    channels: ContactChannels,
+    prev: Vec<BeamSample>,
+    now: Vec<BeamSample>,
+    /// (N−1)/(2N): where the springs are evaluated within the step.
+    alpha: f64,
+    mismatch_sq: f64,
+    transmitted_sq: f64,
+    steps: u64,
+}
+
+fn beam_sample(b: &super::contact::BeamState) -> BeamSample {
+    let f = b.force_direction;
+    BeamSample {
+        deflection: b.deflection_rad as f32,
+        force: [(f[0] * b.force_mn) as f32, (f[1] * b.force_mn) as f32],
+        normal_force: b.normal_force_mn as f32,
+        tip_torque: b.tip_torque_unm as f32,
+        overlap: b.overlap_mm as f32,
+        contact: if b.in_contact { 1.0 } else { 0.0 },
+    }
+}
+
 /// Simulates the robot file `f` with its laws `l` and settings `set`, calling `progress` with the
 /// fraction done now and then. The trace's `robot` name is left empty for the caller
 /// ([`crate::robot::Robot`]) to fill.
+#[allow(clippy::too_many_lines)]
 pub fn simulate(
     f: &RobotFile,
     l: &Laws,
@@ -133,25 +193,45 @@ pub fn simulate(
 ) -> Result<RigidRun, RigidError> {
     let inertias = check(f, l, g, set)?;
     let act = &l.actuator;
-    let dt = set.dt_ms;
+    let dt1 = set.dt_ms;
     let izz = inertias.izz;
+    let contact = set.ratchet && f.ratchet.kind == RatchetKind::Contact;
 
     let theta0 = set.initial_coil_angle;
-    let mut ratchet = RatchetLimit::new(f.ratchet.kind, g.catches_per_turn(), -theta0);
+    // The contact ratchet's warm start runs the ideal clutch.
+    let limit_kind = if contact {
+        RatchetKind::Ideal
+    } else {
+        f.ratchet.kind
+    };
+    let mut ratchet = RatchetLimit::new(limit_kind, g.catches_per_turn(), -theta0);
     let RapierScene {
         mut world,
         bodies: h,
-        ratchet: ratchet_joint,
+        ratchet: mut ratchet_joint,
     } = RapierScene::new(&inertias, set, &ratchet);
-    let n_steps = (set.duration_ms / dt).round().max(1.0) as u64;
-    let t_end = n_steps as f64 * dt;
+    // Steps: all at dt1; or, with contacts, n1 at dt1 (the warm start) then n2 at dt2.
+    let (n1, dt2, n2) = if contact {
+        let n1 = (f.contact.start_s * 1000.0 / dt1).round() as u64;
+        let dt2 = f.contact.step_us / 1000.0;
+        let n2 = ((set.duration_ms - n1 as f64 * dt1) / dt2).round().max(1.0) as u64;
+        (n1, dt2, n2)
+    } else {
+        ((set.duration_ms / dt1).round().max(1.0) as u64, dt1, 0)
+    };
+    let n_steps = n1 + n2;
+    let t_switch = n1 as f64 * dt1;
+    let t_end = t_switch + n2 as f64 * dt2;
     let n_samples = set.clock.count(t_end) as usize;
     // Capacity capped: the count is bounded by the caller's checks, and a larger one grows.
     let mut samples = Vec::with_capacity(n_samples.min(1 << 20));
+    let beams = g.beams.count as usize;
+    let mut contact_run: Option<ContactRun> = None;
+    let mut channels = contact.then(|| ContactChannels::new(beams, t_switch));
 
     let mut s = State {
         theta: [theta0, 0.0, 0.0],
-        v_s: act.supply(0.5 * dt),
+        v_s: act.supply(0.5 * dt1),
         ..State::default()
     };
     let mut last_q = h.map(|b| {
@@ -168,17 +248,48 @@ pub fn simulate(
         ..RigidDiagnostics::default()
     };
     samples.push(sample(l, &izz, &s));
+    let rest = vec![BeamSample::default(); beams];
+    if let Some(c) = &mut channels {
+        c.push(&rest, ContactSample::default());
+    }
     let mut next_sample = 1usize;
 
     for n in 0..n_steps {
-        let t0 = n as f64 * dt;
+        if contact && n == n1 {
+            // The contact ratchet takes over: no more limit; beams and teeth from here.
+            if let Some(j) = ratchet_joint.take() {
+                world.impulse_joints.remove(j, true);
+            }
+            world.integration_parameters = super::contact::integration_parameters(f);
+            let mechanism = Mechanism::new(f, g)?;
+            diag.mechanism = Some(mechanism);
+            let r = ContactRatchet::build(&mut world, h[ROTOR], h[SHAFT], f, g, mechanism)?;
+            let substeps = f64::from(f.contact.substeps.max(1));
+            contact_run = Some(ContactRun {
+                ratchet: r,
+                channels: channels.take().unwrap_or_default(),
+                prev: rest.clone(),
+                now: rest.clone(),
+                alpha: (substeps - 1.0) / (2.0 * substeps),
+                mismatch_sq: 0.0,
+                transmitted_sq: 0.0,
+                steps: 0,
+            });
+            s.engaged = false;
+        }
+        let in_contact = contact_run.is_some();
+        let (t0, dt) = if in_contact {
+            (t_switch + (n - n1) as f64 * dt2, dt2)
+        } else {
+            (n as f64 * dt1, dt1)
+        };
         let v_s = if set.drive {
             act.supply(t0 + 0.5 * dt)
         } else {
             0.0
         };
         let [tc, ts, tw] = s.theta;
-        let [wc, _, ww] = s.omega;
+        let [wc, ws, ww] = s.omega;
         if let Some(j) = ratchet_joint {
             let before = ratchet.lower();
             // Touch the joint only when its limit moves. (rapier re-lays out its joints after
@@ -196,8 +307,15 @@ pub fn simulate(
         } else {
             Default::default()
         };
+        // Springs at the step's start, or, under substeps, at the predicted state.
+        let alpha = contact_run.as_ref().map_or(0.0, |c| c.alpha);
+        let (tc_s, con_s) = if in_contact {
+            (tc + alpha * dt * wc, (ts - tw) + alpha * dt * (ws - ww))
+        } else {
+            (tc, ts - tw)
+        };
         // The steel spring's torque on the wings; the shaft feels its opposite.
-        let tau_con = -l.steel_spring.torque(ts - tw);
+        let tau_con = -l.steel_spring.torque(con_s);
         let drag = l.aero.drag_torque(ww);
         let applied = tau_con - drag;
         // Stick rule (§II-F): a wheel at rest stays at rest until the drive exceeds τ_losses.
@@ -206,7 +324,7 @@ pub fn simulate(
         }
         let friction = l.losses.friction(ww, applied, stuck);
         let torques = [
-            l.titanium_spring.torque(tc) + e.torque,
+            l.titanium_spring.torque(tc_s) + e.torque,
             -tau_con,
             applied + friction,
         ];
@@ -215,6 +333,10 @@ pub fn simulate(
                 rb.reset_torques(false);
                 rb.add_torque(DVec3::new(0.0, 0.0, torques[i]), false);
             }
+        }
+        if let Some(c) = &mut contact_run {
+            c.ratchet.apply_beam_springs(&mut world, c.alpha);
+            c.ratchet.begin_step(&world);
         }
         world.step();
 
@@ -249,35 +371,95 @@ pub fn simulate(
             }
             omega[WINGS] = 0.0;
         }
-        let impulse = ratchet_joint
-            .and_then(|j| world.impulse_joints.get(j))
-            .and_then(|j| j.data.limits(JointAxis::AngX))
-            .map_or(0.0, |lim| lim.impulse);
 
-        // Energies of the step.
-        let mean = |i: usize, w: &[f64; 3]| 0.5 * (s.omega[i] + w[i]);
-        let mut work_user = 0.0;
-        let mut d_kin = 0.0;
-        for i in 0..3 {
-            work_user += torques[i] * mean(i, &omega) * dt;
-            d_kin += 0.5 * izz[i] * (omega[i] * omega[i] - s.omega[i] * s.omega[i]);
-        }
-        diag.e_ratchet_uj += work_user - d_kin;
-        let w_mean = mean(WINGS, &omega);
         let prev = s;
-        s.e_in += e.p_net * dt;
-        s.e_heat += e.p_heat * dt;
-        s.e_aero += drag * w_mean * dt;
-        s.e_loss -= friction * w_mean * dt;
-        let engaged = impulse < 0.0;
-        if engaged {
-            s.t_engaged += dt;
-            if !s.engaged {
-                s.engagements += 1;
+        if let Some(c) = &mut contact_run {
+            let m = c.ratchet.measure(&world).clone();
+            // Work of each torque along the step's actual turn.
+            let turn = |i: usize| theta[i] - s.theta[i];
+            s.e_in += e.p_net * dt;
+            s.e_heat += e.p_heat * dt;
+            s.e_aero += drag * turn(WINGS);
+            s.e_loss -= friction * turn(WINGS);
+            // The shaft assembly's balance: what the ring gave it through the contacts and the
+            // steel spring's pull on the shaft, less what it stored, was dissipated.
+            let e_assembly = |kin_shaft: f64, link_kin: f64, beam_spring: f64| {
+                kin_shaft + link_kin + beam_spring
+            };
+            let before = e_assembly(
+                0.5 * izz[SHAFT] * s.omega[SHAFT] * s.omega[SHAFT],
+                s.link_kinetic,
+                s.beam_spring,
+            );
+            let after = e_assembly(
+                0.5 * izz[SHAFT] * omega[SHAFT] * omega[SHAFT],
+                m.link_kinetic_uj,
+                m.spring_energy_uj,
+            );
+            let absorbed = m.ring_work_uj + torques[SHAFT] * turn(SHAFT) - (after - before);
+            s.e_ratchet += absorbed;
+            diag.e_ratchet_uj += absorbed;
+            s.link_kinetic = m.link_kinetic_uj;
+            s.beam_spring = m.spring_energy_uj;
+            let engaged = m.loaded_beams > 0;
+            if engaged {
+                s.t_engaged += dt;
+                if !s.engaged {
+                    s.engagements += 1;
+                }
             }
+            s.engaged = engaged;
+            s.ratchet_torque = m.tip_torque_sum_unm;
+            let miss = m.tip_torque_sum_unm - m.transmitted_torque_unm;
+            if miss.is_finite() {
+                diag.max_torque_mismatch_unm = diag.max_torque_mismatch_unm.max(miss.abs());
+                c.mismatch_sq += miss * miss;
+                c.transmitted_sq += m.transmitted_torque_unm * m.transmitted_torque_unm;
+                c.steps += 1;
+            }
+            s.contact = ContactSample {
+                loaded_beams: f64::from(m.loaded_beams),
+                tunnelling: s.contact.tunnelling + f64::from(m.new_tunnelling_events),
+                max_overlap: m.max_overlap_mm,
+                e_friction: s.contact.e_friction + m.friction_dissipation_uj,
+            };
+            std::mem::swap(&mut c.prev, &mut c.now);
+            c.now.clear();
+            c.now.extend(m.beams.iter().map(beam_sample));
+        } else {
+            let impulse = ratchet_joint
+                .and_then(|j| world.impulse_joints.get(j))
+                .and_then(|j| j.data.limits(JointAxis::AngX))
+                .map_or(0.0, |lim| lim.impulse);
+
+            // Energies of the step.
+            let mean = |i: usize, w: &[f64; 3]| 0.5 * (s.omega[i] + w[i]);
+            let mut work_user = 0.0;
+            let mut d_kin = 0.0;
+            for i in 0..3 {
+                work_user += torques[i] * mean(i, &omega) * dt;
+                d_kin += 0.5 * izz[i] * (omega[i] * omega[i] - s.omega[i] * s.omega[i]);
+            }
+            diag.e_ratchet_uj += work_user - d_kin;
+            let w_mean = mean(WINGS, &omega);
+            s.e_in += e.p_net * dt;
+            s.e_heat += e.p_heat * dt;
+            s.e_aero += drag * w_mean * dt;
+            s.e_loss -= friction * w_mean * dt;
+            // The limit's angular impulse on the shaft is −impulse (it pushes the shaft ahead of
+            // the ring); its work is that times the step's mean slip speed ω_shaft − ω_ring.
+            let slip = 0.5 * ((s.omega[SHAFT] - s.omega[ROTOR]) + (omega[SHAFT] - omega[ROTOR]));
+            s.e_ratchet += impulse * slip;
+            let engaged = impulse < 0.0;
+            if engaged {
+                s.t_engaged += dt;
+                if !s.engaged {
+                    s.engagements += 1;
+                }
+            }
+            s.engaged = engaged;
+            s.ratchet_torque = -impulse / dt;
         }
-        s.engaged = engaged;
-        s.ratchet_torque = -impulse / dt;
         s.theta = theta;
         s.omega = omega;
         s.v_s = v_s;
@@ -304,6 +486,41 @@ pub fn simulate(
                     ..Sample::lerp(&a, &b, u)
                 };
                 samples.push(x);
+                let ch = match &mut contact_run {
+                    Some(c) => Some((&mut c.channels, Some((&c.prev, &c.now)))),
+                    None => channels.as_mut().map(|c| (c, None)),
+                };
+                if let Some((ch, beams_now)) = ch {
+                    let extra = ContactSample {
+                        e_friction: prev.contact.e_friction
+                            + (s.contact.e_friction - prev.contact.e_friction) * u,
+                        ..s.contact
+                    };
+                    match beams_now {
+                        Some((p, q)) => {
+                            let blended: Vec<BeamSample> = p
+                                .iter()
+                                .zip(q.iter())
+                                .map(|(x, y)| {
+                                    let lerp = |a: f32, b: f32| a + (b - a) * u as f32;
+                                    BeamSample {
+                                        deflection: lerp(x.deflection, y.deflection),
+                                        force: [
+                                            lerp(x.force[0], y.force[0]),
+                                            lerp(x.force[1], y.force[1]),
+                                        ],
+                                        normal_force: lerp(x.normal_force, y.normal_force),
+                                        tip_torque: lerp(x.tip_torque, y.tip_torque),
+                                        overlap: lerp(x.overlap, y.overlap),
+                                        contact: y.contact,
+                                    }
+                                })
+                                .collect();
+                            ch.push(&blended, extra);
+                        }
+                        None => ch.push(&rest, extra),
+                    }
+                }
                 next_sample += 1;
             }
         }
@@ -314,6 +531,16 @@ pub fn simulate(
     }
     diag.max_tilt_rad = 2.0 * max_tilt_sq.sqrt().min(1.0).asin();
     diag.max_off_axis_mm = max_off_axis_sq.sqrt();
+    let contact_channels = match contact_run {
+        Some(c) => {
+            if c.steps > 0 {
+                diag.rms_torque_mismatch_unm = (c.mismatch_sq / c.steps as f64).sqrt();
+                diag.rms_transmitted_torque_unm = (c.transmitted_sq / c.steps as f64).sqrt();
+            }
+            Some(c.channels)
+        }
+        None => channels,
+    };
     progress(1.0);
     Ok(RigidRun {
         trace: Trace {
@@ -321,6 +548,7 @@ pub fn simulate(
             provenance: Default::default(),
             drive_frequency_hz: act.drive_frequency * 1000.0,
             samples,
+            contact: contact_channels,
         },
         diagnostics: diag,
     })

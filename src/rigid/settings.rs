@@ -5,6 +5,7 @@ use crate::geometry::PartGeometry;
 use crate::laws::{CoilOutOfRange, Laws};
 use crate::params::RobotFile;
 use crate::trace::SampleClock;
+use std::f64::consts::TAU;
 
 /// Why the rigid-body model would not run, or stopped.
 #[derive(Debug, thiserror::Error)]
@@ -127,6 +128,9 @@ pub fn check(
         ));
     }
     let b = BodyInertias::new(f, l, g);
+    if set.ratchet && f.ratchet.kind == crate::params::RatchetKind::Contact {
+        check_contact(f, l, g, set, &b)?;
+    }
     // Spring modes: the rotor on the titanium spring, and the shaft on the steel spring against
     // the wings (reduced inertia; the mode that remains when the ratchet is free).
     let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
@@ -155,4 +159,85 @@ pub fn check(
         }
     }
     Ok(b)
+}
+
+/// The contact ratchet's checks: the mechanism fits the ring, its solver settings are not ones
+/// known to fail, the contact step resolves every mode (the beams', and the springs' with the
+/// links on the shaft) to ω·dt ≤ [`super::contact::MAX_BEAM_OMEGA_DT`], and the contact window
+/// has steps to take.
+fn check_contact(
+    f: &RobotFile,
+    l: &Laws,
+    g: &PartGeometry,
+    set: &RigidSettings,
+    b: &BodyInertias,
+) -> Result<(), RigidError> {
+    use super::contact::{check_settings, Mechanism, MAX_BEAM_OMEGA_DT};
+    let fmt = crate::params::fmt_value;
+    let m = Mechanism::new(f, g)?;
+    check_settings(f, &m, b.izz[1])?;
+    let c = &f.contact;
+    let dt = c.step_us / 1000.0;
+    let start_ms = c.start_s * 1000.0;
+    if set.duration_ms - start_ms < dt {
+        return Err(RigidError::Invalid {
+            key: "contact.start_s".into(),
+            value: fmt(c.start_s),
+            reason: format!(
+                "leaves less than one contact step (contact.step_us = {} µs) before \
+                 simulation.duration_s = {} s",
+                fmt(c.step_us),
+                fmt(set.duration_ms / 1000.0)
+            ),
+        });
+    }
+    let steps = (set.duration_ms - start_ms) / dt + start_ms / set.dt_ms;
+    if steps > MAX_STEPS {
+        return Err(RigidError::Invalid {
+            key: "contact.step_us".into(),
+            value: fmt(c.step_us),
+            reason: format!(
+                "the run takes {} steps, more than the limit of {}: shorten the contact window \
+                 (contact.start_s to simulation.duration_s) or lengthen the step",
+                fmt(steps),
+                fmt(MAX_STEPS)
+            ),
+        });
+    }
+    // The shaft assembly: the shaft and the links (each a rod from its pivot), about the axis.
+    let links: f64 = (0..g.beams.count)
+        .map(|i| {
+            let centre = g.beams.pivot(i)
+                + glam::DVec2::from_angle(g.beams.rest_direction(i)) * (0.5 * m.link_length_mm);
+            m.link_mass_mg * (centre.length_squared() + m.link_length_mm.powi(2) / 12.0)
+        })
+        .sum();
+    let assembly = b.izz[1] + links;
+    let modes = [
+        (
+            "titanium spring on the coil rotor",
+            b.izz[0],
+            l.titanium_spring,
+        ),
+        (
+            "steel spring on the shaft and its beams",
+            assembly * b.izz[2] / (assembly + b.izz[2]),
+            l.steel_spring,
+        ),
+    ];
+    for (what, inertia, spring) in modes {
+        let w = TAU / spring.period(inertia);
+        if w * dt > MAX_BEAM_OMEGA_DT {
+            return Err(RigidError::Invalid {
+                key: "contact.step_us".into(),
+                value: fmt(c.step_us),
+                reason: format!(
+                    "ω·dt = {:.2} > {MAX_BEAM_OMEGA_DT} for the {what}: a step of at most {} µs",
+                    w * dt,
+                    fmt(MAX_BEAM_OMEGA_DT / w * 1000.0)
+                ),
+            });
+        }
+    }
+    Ok(())
 }

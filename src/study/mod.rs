@@ -84,6 +84,7 @@ pub fn metric_names() -> Vec<String> {
         provenance: Default::default(),
         drive_frequency_hz: 500.0,
         samples,
+        contact: None,
     };
     flatten_metrics(&trace.metrics(1, 30.0))
         .into_iter()

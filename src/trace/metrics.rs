@@ -15,11 +15,13 @@ pub struct Ledger {
     pub e_aero_uj: f64,
     /// Work of the loss torque.
     pub e_loss_uj: f64,
+    /// Energy the ratchet dissipated (catches; the contact ratchet's friction and impacts).
+    pub e_ratchet_uj: f64,
     /// Change of kinetic energy.
     pub d_kinetic_uj: f64,
     /// Change of spring energy.
     pub d_spring_uj: f64,
-    /// in − (heat + aero + losses + Δkinetic + Δspring).
+    /// in − (heat + aero + losses + ratchet + Δkinetic + Δspring).
     pub residual_uj: f64,
     /// |residual| / in.
     pub residual_relative: f64,
@@ -110,6 +112,12 @@ pub struct Metrics {
     pub p_aero_mw: f64,
     /// Mean power of the loss torque, mW.
     pub p_loss_mw: f64,
+    /// Mean power the ratchet itself dissipated (its catches; the contact ratchet's impacts and
+    /// friction), mW.
+    pub p_ratchet_mw: f64,
+    /// The shaft's backward travel per coil cycle, degrees: how far it swings back against the
+    /// drive sense (on the steel spring, between catches) each cycle.
+    pub backswing_deg_per_cycle: f64,
     /// Mean lift, mN.
     pub lift_mn: f64,
     /// Mean lift, mg-force.
@@ -126,6 +134,8 @@ pub struct Metrics {
     pub steady_state: SteadyState,
     /// Energy ledger over the window.
     pub ledger: Ledger,
+    /// The contact ratchet's metrics (all absent for other ratchets and the reduced model).
+    pub contact: super::ContactMetrics,
 }
 
 impl Metrics {
@@ -136,7 +146,13 @@ impl Metrics {
         fn walk(prefix: &str, v: &serde_json::Value) -> Option<String> {
             match v {
                 // serde writes a non-finite f64 as null.
-                serde_json::Value::Null if prefix != "t95_s" => Some(prefix.to_string()),
+                serde_json::Value::Null if prefix != "t95_s" && !prefix.starts_with("contact.") => {
+                    Some(prefix.to_string())
+                }
+                serde_json::Value::Array(items) => items
+                    .iter()
+                    .any(|i| i.is_null())
+                    .then(|| prefix.to_string()),
                 serde_json::Value::Object(map) => map.iter().find_map(|(k, v)| {
                     let key = if prefix.is_empty() {
                         k.clone()
@@ -322,7 +338,18 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let e_loss = last.e_loss - first.e_loss;
     let d_kin = last.e_kinetic - first.e_kinetic;
     let d_spring = last.e_spring - first.e_spring;
-    let residual = e_in - (e_heat + e_aero + e_loss + d_kin + d_spring);
+    let e_ratchet = last.e_ratchet - first.e_ratchet;
+    let p_ratchet = e_ratchet / dt;
+    // The shaft's backward travel, per cycle.
+    let back: f64 = win
+        .windows(2)
+        .map(|w| (w[1].theta_shaft - w[0].theta_shaft).min(0.0))
+        .sum();
+    let backswing = -back * deg / f64::from(cycles);
+    let contact = trace.contact.as_ref().map_or_else(Default::default, |c| {
+        super::ContactMetrics::compute(c, s, i0.min(s.len().saturating_sub(1)))
+    });
+    let residual = e_in - (e_heat + e_aero + e_loss + e_ratchet + d_kin + d_spring);
 
     let steady_state = steady_state(trace, t_start, cycles, period);
 
@@ -421,6 +448,8 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         p_net_mw: p_in,
         p_aero_mw: p_aero,
         p_loss_mw: p_loss,
+        p_ratchet_mw: p_ratchet,
+        backswing_deg_per_cycle: backswing,
         lift_mn: lift,
         lift_mg: milligrams_force_from_mn(lift),
         lift_to_power_g_per_w: lift_to_power,
@@ -433,6 +462,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
             e_heat_uj: e_heat,
             e_aero_uj: e_aero,
             e_loss_uj: e_loss,
+            e_ratchet_uj: e_ratchet,
             d_kinetic_uj: d_kin,
             d_spring_uj: d_spring,
             residual_uj: residual,
@@ -442,5 +472,6 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
                 0.0
             },
         },
+        contact,
     }
 }

@@ -1,11 +1,13 @@
 //! Time series of a simulation: the [`Trace`] both models produce, and its [`Metrics`].
 
 mod clock;
+mod contact;
 mod metrics;
 mod provenance;
 mod sample;
 
 pub use self::clock::{FineWindow, SampleClock};
+pub use self::contact::{BeamSample, ContactChannels, ContactMetrics, ContactSample};
 pub use self::metrics::{Ledger, Metrics, SteadyState};
 pub use self::provenance::Provenance;
 pub use self::sample::{Column, Sample, COLUMNS};
@@ -43,6 +45,9 @@ pub struct Trace {
     pub drive_frequency_hz: f64,
     /// Samples, time increasing, starting at t = 0.
     pub samples: Vec<Sample>,
+    /// The contact ratchet's per-beam channels, one set per sample (rigid model with
+    /// `ratchet.kind = "contact"` only).
+    pub contact: Option<ContactChannels>,
 }
 
 impl Trace {
@@ -61,12 +66,36 @@ impl Trace {
     /// The first sample with a NaN or infinite value, as (time ms, CSV column), if any.
     #[must_use]
     pub fn first_non_finite(&self) -> Option<(f64, &'static str)> {
-        self.samples.iter().find_map(|s| {
+        let sample = self.samples.iter().find_map(|s| {
             COLUMNS
                 .iter()
                 .find(|c| !(c.get)(s).is_finite())
                 .map(|c| (s.t, c.header))
+        });
+        sample.or_else(|| {
+            let (i, what) = self.contact.as_ref()?.first_non_finite()?;
+            Some((self.samples.get(i).map_or(0.0, |s| s.t), what))
         })
+    }
+
+    /// The contact ratchet's beams at time `t` (ms), interpolated like [`Trace::at`]; `None`
+    /// for a trace without contact channels.
+    #[must_use]
+    pub fn beams_at(&self, t: f64) -> Option<Vec<BeamSample>> {
+        let c = self.contact.as_ref()?;
+        let s = &self.samples;
+        if s.is_empty() || c.samples.len() != s.len() {
+            return None;
+        }
+        if t <= s[0].t {
+            return Some(c.beams_of(0).to_vec());
+        }
+        if t >= s[s.len() - 1].t {
+            return Some(c.beams_of(s.len() - 1).to_vec());
+        }
+        let i = s.partition_point(|x| x.t <= t) - 1;
+        let u = (t - s[i].t) / (s[i + 1].t - s[i].t);
+        Some(c.beams_between(i, u))
     }
 
     /// Samples the trace at time `t` (ms), interpolating continuous channels linearly between the
@@ -95,18 +124,58 @@ impl Trace {
 
     /// Writes the trace as CSV (header of `name_unit` columns; values as the shortest text of
     /// their f32 rounding, so files are compact and byte-identical for identical traces).
+    ///
+    /// A contact-ratchet trace has more columns after these: `loaded_beams`,
+    /// `tunnelling_events`, `max_overlap_mm`, `e_ratchet_friction_uj`, then per beam `i`
+    /// `beam{i}_deflection_deg`, `beam{i}_force_mn` (the resultant on its tip) and
+    /// `beam{i}_contact`.
     pub fn write_csv(&self, mut w: impl Write) -> std::io::Result<()> {
-        let header: Vec<&str> = COLUMNS.iter().map(|c| c.header).collect();
+        use std::fmt::Write as _;
+        let mut header: Vec<String> = COLUMNS.iter().map(|c| c.header.to_string()).collect();
+        let contact = self
+            .contact
+            .as_ref()
+            .filter(|c| c.samples.len() == self.samples.len());
+        if let Some(c) = contact {
+            header.extend(
+                [
+                    "loaded_beams",
+                    "tunnelling_events",
+                    "max_overlap_mm",
+                    "e_ratchet_friction_uj",
+                ]
+                .map(String::from),
+            );
+            for i in 0..c.beams {
+                header.push(format!("beam{i}_deflection_deg"));
+                header.push(format!("beam{i}_force_mn"));
+                header.push(format!("beam{i}_contact"));
+            }
+        }
         writeln!(w, "{}", header.join(","))?;
         let mut line = String::with_capacity(256);
-        for s in &self.samples {
+        for (k, s) in self.samples.iter().enumerate() {
             line.clear();
             for (i, c) in COLUMNS.iter().enumerate() {
                 if i > 0 {
                     line.push(',');
                 }
-                use std::fmt::Write as _;
                 let _ = write!(line, "{}", (c.get)(s) as f32);
+            }
+            if let Some(c) = contact {
+                let m = &c.samples[k];
+                for v in [m.loaded_beams, m.tunnelling, m.max_overlap, m.e_friction] {
+                    let _ = write!(line, ",{}", v as f32);
+                }
+                for b in c.beams_of(k) {
+                    let _ = write!(
+                        line,
+                        ",{},{},{}",
+                        (f64::from(b.deflection) * crate::units::DEG_PER_RAD) as f32,
+                        b.force_mn() as f32,
+                        b.contact
+                    );
+                }
             }
             line.push('\n');
             w.write_all(line.as_bytes())?;

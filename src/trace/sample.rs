@@ -58,6 +58,10 @@ pub struct Sample {
     /// Cumulative number of engagements (free → engaged switches) since t = 0: more than one per
     /// coil cycle means the ratchet chatters.
     pub engagements: f64,
+    /// Cumulative energy the ratchet itself dissipated (its catches, and for the contact ratchet
+    /// the friction and impacts at the beam tips), µJ; 0 in the reduced model, whose massless
+    /// shaft locks without loss.
+    pub e_ratchet: f64,
 }
 
 impl Sample {
@@ -93,6 +97,7 @@ impl Sample {
             e_spring: l(a.e_spring, b.e_spring),
             t_engaged: l(a.t_engaged, b.t_engaged),
             engagements: a.engagements,
+            e_ratchet: l(a.e_ratchet, b.e_ratchet),
         }
     }
 }
@@ -208,5 +213,13 @@ pub const COLUMNS: &[Column] = &[
     Column {
         header: "engagements",
         get: |s| s.engagements,
+    },
+    Column {
+        header: "e_ratchet_uj",
+        get: |s| s.e_ratchet,
+    },
+    Column {
+        header: "ring_minus_shaft_deg",
+        get: |s| (s.theta_coil - s.theta_shaft) * DEG,
     },
 ];

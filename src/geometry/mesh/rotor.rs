@@ -1,7 +1,5 @@
 //! The coil rotor: coil and dead coil on their arc, the two arms, the ratchet ring.
 
-use std::f32::consts::TAU;
-
 use glam::{Mat4, Vec2};
 
 use super::{mm, tangent_frame, z, Builder};
@@ -44,7 +42,8 @@ pub(super) fn ring(b: &mut Builder, g: &PartGeometry) {
     b.begin(Part::Ring);
     let p = g.ring.profile;
     let steep = p.steep;
-    // Four points per tooth: hill, valley (after the steep face), and two along the slope.
+    // Four points per tooth on its straight faces: hill, valley (after the steep face), and two
+    // along the slope (so the outer rim has 4 points a tooth too).
     let us = [
         0.0,
         steep,
@@ -56,8 +55,9 @@ pub(super) fn ring(b: &mut Builder, g: &PartGeometry) {
     let mut outer = Vec::new();
     for k in 0..p.teeth {
         for u in us {
-            let a = (f64::from(k) + u) * f64::from(TAU) / f64::from(p.teeth);
-            let ri = mm(p.radius_at(a + 1e-6));
+            let a = p.phase + (f64::from(k) + u) * p.pitch();
+            // Just past the corner, so the hill's radius is the steep face's, not the slope's.
+            let ri = mm(p.radius_at(a + 1e-9));
             let a = a as f32;
             inner.push(Vec2::new(ri * a.cos(), ri * a.sin()));
             outer.push(Vec2::new(ring_r * a.cos(), ring_r * a.sin()));
