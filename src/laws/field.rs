@@ -109,7 +109,9 @@ pub struct WindingGeometry {
 }
 
 impl WindingGeometry {
-    fn key(&self) -> [u64; 9] {
+    /// The geometry's exact bits: the key of the table cache and of the presets' tables that
+    /// `build.rs` computes (`super::field_presets`).
+    pub(crate) fn key(&self) -> [u64; 9] {
         [
             self.magnet_radius.to_bits(),
             self.magnet_height.to_bits(),
@@ -157,7 +159,9 @@ impl CouplingTable {
         table
     }
 
-    fn compute(g: &WindingGeometry) -> Self {
+    /// Computes the table from the geometry: the full quadrature (≈ 12 ms on 2 cores). `build.rs`
+    /// runs this same function for the presets, whose tables are therefore these very bits.
+    pub(crate) fn compute(g: &WindingGeometry) -> Self {
         let n = g.points.max(16);
         let dy = 2.0 * g.half_range / (n - 1) as f64;
         let z_nodes = gauss_legendre(64);
@@ -195,6 +199,15 @@ impl CouplingTable {
                 g.turns * mean_grad * 1e-3
             })
             .collect();
+        Self::from_values(g, values)
+    }
+
+    /// Builds the table from its geometric values κ(y_i), N/A at scale 1, on the grid of `g`
+    /// (what [`Self::compute`] tabulates): the slopes follow from the values.
+    pub(crate) fn from_values(g: &WindingGeometry, values: Vec<f64>) -> Self {
+        let n = values.len();
+        assert_eq!(n, g.points.max(16), "one κ value per point of the table");
+        let dy = 2.0 * g.half_range / (n - 1) as f64;
         let slopes = (0..n)
             .map(|i| {
                 if i == 0 {
@@ -214,6 +227,12 @@ impl CouplingTable {
             slopes,
             scale: 1.0,
         }
+    }
+
+    /// The geometric values κ(y_i) at the table's points, N/A, unscaled.
+    #[cfg_attr(not(test), allow(dead_code))] // build.rs and the tests read them
+    pub(crate) fn geometric_values(&self) -> &[f64] {
+        &self.values
     }
 
     /// Returns a copy whose values are multiplied by `scale` (the calibration factor).

@@ -6,6 +6,7 @@
 mod actuator;
 mod aero;
 pub mod field;
+mod field_presets;
 mod losses;
 mod ratchet;
 
@@ -78,18 +79,10 @@ impl Laws {
 
     /// Builds the laws from a validated file, fitting the B(y) scale if `field_fit.b_scale = "fit"`.
     pub fn new(f: &RobotFile) -> Result<Self, ParamError> {
-        let geometry = WindingGeometry {
-            magnet_radius: 0.5 * f.magnet.diameter_mm,
-            magnet_height: f.magnet.height_mm,
-            remanence: f.magnet.remanence_t,
-            inner_radius: 0.5 * f.coil.inner_diameter_mm,
-            outer_radius: 0.5 * f.coil.outer_diameter_mm,
-            height: f.coil.height_mm,
-            turns: f64::from(f.coil.turns_axial) * f64::from(f.coil.turns_radial),
-            half_range: f.field_fit.table_half_range_mm,
-            points: f.field_fit.table_points as usize,
-        };
-        let geometric = CouplingTable::geometric(&geometry);
+        let geometry = winding_geometry(f);
+        // The presets' tables were computed at build time by the same code (field_presets).
+        let geometric =
+            field_presets::table(&geometry).unwrap_or_else(|| CouplingTable::geometric(&geometry));
         let geometric_peak = geometric.peak();
         let r = f.coil.arm_radius_mm;
         let resistance = f.coil.resistance_ohm;
@@ -146,6 +139,22 @@ impl Laws {
             geometric_peak,
             prescribed,
         })
+    }
+}
+
+/// The geometry that fixes a robot file's κ(y). `build.rs` reads the same keys from the presets
+/// and applies the same arithmetic, so that a preset's key matches its build-time table.
+pub(crate) fn winding_geometry(f: &RobotFile) -> WindingGeometry {
+    WindingGeometry {
+        magnet_radius: 0.5 * f.magnet.diameter_mm,
+        magnet_height: f.magnet.height_mm,
+        remanence: f.magnet.remanence_t,
+        inner_radius: 0.5 * f.coil.inner_diameter_mm,
+        outer_radius: 0.5 * f.coil.outer_diameter_mm,
+        height: f.coil.height_mm,
+        turns: f64::from(f.coil.turns_axial) * f64::from(f.coil.turns_radial),
+        half_range: f.field_fit.table_half_range_mm,
+        points: f.field_fit.table_points as usize,
     }
 }
 
