@@ -1,5 +1,6 @@
 //! Time series of a simulation: the [`Trace`] both models produce, and its [`Metrics`].
 
+mod float_text;
 mod metrics;
 mod sample;
 
@@ -79,23 +80,36 @@ impl Trace {
 
     /// Writes the trace as CSV (header of `name_unit` columns; values as the shortest text of
     /// their f32 rounding, so files are compact and byte-identical for identical traces).
+    ///
+    /// Rows are formatted into one reused block and handed to `w` 64 KiB at a time (a
+    /// `BufWriter` passes writes that large straight through), the numbers by
+    /// `float_text::write_f32`: the text of `{}` without `fmt`'s machinery.
     pub fn write_csv(&self, mut w: impl Write) -> std::io::Result<()> {
+        const BLOCK: usize = 64 * 1024;
         let header: Vec<&str> = COLUMNS.iter().map(|c| c.header).collect();
         writeln!(w, "{}", header.join(","))?;
-        let mut line = String::with_capacity(256);
+        let row_max = COLUMNS.len() * (float_text::MAX_LEN + 1);
+        let mut block = vec![0u8; BLOCK + row_max];
+        let mut len = 0;
         for s in &self.samples {
-            line.clear();
             for (i, c) in COLUMNS.iter().enumerate() {
                 if i > 0 {
-                    line.push(',');
+                    block[len] = b',';
+                    len += 1;
                 }
-                use std::fmt::Write as _;
-                let _ = write!(line, "{}", (c.get)(s) as f32);
+                let cell = (&mut block[len..len + float_text::MAX_LEN])
+                    .try_into()
+                    .expect("MAX_LEN bytes");
+                len += float_text::write_f32(cell, (c.get)(s) as f32);
             }
-            line.push('\n');
-            w.write_all(line.as_bytes())?;
+            block[len] = b'\n';
+            len += 1;
+            if len >= BLOCK {
+                w.write_all(&block[..len])?;
+                len = 0;
+            }
         }
-        Ok(())
+        w.write_all(&block[..len])
     }
 
     /// Computes the steady-state metrics over the last `steady_cycles` coil cycles.
