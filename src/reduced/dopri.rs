@@ -54,6 +54,13 @@ const B4: [f64; 7] = [
     1.0 / 40.0,
 ];
 
+/// An ODE right-hand side ẏ = f(t, y). A trait rather than a closure so that its
+/// `#[inline(always)]` evaluation is inlined into every stage of [`step`].
+pub trait System<const N: usize> {
+    /// Computes f(t, y).
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N];
+}
+
 /// The result of one step.
 pub struct Step<const N: usize> {
     /// State at t + h (5th order).
@@ -65,28 +72,30 @@ pub struct Step<const N: usize> {
 }
 
 /// Takes one step of size `h` from `(t, y)` with `f0 = rhs(t, y)`.
-#[inline]
+///
+/// Written out stage by stage, so that the compiler keeps the stages in registers and the
+/// processor can overlap what does not depend on the previous stage; the arithmetic is that of
+/// the tableau loop, term for term and in the same order (`ys_i = y_i + (h·a_s0)·k0_i + …`,
+/// skipping the zero entries of A), so the results are the same bits.
+#[inline(always)]
 pub fn step<const N: usize>(
-    rhs: &impl Fn(f64, &[f64; N]) -> [f64; N],
+    sys: &impl System<N>,
     t: f64,
     y: &[f64; N],
     f0: &[f64; N],
     h: f64,
 ) -> Step<N> {
-    let mut k = [[0.0; N]; 7];
-    k[0] = *f0;
-    for s in 1..7 {
-        let mut ys = *y;
-        for (j, kj) in k.iter().enumerate().take(s) {
-            let a = A[s][j];
-            if a != 0.0 {
-                for i in 0..N {
-                    ys[i] += h * a * kj[i];
-                }
-            }
-        }
-        k[s] = rhs(t + C[s] * h, &ys);
-    }
+    let k0 = *f0;
+    let k1 = sys.rhs(t + C[1] * h, &stage(y, h, &A[1], [&k0]));
+    let k2 = sys.rhs(t + C[2] * h, &stage(y, h, &A[2], [&k0, &k1]));
+    let k3 = sys.rhs(t + C[3] * h, &stage(y, h, &A[3], [&k0, &k1, &k2]));
+    let k4 = sys.rhs(t + C[4] * h, &stage(y, h, &A[4], [&k0, &k1, &k2, &k3]));
+    let k5 = sys.rhs(t + C[5] * h, &stage(y, h, &A[5], [&k0, &k1, &k2, &k3, &k4]));
+    let k6 = sys.rhs(
+        t + C[6] * h,
+        &stage(y, h, &A[6], [&k0, &k1, &k2, &k3, &k4, &k5]),
+    );
+    let k = [&k0, &k1, &k2, &k3, &k4, &k5, &k6];
     let mut y5 = *y;
     let mut err = [0.0; N];
     for (s, ks) in k.iter().enumerate() {
@@ -96,11 +105,27 @@ pub fn step<const N: usize>(
             err[i] += h * d * ks[i];
         }
     }
-    Step {
-        y: y5,
-        f: k[6],
-        err,
+    Step { y: y5, f: k6, err }
+}
+
+/// The state at which stage `s` is evaluated: `y + Σ_j (h·a_j)·k_j` over the earlier stages, in
+/// order, leaving out the zero entries of `a`.
+#[inline(always)]
+fn stage<const N: usize, const S: usize>(
+    y: &[f64; N],
+    h: f64,
+    a: &[f64; 6],
+    k: [&[f64; N]; S],
+) -> [f64; N] {
+    let mut ys = *y;
+    for (j, kj) in k.iter().enumerate() {
+        if a[j] != 0.0 {
+            for i in 0..N {
+                ys[i] += h * a[j] * kj[i];
+            }
+        }
     }
+    ys
 }
 
 /// Cubic Hermite interpolation of component `i` at fraction `u` ∈ [0, 1] of a step of size `h`.
@@ -121,13 +146,18 @@ mod tests {
 
     #[test]
     fn fifth_order_convergence_on_harmonic_oscillator() {
-        let rhs = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+        struct Oscillator;
+        impl System<2> for Oscillator {
+            fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+                [y[1], -y[0]]
+            }
+        }
         let run = |n: usize| {
             let h = 1.0 / n as f64;
             let (mut t, mut y) = (0.0, [1.0, 0.0]);
-            let mut f = rhs(t, &y);
+            let mut f = Oscillator.rhs(t, &y);
             for _ in 0..n {
-                let s = step(&rhs, t, &y, &f, h);
+                let s = step(&Oscillator, t, &y, &f, h);
                 y = s.y;
                 f = s.f;
                 t += h;

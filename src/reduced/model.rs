@@ -115,6 +115,20 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     d
 }
 
+/// The ODE of one mode with its supply level, for the integrator.
+struct Sys<'a> {
+    l: &'a Laws,
+    mode: Mode,
+    v_s: f64,
+}
+
+impl dopri::System<N> for Sys<'_> {
+    #[inline(always)]
+    fn rhs(&self, _t: f64, y: &[f64; N]) -> [f64; N] {
+        rhs(self.l, self.mode, self.v_s, y)
+    }
+}
+
 /// The event functions active in a mode: (which, value). A switch fires when the value crosses
 /// from ≤ 0 to > 0 (each function is written so that its trigger is an upward crossing).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -231,7 +245,7 @@ pub fn simulate_with(
         let to_stop = t_stop - t;
         let hits_stop = h >= to_stop;
         let h_try = if hits_stop { to_stop } else { h };
-        let sys = |_t: f64, z: &[f64; N]| rhs(l, mode, v_s, z);
+        let sys = Sys { l, mode, v_s };
         let st = dopri::step(&sys, t, &y, &f, h_try);
         let mut err = 0.0_f64;
         for i in 0..5 {
