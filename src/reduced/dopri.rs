@@ -62,6 +62,7 @@ pub trait System<const N: usize> {
 }
 
 /// The result of one step.
+#[derive(Debug, Clone, Copy)]
 pub struct Step<const N: usize> {
     /// State at t + h (5th order).
     pub y: [f64; N],

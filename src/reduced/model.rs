@@ -266,7 +266,8 @@ pub fn simulate_with(
         }
         // Earliest event inside the accepted step.
         let (events, n_ev) = active_events(mode);
-        let mut first: Option<(f64, Event)> = None;
+        // (where, which, the step to there when it has already been taken).
+        let mut first: Option<(f64, Event, Option<dopri::Step<N>>)> = None;
         for &ev in &events[..n_ev] {
             let g0 = event_value(l, mode, ev, &y);
             let g1 = event_value(l, mode, ev, &st.y);
@@ -282,7 +283,18 @@ pub fn simulate_with(
                     event_value(l, mode, ev, &z)
                 };
                 let guess = locate(&dense, 0.0, g0, h_try, g1);
-                let exact = |s: f64| event_value(l, mode, ev, &dopri::step(&sys, t, &y, &f, s).y);
+                // The latest true step that ended past the crossing: `locate` returns where it
+                // ended (its bracket's upper end only ever moves to such a point), so the step
+                // to the event is not taken again.
+                let past = std::cell::Cell::new(None::<(f64, dopri::Step<N>)>);
+                let exact = |s: f64| {
+                    let st_s = dopri::step(&sys, t, &y, &f, s);
+                    let g = event_value(l, mode, ev, &st_s.y);
+                    if g > 0.0 {
+                        past.set(Some((s, st_s)));
+                    }
+                    g
+                };
                 // The interpolant's root is within O(h⁵) of the true one: accept it if the true
                 // step there is past the crossing, else bracket the rest of the step.
                 let g_guess = exact(guess);
@@ -291,17 +303,18 @@ pub fn simulate_with(
                 } else {
                     locate(&exact, guess, g_guess, h_try, g1)
                 };
-                if first.is_none_or(|(fs, _)| s < fs) {
-                    first = Some((s, ev));
+                let taken = past.take().and_then(|(sp, st_s)| (sp == s).then_some(st_s));
+                if first.is_none_or(|(fs, _, _)| s < fs) {
+                    first = Some((s, ev, taken));
                 }
             }
         }
         let (h_taken, y1, f1, event) = match first {
-            Some((s, ev)) if s < h_try => {
-                let st2 = dopri::step(&sys, t, &y, &f, s);
+            Some((s, ev, taken)) if s < h_try => {
+                let st2 = taken.unwrap_or_else(|| dopri::step(&sys, t, &y, &f, s));
                 (s, st2.y, st2.f, Some(ev))
             }
-            Some((_, ev)) => (h_try, st.y, st.f, Some(ev)),
+            Some((_, ev, _)) => (h_try, st.y, st.f, Some(ev)),
             None => (h_try, st.y, st.f, None),
         };
         // Samples inside (t, t + h_taken], in this step's mode.
