@@ -372,12 +372,7 @@ pub fn simulate_with(
         }
         l.actuator.check_coil_angle(t, y[TC])?;
         f = if changed { rhs(l, mode, v_s, &y) } else { f1 };
-        let grow = if err > 0.0 {
-            (0.9 * err.powf(-0.2)).min(5.0)
-        } else {
-            5.0
-        };
-        h = (h_try.max(h) * grow).min(h_max);
+        h = next_step(h_try.max(h), err, h_max);
         steps += 1;
         if steps.is_multiple_of(4096) {
             progress(t / t_end);
@@ -390,6 +385,29 @@ pub fn simulate_with(
         drive_frequency_hz: act.drive_frequency * 1000.0,
         samples,
     })
+}
+
+/// The step after an accepted one of size `h` with error ratio `err`:
+/// `min(h·min(0.9·err^−0.2, 5), h_max)`.
+///
+/// Nearly every step of a run ends at `h_max` (the cap of 32 steps per coil cycle), where the
+/// power does not matter: when `err ≤ (0.9·h/h_max)⁵` with a 10⁻⁹ margin, the growth factor is at
+/// least h_max/h by far more than its rounding, so the result is `h_max` exactly as the full
+/// formula would give it, and the power (on the critical path between steps) is skipped.
+#[inline]
+fn next_step(h: f64, err: f64, h_max: f64) -> f64 {
+    if err > 0.0 && h * 5.0 >= h_max {
+        let q = 0.9 * h / h_max * (1.0 - 1e-9);
+        if err <= q * q * q * q * q {
+            return h_max;
+        }
+    }
+    let grow = if err > 0.0 {
+        (0.9 * err.powf(-0.2)).min(5.0)
+    } else {
+        5.0
+    };
+    (h * grow).min(h_max)
 }
 
 /// Finds where `g` crosses zero upward in the bracket [a, b] (g(a) ≤ 0 < g(b)) by the Illinois
@@ -427,4 +445,51 @@ fn locate(g: &impl Fn(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
         }
     }
     b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::next_step;
+
+    #[test]
+    fn next_step_skips_the_power_only_where_it_cannot_matter() {
+        //! Bit for bit the step-size formula it short-cuts, on a grid of step ratios and error
+        //! ratios that straddle the shortcut's threshold (0.9·h/h_max)⁵ ever more closely.
+        let full = |h: f64, err: f64, h_max: f64| {
+            let grow = if err > 0.0 {
+                (0.9 * err.powf(-0.2)).min(5.0)
+            } else {
+                5.0
+            };
+            (h * grow).min(h_max)
+        };
+        let mut n = 0;
+        for h_max in [0.125, 0.1 / 3.0, 1.0, 7.3e-4] {
+            for ratio in [
+                1.0_f64,
+                0.999_999_9,
+                0.9,
+                0.5,
+                0.2,
+                0.2 + 1e-16,
+                0.2 - 1e-16,
+                0.199,
+                0.1,
+            ] {
+                let h = h_max * ratio;
+                let threshold = (0.9 * ratio).powi(5);
+                for rel in [-1e-3, -1e-8, -1e-9, -1e-10, -1e-14, 0.0, 1e-14, 1e-10, 1e-3] {
+                    for err in [threshold * (1.0 + rel), threshold * 1e-6, 0.0, 1.0] {
+                        assert_eq!(
+                            next_step(h, err, h_max).to_bits(),
+                            full(h, err, h_max).to_bits(),
+                            "h {h} err {err} h_max {h_max}"
+                        );
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert!(n > 1000);
+    }
 }
