@@ -4,12 +4,13 @@
 //! measures the work before and around the first integration step, not the disk.
 //!
 //! - `version`: `spinwing --version`, the floor (exec, dynamic loading, clap);
-//! - `startup`: `simulate --duration 0.0001` (one integration step, a 2-row trace) on tmpfs:
+//! - `startup`: `simulate --duration 0.0001` (0.1 ms: a few steps, a 2-row trace) on tmpfs:
 //!   process start → first step, plus a negligible trace and exit (target ≤ 3 ms);
 //! - `simulate_reduced_1s`, `simulate_rigid_1s`: `simulate --model … --duration 1`.
 //!
-//! `SPINWING_BENCH_BASELINE=/path/to/old/spinwing cargo bench --bench process` also runs an
-//! older binary under `baseline/…`, so the two are compared from one run on this noisy machine.
+//! `SPINWING_BENCH_BASELINE=/path/to/old/spinwing cargo bench --bench process` also times an
+//! older binary (`process/CASE/baseline`), right after this one case by case, so that the two
+//! are compared from one run on this noisy machine.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::path::{Path, PathBuf};
@@ -27,7 +28,16 @@ fn run(bin: &Path, args: &[&str], out: &Path) {
     assert!(status.success(), "{} {args:?} failed", bin.display());
 }
 
-fn bench_binary(c: &mut Criterion, name: &str, bin: &Path) {
+/// The binaries to time: this build's, and `SPINWING_BENCH_BASELINE` if set.
+fn binaries() -> Vec<(&'static str, PathBuf)> {
+    let mut bins = vec![("spinwing", PathBuf::from(env!("CARGO_BIN_EXE_spinwing")))];
+    if let Some(old) = std::env::var_os("SPINWING_BENCH_BASELINE") {
+        bins.push(("baseline", PathBuf::from(old)));
+    }
+    bins
+}
+
+fn process(c: &mut Criterion) {
     let disk = tempfile::tempdir().expect("a temporary folder");
     let shm = Path::new("/dev/shm");
     let fast = if shm.is_dir() {
@@ -35,39 +45,57 @@ fn bench_binary(c: &mut Criterion, name: &str, bin: &Path) {
     } else {
         tempfile::tempdir().expect("a temporary folder")
     };
-    let mut g = c.benchmark_group(format!("process/{name}"));
-    g.sample_size(30);
-    g.bench_function("version", |b| {
-        b.iter(|| {
-            let status = Command::new(bin)
-                .arg("--version")
-                .stdout(Stdio::null())
-                .status()
-                .expect("spinwing runs");
-            assert!(status.success());
-        })
-    });
-    let startup = ["simulate", "--duration", "0.0001"];
-    g.bench_function("startup", |b| {
-        b.iter(|| run(bin, &startup, &fast.path().join("startup")))
-    });
-    let reduced = ["simulate", "--model", "reduced", "--duration", "1"];
-    g.bench_function("simulate_reduced_1s", |b| {
-        b.iter(|| run(bin, &reduced, &disk.path().join("reduced")))
-    });
-    g.sample_size(10);
-    let rigid = ["simulate", "--model", "rigid", "--duration", "1"];
-    g.bench_function("simulate_rigid_1s", |b| {
-        b.iter(|| run(bin, &rigid, &disk.path().join("rigid")))
-    });
-    g.finish();
+    let cases: [(&str, &[&str], &Path, usize); 4] = [
+        ("version", &["--version"], fast.path(), 30),
+        (
+            "startup",
+            &["simulate", "--duration", "0.0001"],
+            fast.path(),
+            30,
+        ),
+        (
+            "simulate_reduced_1s",
+            &["simulate", "--model", "reduced", "--duration", "1"],
+            disk.path(),
+            30,
+        ),
+        (
+            "simulate_rigid_1s",
+            &["simulate", "--model", "rigid", "--duration", "1"],
+            disk.path(),
+            10,
+        ),
+    ];
+    // Case by case, each binary right after the other, so both see the same spell of the
+    // machine's load.
+    for (name, args, dir, samples) in cases {
+        let mut g = c.benchmark_group(format!("process/{name}"));
+        g.sample_size(samples);
+        for (which, bin) in binaries() {
+            let out = dir.join(format!("{name}-{which}"));
+            g.bench_function(which, |b| {
+                b.iter(|| {
+                    if args == ["--version"] {
+                        run_plain(&bin, args);
+                    } else {
+                        run(&bin, args, &out);
+                    }
+                })
+            });
+        }
+        g.finish();
+    }
 }
 
-fn process(c: &mut Criterion) {
-    bench_binary(c, "spinwing", Path::new(env!("CARGO_BIN_EXE_spinwing")));
-    if let Some(old) = std::env::var_os("SPINWING_BENCH_BASELINE") {
-        bench_binary(c, "baseline", &PathBuf::from(old));
-    }
+/// Runs `bin args` with no `--out`.
+fn run_plain(bin: &Path, args: &[&str]) {
+    let status = Command::new(bin)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .expect("spinwing runs");
+    assert!(status.success(), "{} {args:?} failed", bin.display());
 }
 
 criterion_group!(benches, process);

@@ -1,5 +1,6 @@
 //! 1 s of physical time of the calibrated robot with the reduced model, at the accuracy the tests
-//! check (rtol of the robot file, 10 kHz trace). Target ≤ 5 ms (issue 2).
+//! check (rtol of the robot file, 10 kHz trace). Target ≤ 1.65 ms (1000× scipy's DOP853 at rtol
+//! 1e-9), not reached with outputs byte-identical: see the README's benchmark table.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use spinwing::params::Robot;
