@@ -129,6 +129,20 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     d
 }
 
+/// The ODE of one mode with its supply level, for the integrator.
+struct Sys<'a> {
+    l: &'a Laws,
+    mode: Mode,
+    v_s: f64,
+}
+
+impl dopri::System<N> for Sys<'_> {
+    #[inline(always)]
+    fn rhs(&self, _t: f64, y: &[f64; N]) -> [f64; N] {
+        rhs(self.l, self.mode, self.v_s, y)
+    }
+}
+
 /// The event functions active in a mode: (which, value). A switch fires when the value crosses
 /// from ≤ 0 to > 0 (each function is written so that its trigger is an upward crossing).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,7 +268,7 @@ pub fn simulate(
         let to_stop = t_stop - t;
         let hits_stop = h >= to_stop;
         let h_try = if hits_stop { to_stop } else { h };
-        let sys = |_t: f64, z: &[f64; N]| rhs(l, mode, v_s, z);
+        let sys = Sys { l, mode, v_s };
         let st = dopri::step(&sys, t, &y, &f, h_try);
         let mut err = 0.0_f64;
         for i in 0..5 {
@@ -275,7 +289,8 @@ pub fn simulate(
         }
         // Earliest event inside the accepted step.
         let (events, n_ev) = active_events(mode);
-        let mut first: Option<(f64, Event)> = None;
+        // (where, which, the step to there when it has already been taken).
+        let mut first: Option<(f64, Event, Option<dopri::Step<N>>)> = None;
         for &ev in &events[..n_ev] {
             let g0 = event_value(l, mode, ev, &y);
             let g1 = event_value(l, mode, ev, &st.y);
@@ -291,7 +306,18 @@ pub fn simulate(
                     event_value(l, mode, ev, &z)
                 };
                 let guess = locate(&dense, 0.0, g0, h_try, g1);
-                let exact = |s: f64| event_value(l, mode, ev, &dopri::step(&sys, t, &y, &f, s).y);
+                // The latest true step that ended past the crossing: `locate` returns where it
+                // ended (its bracket's upper end only ever moves to such a point), so the step
+                // to the event is not taken again.
+                let past = std::cell::Cell::new(None::<(f64, dopri::Step<N>)>);
+                let exact = |s: f64| {
+                    let st_s = dopri::step(&sys, t, &y, &f, s);
+                    let g = event_value(l, mode, ev, &st_s.y);
+                    if g > 0.0 {
+                        past.set(Some((s, st_s)));
+                    }
+                    g
+                };
                 // The interpolant's root is within O(h⁵) of the true one: accept it if the true
                 // step there is past the crossing, else bracket the rest of the step.
                 let g_guess = exact(guess);
@@ -300,17 +326,18 @@ pub fn simulate(
                 } else {
                     locate(&exact, guess, g_guess, h_try, g1)
                 };
-                if first.is_none_or(|(fs, _)| s < fs) {
-                    first = Some((s, ev));
+                let taken = past.take().and_then(|(sp, st_s)| (sp == s).then_some(st_s));
+                if first.is_none_or(|(fs, _, _)| s < fs) {
+                    first = Some((s, ev, taken));
                 }
             }
         }
         let (h_taken, y1, f1, event) = match first {
-            Some((s, ev)) if s < h_try => {
-                let st2 = dopri::step(&sys, t, &y, &f, s);
+            Some((s, ev, taken)) if s < h_try => {
+                let st2 = taken.unwrap_or_else(|| dopri::step(&sys, t, &y, &f, s));
                 (s, st2.y, st2.f, Some(ev))
             }
-            Some((_, ev)) => (h_try, st.y, st.f, Some(ev)),
+            Some((_, ev, _)) => (h_try, st.y, st.f, Some(ev)),
             None => (h_try, st.y, st.f, None),
         };
         // Samples inside (t, t + h_taken], in this step's mode.
@@ -372,12 +399,7 @@ pub fn simulate(
         }
         l.actuator.check_coil_angle(t, y[TC])?;
         f = if changed { rhs(l, mode, v_s, &y) } else { f1 };
-        let grow = if err > 0.0 {
-            (0.9 * err.powf(-0.2)).min(5.0)
-        } else {
-            5.0
-        };
-        h = (h_try.max(h) * grow).min(h_max);
+        h = next_step(h_try.max(h), err, h_max);
         steps += 1;
         if steps.is_multiple_of(4096) {
             progress(t / t_end);
@@ -391,6 +413,29 @@ pub fn simulate(
         samples,
         contact: None,
     })
+}
+
+/// The step after an accepted one of size `h` with error ratio `err`:
+/// `min(h·min(0.9·err^−0.2, 5), h_max)`.
+///
+/// Nearly every step of a run ends at `h_max` (the cap of 32 steps per coil cycle), where the
+/// power does not matter: when `err ≤ (0.9·h/h_max)⁵` with a 10⁻⁹ margin, the growth factor is at
+/// least h_max/h by far more than its rounding, so the result is `h_max` exactly as the full
+/// formula would give it, and the power (on the critical path between steps) is skipped.
+#[inline]
+fn next_step(h: f64, err: f64, h_max: f64) -> f64 {
+    if err > 0.0 && h * 5.0 >= h_max {
+        let q = 0.9 * h / h_max * (1.0 - 1e-9);
+        if err <= q * q * q * q * q {
+            return h_max;
+        }
+    }
+    let grow = if err > 0.0 {
+        (0.9 * err.powf(-0.2)).min(5.0)
+    } else {
+        5.0
+    };
+    (h * grow).min(h_max)
 }
 
 /// Finds where `g` crosses zero upward in the bracket [a, b] (g(a) ≤ 0 < g(b)) by the Illinois
@@ -428,4 +473,51 @@ fn locate(g: &impl Fn(f64) -> f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
         }
     }
     b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::next_step;
+
+    #[test]
+    fn next_step_skips_the_power_only_where_it_cannot_matter() {
+        //! Bit for bit the step-size formula it short-cuts, on a grid of step ratios and error
+        //! ratios that straddle the shortcut's threshold (0.9·h/h_max)⁵ ever more closely.
+        let full = |h: f64, err: f64, h_max: f64| {
+            let grow = if err > 0.0 {
+                (0.9 * err.powf(-0.2)).min(5.0)
+            } else {
+                5.0
+            };
+            (h * grow).min(h_max)
+        };
+        let mut n = 0;
+        for h_max in [0.125, 0.1 / 3.0, 1.0, 7.3e-4] {
+            for ratio in [
+                1.0_f64,
+                0.999_999_9,
+                0.9,
+                0.5,
+                0.2,
+                0.2 + 1e-16,
+                0.2 - 1e-16,
+                0.199,
+                0.1,
+            ] {
+                let h = h_max * ratio;
+                let threshold = (0.9 * ratio).powi(5);
+                for rel in [-1e-3, -1e-8, -1e-9, -1e-10, -1e-14, 0.0, 1e-14, 1e-10, 1e-3] {
+                    for err in [threshold * (1.0 + rel), threshold * 1e-6, 0.0, 1.0] {
+                        assert_eq!(
+                            next_step(h, err, h_max).to_bits(),
+                            full(h, err, h_max).to_bits(),
+                            "h {h} err {err} h_max {h_max}"
+                        );
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert!(n > 1000);
+    }
 }

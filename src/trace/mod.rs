@@ -2,6 +2,7 @@
 
 mod clock;
 mod contact;
+mod float_text;
 mod metrics;
 mod provenance;
 mod sample;
@@ -129,13 +130,18 @@ impl Trace {
     /// `tunnelling_events`, `max_overlap_mm`, `e_ratchet_friction_uj`, then per beam `i`
     /// `beam{i}_deflection_deg`, `beam{i}_force_mn` (the resultant on its tip) and
     /// `beam{i}_contact`.
+    ///
+    /// Rows are formatted into one reused block and handed to `w` 64 KiB at a time (a
+    /// `BufWriter` passes writes that large straight through), the numbers by
+    /// `float_text::write_f32`: the text of `{}` without `fmt`'s machinery.
     pub fn write_csv(&self, mut w: impl Write) -> std::io::Result<()> {
-        use std::fmt::Write as _;
+        const BLOCK: usize = 64 * 1024;
         let mut header: Vec<String> = COLUMNS.iter().map(|c| c.header.to_string()).collect();
         let contact = self
             .contact
             .as_ref()
             .filter(|c| c.samples.len() == self.samples.len());
+        let mut extra_columns = 0;
         if let Some(c) = contact {
             header.extend(
                 [
@@ -151,36 +157,46 @@ impl Trace {
                 header.push(format!("beam{i}_force_mn"));
                 header.push(format!("beam{i}_contact"));
             }
+            extra_columns = 4 + 3 * c.beams;
         }
         writeln!(w, "{}", header.join(","))?;
-        let mut line = String::with_capacity(256);
+        let row_max = (COLUMNS.len() + extra_columns) * (float_text::MAX_LEN + 1);
+        let mut block = vec![0u8; BLOCK + row_max];
+        let mut len = 0;
+        let cell = |block: &mut [u8], len: &mut usize, first: bool, v: f32| {
+            if !first {
+                block[*len] = b',';
+                *len += 1;
+            }
+            let out = (&mut block[*len..*len + float_text::MAX_LEN])
+                .try_into()
+                .expect("MAX_LEN bytes");
+            *len += float_text::write_f32(out, v);
+        };
         for (k, s) in self.samples.iter().enumerate() {
-            line.clear();
             for (i, c) in COLUMNS.iter().enumerate() {
-                if i > 0 {
-                    line.push(',');
-                }
-                let _ = write!(line, "{}", (c.get)(s) as f32);
+                cell(&mut block, &mut len, i == 0, (c.get)(s) as f32);
             }
             if let Some(c) = contact {
                 let m = &c.samples[k];
                 for v in [m.loaded_beams, m.tunnelling, m.max_overlap, m.e_friction] {
-                    let _ = write!(line, ",{}", v as f32);
+                    cell(&mut block, &mut len, false, v as f32);
                 }
                 for b in c.beams_of(k) {
-                    let _ = write!(
-                        line,
-                        ",{},{},{}",
-                        (f64::from(b.deflection) * crate::units::DEG_PER_RAD) as f32,
-                        b.force_mn() as f32,
-                        b.contact
-                    );
+                    let deg = (f64::from(b.deflection) * crate::units::DEG_PER_RAD) as f32;
+                    cell(&mut block, &mut len, false, deg);
+                    cell(&mut block, &mut len, false, b.force_mn() as f32);
+                    cell(&mut block, &mut len, false, b.contact);
                 }
             }
-            line.push('\n');
-            w.write_all(line.as_bytes())?;
+            block[len] = b'\n';
+            len += 1;
+            if len >= BLOCK {
+                w.write_all(&block[..len])?;
+                len = 0;
+            }
         }
-        Ok(())
+        w.write_all(&block[..len])
     }
 
     /// Computes the steady-state metrics over the last `steady_cycles` coil cycles.
