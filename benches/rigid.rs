@@ -1,40 +1,35 @@
-//! The rigid-body model's cost: 1 s of physical time at a 10 µs step (100 000 rapier steps), laws
-//! and trace included. Target: ≤ 0.33 s.
+//! The rigid-body model's cost, as shipped: 1 s of the calibrated robot at its `"auto"` step
+//! (10.9 µs, from its fastest spring mode), laws and trace included. Target: ≤ 0.33 s (3× real
+//! time).
 //!
-//! `bare_scene_1s_at_10us` steps the same rapier scene ([`spinwing::rigid::RapierScene`]) with a user
-//! torque set on each body every step and nothing else: the floor the model sits on. The gap
-//! between the two is what the laws, the ratchet's limit, the energy bookkeeping and the trace
-//! cost.
+//! `bare_scene_1s` steps the same rapier scene ([`spinwing::rigid::RapierScene`]) at the same step
+//! with a user torque set on each body every step and nothing else: the floor the model sits on.
 //!
-//! The Table III shaft is used because the preset's 0.05 mg·mm² shaft needs a 5 µs step; the cost
-//! per step does not depend on the shaft's inertia.
+//! The contact ratchet (`ratchet.kind = "contact"`): `contact_1s_from_rest`, 1 s of
+//! contact-resolved motion from rest (goal ≤ 3 s), and `contact_window_50ms`, 50 ms of contacts
+//! at t = 1.9 s after the ideal clutch's warm start from 0 to 1.9 s (goal ≤ 1.5 s, warm start
+//! included).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
 use spinwing::rigid::ratchet::RatchetLimit;
 use spinwing::rigid::{check, RapierScene};
 use spinwing::robot::Robot;
+use spinwing::trace::ModelKind;
 
-fn robot() -> Robot {
-    Robot::load(
-        "calibrated",
-        &[
-            "simulation.duration_s=1".into(),
-            "simulation.rigid_step_us=10".into(),
-            "rigid.shaft_inertia_mg_mm2=-1".into(),
-        ],
-    )
-    .expect("the calibrated preset loads")
+fn robot(overrides: &[&str]) -> Robot {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Robot::load("calibrated", &o).expect("the calibrated preset loads")
 }
 
 fn rigid_one_second(c: &mut Criterion) {
-    let robot = robot();
+    let robot = robot(&["simulation.duration_s=1"]);
     let mut g = c.benchmark_group("rigid");
     g.sample_size(10);
-    g.bench_function("calibrated_1s_at_10us", |b| {
+    g.bench_function("calibrated_1s_as_shipped", |b| {
         b.iter(|| {
             robot
-                .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+                .simulate(ModelKind::Rigid, &mut |_| {})
                 .expect("the rigid model runs")
         })
     });
@@ -47,7 +42,7 @@ fn rigid_one_second(c: &mut Criterion) {
         -set.initial_coil_angle,
     );
     let n_steps = (set.duration_ms / set.dt_ms).round() as usize;
-    g.bench_function("bare_scene_1s_at_10us", |b| {
+    g.bench_function("bare_scene_1s", |b| {
         b.iter(|| {
             let mut scene = RapierScene::new(&inertias, &set, &ratchet);
             let k = robot.laws.titanium_spring.stiffness;
@@ -67,5 +62,31 @@ fn rigid_one_second(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rigid_one_second);
+fn contact(c: &mut Criterion) {
+    let mut g = c.benchmark_group("contact");
+    g.sample_size(10);
+    let from_rest = robot(&["simulation.duration_s=1", "ratchet.kind=contact"]);
+    g.bench_function("contact_1s_from_rest", |b| {
+        b.iter(|| {
+            from_rest
+                .simulate(ModelKind::Rigid, &mut |_| {})
+                .expect("the contact ratchet runs")
+        })
+    });
+    let window = robot(&[
+        "simulation.duration_s=1.95",
+        "ratchet.kind=contact",
+        "contact.start_s=1.9",
+    ]);
+    g.bench_function("contact_window_50ms", |b| {
+        b.iter(|| {
+            window
+                .simulate(ModelKind::Rigid, &mut |_| {})
+                .expect("the contact ratchet runs")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, rigid_one_second, contact);
 criterion_main!(benches);

@@ -164,8 +164,9 @@ impl Robot {
                 let c = &self.file.contact;
                 let warm = if c.start_s > 0.0 {
                     format!(
-                        "ideal clutch at {} µs to {} s, then ",
-                        s.rigid_step_us, c.start_s
+                        "ideal clutch at {} to {} s, then ",
+                        self.rigid_step_text(),
+                        c.start_s
                     )
                 } else {
                     String::new()
@@ -180,7 +181,7 @@ impl Robot {
             }
             ModelKind::Rigid => (
                 format!("rigid ({} ratchet)", self.file.ratchet.kind.name()),
-                format!("{} µs step", s.rigid_step_us),
+                format!("{} step", self.rigid_step_text()),
             ),
         };
         Provenance {
@@ -192,6 +193,15 @@ impl Robot {
             step,
             duration_s: s.duration_s,
             output_rate_hz: s.output_rate_hz,
+        }
+    }
+
+    /// The rigid step as a report says it: `5 µs`, or `10.9 µs (auto)`.
+    fn rigid_step_text(&self) -> String {
+        let us = self.rigid_settings().dt_ms * 1000.0;
+        match self.file.simulation.rigid_step_ms() {
+            Some(_) => format!("{us} µs"),
+            None => format!("{us:.3} µs (auto)"),
         }
     }
 
@@ -209,7 +219,7 @@ impl Robot {
     /// The rigid model's settings from the robot file's `[simulation]`.
     #[must_use]
     pub fn rigid_settings(&self) -> RigidSettings {
-        RigidSettings::from_file(&self.file)
+        RigidSettings::new(&self.file, &self.laws, &self.geometry)
     }
 
     /// Checks, before any work or file is touched, that `model` accepts this robot (the rigid

@@ -341,7 +341,9 @@ fn rigid_spin_axis_stays_put() {
     );
     assert!(d.max_tilt_rad < 1e-9);
     assert!(d.max_off_axis_mm < 1e-6);
-    assert_eq!(d.steps, 400_000);
+    let robot = Robot::load("calibrated", &[]).unwrap();
+    let set = robot.rigid_settings();
+    assert_eq!(d.steps, (set.duration_ms / set.dt_ms).round() as u64);
 }
 
 #[test]
@@ -376,12 +378,14 @@ fn rigid_rejects_bad_input_before_running() {
     assert!(text.contains("simulation.rigid_step_us") && text.contains("steel spring"));
     assert!(spinwing::InputError::is_input_error(&e));
 
-    // The titanium spring limits the step too (shaft from its shape: the steel mode is slow).
+    // The titanium spring limits the step too (shaft from its shape on a soft steel spring: the
+    // steel mode is slow).
     let robot = Robot::load(
         "calibrated",
         &[
             "rigid.shaft_inertia_mg_mm2=-1".into(),
-            "simulation.rigid_step_us=300".into(),
+            "steel_spring.stiffness=1".into(),
+            "simulation.rigid_step_us=500".into(),
         ],
     )
     .unwrap();

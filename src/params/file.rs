@@ -132,6 +132,25 @@ pub enum FitKeyword {
     Fit,
 }
 
+/// The rigid model's time step: a number of µs, or `"auto"`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum RigidStep {
+    /// A fixed step, µs.
+    Value(f64),
+    /// The word `"auto"`: the largest step that resolves the robot's fastest spring mode with
+    /// `rigid.min_steps_per_spring_period` steps per period.
+    Keyword(AutoKeyword),
+}
+
+/// The only keyword `rigid_step_us` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AutoKeyword {
+    /// Derive the step.
+    Auto,
+}
+
 /// Calibration of B(y) against the prescribed kinematics of §II-B.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -321,9 +340,9 @@ pub struct SimulationParams {
     pub output_rate_hz: f64,
     /// Metrics are taken over the last this many whole coil cycles (chosen: 100).
     pub steady_cycles: u32,
-    /// Time step of the rigid-body model, µs (chosen: 5, 23 steps per period of the 0.05 mg·mm²
-    /// shaft on the steel spring; `rigid.min_steps_per_spring_period` asks for 20).
-    pub rigid_step_us: f64,
+    /// Time step of the rigid-body model, µs, or `"auto"` (chosen): the largest step that gives
+    /// the fastest spring mode `rigid.min_steps_per_spring_period` steps per period.
+    pub rigid_step_us: RigidStep,
 }
 
 impl SimulationParams {
@@ -345,10 +364,13 @@ impl SimulationParams {
         self.initial_coil_angle_deg.to_radians()
     }
 
-    /// Rigid-body time step, ms.
+    /// The rigid-body time step pinned by the file, ms (`None` for `"auto"`).
     #[must_use]
-    pub fn rigid_step_ms(&self) -> f64 {
-        self.rigid_step_us / 1000.0
+    pub fn rigid_step_ms(&self) -> Option<f64> {
+        match self.rigid_step_us {
+            RigidStep::Value(us) => Some(us / 1000.0),
+            RigidStep::Keyword(AutoKeyword::Auto) => None,
+        }
     }
 }
 
@@ -361,9 +383,9 @@ pub struct RigidParams {
     /// massless shaft, §II-F; the rigid model converges to the reduced one as it falls).
     pub shaft_inertia_mg_mm2: f64,
     /// The rigid step must resolve the fastest spring mode (the steel spring on the shaft, or the
-    /// titanium spring on the rotor) with at least this many steps per period (chosen: 20, a
-    /// margin of ×6 over symplectic Euler's stability limit of π steps, and a frequency error of
-    /// (2π/20)²/24 ≈ 0.4 % on that mode).
+    /// titanium spring on the rotor) with at least this many steps per period; `"auto"` steps take
+    /// exactly this many (chosen: 10.5, ω·dt ≤ 0.6, inside symplectic Euler's stability limit of
+    /// ω·dt < 2; f_wing moves 0.03 % from a 5 µs step, see the presets).
     pub min_steps_per_spring_period: f64,
 }
 
@@ -371,7 +393,7 @@ impl Default for RigidParams {
     fn default() -> Self {
         Self {
             shaft_inertia_mg_mm2: 0.05,
-            min_steps_per_spring_period: 20.0,
+            min_steps_per_spring_period: 10.5,
         }
     }
 }

@@ -54,6 +54,9 @@ pub struct KeyInfo {
 #[must_use]
 fn unit_of(key: &str) -> &'static str {
     let last = key.rsplit('.').next().unwrap_or(key);
+    if last == "rigid_step_us" {
+        return "µs, or \"auto\"";
+    }
     const SUFFIXES: &[(&str, &str)] = &[
         ("_mg_per_mm3", "mg/mm³"),
         ("_mg_mm2", "mg·mm²"),
@@ -66,6 +69,8 @@ fn unit_of(key: &str) -> &'static str {
         ("_hz", "Hz"),
         ("_mw", "mW"),
         ("_us", "µs"),
+        ("_unm", "µN·m"),
+        ("_per_ms", "1/ms"),
         ("_v", "V"),
         ("_s", "s"),
         ("_t", "T"),
@@ -75,7 +80,7 @@ fn unit_of(key: &str) -> &'static str {
     }
     match last {
         "stiffness" | "designed_stiffness" => "µN·m/rad",
-        "kind" => "ideal | toothed",
+        "kind" => "ideal | toothed | contact",
         "b_scale" => "factor, or \"fit\"",
         "name" | "grade" => "text",
         "beams" | "glued_beams" | "turns_axial" | "turns_radial" | "wing_count" | "ring_teeth"

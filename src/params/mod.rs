@@ -18,17 +18,18 @@ pub mod suggest;
 mod validate;
 
 pub use self::file::{
-    AeroParams, BScale, CoilParams, ContactParams, DriveParams, FieldFitParams, FitKeyword,
-    FlywheelParams, GeometryParams, LossParams, MagnetParams, RatchetKind, RatchetParams,
-    RigidParams, RobotFile, SimulationParams, SteelSpringParams, StructureParams,
-    TitaniumSpringParams,
+    AeroParams, AutoKeyword, BScale, CoilParams, ContactParams, DriveParams, FieldFitParams,
+    FitKeyword, FlywheelParams, GeometryParams, LossParams, MagnetParams, RatchetKind,
+    RatchetParams, RigidParams, RigidStep, RobotFile, SimulationParams, SteelSpringParams,
+    StructureParams, TitaniumSpringParams,
 };
 pub use self::keys::{key_table, leaf_keys, resolve_alias, KeyInfo, ALIASES};
 pub use self::load::{
     apply_override, check_overrides, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED,
 };
 pub use self::validate::{
-    fmt_value, rules, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S, MAX_TABLE_POINTS, MAX_TRACE_SAMPLES,
+    fmt_sig, fmt_value, rules, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S, MAX_TABLE_POINTS,
+    MAX_TRACE_SAMPLES,
 };
 
 /// Why a robot file could not become a checked [`RobotFile`].

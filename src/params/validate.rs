@@ -28,6 +28,13 @@ pub fn fmt_value(v: f64) -> String {
     }
 }
 
+/// Formats a value for a message to 4 significant digits (114.7, 2.434e-12).
+#[must_use]
+pub fn fmt_sig(v: f64) -> String {
+    let rounded: f64 = format!("{v:.3e}").parse().unwrap_or(v);
+    fmt_value(rounded)
+}
+
 /// `a > b` is false (so true for NaN: the finiteness rules catch NaN, these only bound).
 fn not_above(a: f64, b: f64) -> bool {
     !matches!(a.partial_cmp(&b), Some(std::cmp::Ordering::Greater))
@@ -422,7 +429,9 @@ fn check_simulation(c: &mut Checker, f: &RobotFile) {
     );
     c.at_least("simulation.steady_cycles", sim.steady_cycles, 1);
     c.at_most_count("simulation.steady_cycles", sim.steady_cycles, 1_000_000);
-    c.positive("simulation.rigid_step_us", sim.rigid_step_us);
+    if let super::file::RigidStep::Value(us) = sim.rigid_step_us {
+        c.positive("simulation.rigid_step_us", us);
+    }
     // The work: bounded before any table is built or sample allocated.
     let samples = sim.duration_s * sim.output_rate_hz;
     c.require(

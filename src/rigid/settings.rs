@@ -57,19 +57,52 @@ pub struct RigidSettings {
 }
 
 impl RigidSettings {
-    /// The settings the robot file's `[simulation]` asks for.
+    /// The settings the robot file's `[simulation]` asks for, the step `"auto"` resolved by
+    /// [`auto_step_ms`].
     #[must_use]
-    pub fn from_file(file: &RobotFile) -> Self {
+    pub fn new(file: &RobotFile, l: &Laws, g: &PartGeometry) -> Self {
         let s = &file.simulation;
         Self {
             duration_ms: s.duration_ms(),
-            dt_ms: s.rigid_step_ms(),
+            dt_ms: s
+                .rigid_step_ms()
+                .unwrap_or_else(|| auto_step_ms(file, l, g)),
             clock: SampleClock::uniform(s.sample_interval_ms()),
             initial_coil_angle: s.initial_coil_angle(),
             drive: true,
             ratchet: true,
         }
     }
+}
+
+/// The spring modes the rigid step must resolve: (what, inertia mg·mm², spring) — the rotor on
+/// the titanium spring, and the shaft on the steel spring against the wings (reduced inertia;
+/// the mode that remains when the ratchet is free).
+fn spring_modes(
+    l: &Laws,
+    b: &BodyInertias,
+) -> [(&'static str, f64, crate::laws::TorsionSpring); 2] {
+    let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
+    [
+        (
+            "titanium spring on the coil rotor",
+            b.izz[0],
+            l.titanium_spring,
+        ),
+        ("steel spring on the ratchet shaft", i_shaft, l.steel_spring),
+    ]
+}
+
+/// The step `simulation.rigid_step_us = "auto"` takes, ms: the fastest spring mode's period
+/// over `rigid.min_steps_per_spring_period` (10.9 µs for the calibrated robot, whose 0.05 mg·mm²
+/// shaft rings at 8.7 kHz on the steel spring).
+#[must_use]
+pub fn auto_step_ms(f: &RobotFile, l: &Laws, g: &PartGeometry) -> f64 {
+    let b = BodyInertias::new(f, l, g);
+    spring_modes(l, &b)
+        .iter()
+        .map(|(_, inertia, spring)| spring.period(*inertia) / f.rigid.min_steps_per_spring_period)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The most rigid steps one run may take (chosen: 2e8, ≈ 5 minutes of work at ≈ 1.6 µs a step;
@@ -131,29 +164,21 @@ pub fn check(
     if set.ratchet && f.ratchet.kind == crate::params::RatchetKind::Contact {
         check_contact(f, l, g, set, &b)?;
     }
-    // Spring modes: the rotor on the titanium spring, and the shaft on the steel spring against
-    // the wings (reduced inertia; the mode that remains when the ratchet is free).
-    let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
-    let modes = [
-        (
-            "titanium spring on the coil rotor",
-            b.izz[0],
-            l.titanium_spring,
-        ),
-        ("steel spring on the ratchet shaft", i_shaft, l.steel_spring),
-    ];
+    let modes = spring_modes(l, &b);
     let n_min = f.rigid.min_steps_per_spring_period;
     for (what, inertia, spring) in modes {
         let period = spring.period(inertia);
-        if set.dt_ms > period / n_min {
+        // A hair of tolerance: the "auto" step is exactly period / n_min.
+        if set.dt_ms > period / n_min * (1.0 + 1e-12) {
             return Err(invalid(
                 "simulation.rigid_step_us",
                 step_us,
                 format!(
                     "too large for the {what} (period {} µs): the step must be at most 1/{n_min} \
-                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {} µs",
-                    crate::params::fmt_value(period * 1000.0),
-                    crate::params::fmt_value(period * 1000.0 / n_min)
+                     of it (rigid.min_steps_per_spring_period), i.e. ≤ {} µs; \
+                     simulation.rigid_step_us = \"auto\" takes that step",
+                    crate::params::fmt_sig(period * 1000.0),
+                    crate::params::fmt_sig(period * 1000.0 / n_min)
                 ),
             ));
         }
