@@ -196,6 +196,49 @@ impl Robot {
         }
     }
 
+    /// The contact ratchet's guards (tunnelling, overlap: DESIGN §7's silent failures made
+    /// loud) and the warm start's reach into the steady window, as WARNING lines.
+    fn contact_warnings(&self, m: &mut Metrics) {
+        let c = &self.file.contact;
+        let fmt = crate::params::fmt_value;
+        if let Some(n) = m.contact.tunnelling_events {
+            if n > u64::from(c.max_tunnelling_events) {
+                m.warnings.push(format!(
+                    "the contact ratchet slipped: {n} tip tunnelling events (a tip passing a steep \
+                     face the locking way) in the run, more than contact.max_tunnelling_events = \
+                     {}: the one-way mechanism failed in the solver or the geometry cannot lock \
+                     (trailing tips, a steep face); try a smaller contact.step_us, more \
+                     contact.substeps or a stiffer contact.contact_frequency_per_ms (DESIGN §7)",
+                    c.max_tunnelling_events
+                ));
+            }
+        }
+        if let Some(o) = m.contact.max_overlap_mm {
+            if o > c.max_overlap_mm {
+                m.warnings.push(format!(
+                    "a beam tip sank {} mm into a tooth, more than contact.max_overlap_mm = {} mm: \
+                     the contacts are too soft for the load (raise \
+                     contact.contact_frequency_per_ms) or the step too coarse (lower \
+                     contact.step_us)",
+                    crate::params::fmt_sig(o),
+                    fmt(c.max_overlap_mm)
+                ));
+            }
+        }
+        if c.start_s > 0.0 && m.window_start_s < c.start_s - 1e-9 {
+            m.warnings.push(format!(
+                "the steady window ({:.3}–{:.3} s) starts before the contact ratchet takes over at \
+                 contact.start_s = {} s: its first {:.3} s are the ideal clutch's warm start, and \
+                 the contact metrics cover only the rest; for the contact ratchet's own steady \
+                 state run it from rest or start it earlier",
+                m.window_start_s,
+                m.window_end_s,
+                fmt(c.start_s),
+                c.start_s - m.window_start_s
+            ));
+        }
+    }
+
     /// The rigid step as a report says it: `5 µs`, or `10.9 µs (auto)`.
     fn rigid_step_text(&self) -> String {
         let us = self.rigid_settings().dt_ms * 1000.0;
@@ -448,12 +491,20 @@ impl Robot {
                 self.file.ratchet.kind.name()
             ));
         }
+        if trace.contact.is_some() {
+            self.contact_warnings(&mut m);
+        }
         // Wings still at rest mean "they do not spin up" only after the whole steady window, or
         // when the coil, over at least 10 cycles, does not follow the drive (the cause this
         // explains); a shorter run has its own warning (simulate longer).
         let long_enough = m.window_cycles >= self.file.simulation.steady_cycles
             || (!m.phase_locked && m.window_cycles >= 10);
-        if !m.spun_up && long_enough {
+        // A contact ratchet that slips explains still wings better (its own warning says so).
+        let slipped = m
+            .contact
+            .tunnelling_events
+            .is_some_and(|n| n > u64::from(self.file.contact.max_tunnelling_events));
+        if !m.spun_up && long_enough && !slipped {
             let l = &self.laws;
             let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
             let k = l.titanium_spring.stiffness;

@@ -1,6 +1,7 @@
 //! spinwing's integration tests: one binary, a module per area.
 
 mod cli;
+mod contact;
 mod demo;
 mod fuzz;
 mod laws;

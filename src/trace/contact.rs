@@ -207,13 +207,18 @@ impl ContactMetrics {
         "contact.max_overlap_mm",
     ];
 
-    /// The metrics of channels `c` over samples `i0..` of `samples` (the window).
+    /// The metrics of channels `c` over samples `i0..` of `samples` (the window), from where
+    /// the contact ratchet took over if that is later.
     #[must_use]
     pub fn compute(c: &ContactChannels, samples: &[super::Sample], i0: usize) -> Self {
         let n = samples.len();
         if c.samples.len() != n || n == 0 || c.beams == 0 {
             return Self::default();
         }
+        // Only what the contact ratchet ran: not its warm start.
+        let i0 = i0
+            .max(samples.partition_point(|s| s.t < c.start_ms))
+            .min(n - 1);
         let beams = c.beams;
         let mut sum = vec![0.0; beams];
         let mut peak = vec![0.0_f64; beams];

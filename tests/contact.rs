@@ -1,0 +1,213 @@
+//! The contact ratchet (`ratchet.kind = "contact"`): one way only, converged in its step, the
+//! limits it must approach, its torque and energy balances, and its guards.
+
+use spinwing::robot::Robot;
+use spinwing::trace::Metrics;
+use std::sync::OnceLock;
+
+fn robot(overrides: &[&str]) -> Robot {
+    let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Robot::load("calibrated", &o).unwrap()
+}
+
+fn rigid(r: &Robot) -> (Metrics, spinwing::rigid::RigidRun) {
+    let run = r.run_rigid(&r.rigid_settings(), &mut |_| {}).unwrap();
+    let m = r.metrics(&run.trace).unwrap();
+    (m, run)
+}
+
+/// 0.5 s of the calibrated robot with the contact ratchet from rest, at the shipped settings.
+fn from_rest() -> &'static (Metrics, spinwing::rigid::RigidRun) {
+    static RUN: OnceLock<(Metrics, spinwing::rigid::RigidRun)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        rigid(&robot(&[
+            "ratchet.kind=contact",
+            "simulation.duration_s=0.5",
+        ]))
+    })
+}
+
+#[test]
+fn the_shaft_never_slips_back_past_a_steep_face() {
+    //! Over 0.5 s from rest no tip passes a steep face the locking way, no tip sinks past the
+    //! guard, and nothing warns about either; the wings spin up.
+    let (m, _) = from_rest();
+    let c = &m.contact;
+    println!(
+        "f_wing {:.3} rev/s, tunnelling {:?}, overlap {:?} mm, loaded {:?}",
+        m.f_wing_rev_s, c.tunnelling_events, c.max_overlap_mm, c.loaded_beams_mean
+    );
+    assert_eq!(c.tunnelling_events, Some(0));
+    assert!(c.max_overlap_mm.unwrap() < 0.03);
+    assert!(!m
+        .warnings
+        .iter()
+        .any(|w| w.contains("tunnelling") || w.contains("sank")));
+    assert!(m.f_wing_rev_s > 15.0, "{}", m.f_wing_rev_s);
+    assert!(c.mean_tip_force_mn.unwrap() > 0.5);
+}
+
+#[test]
+fn a_locking_face_far_from_radial_without_friction_slips_and_the_guard_says_so() {
+    //! A locking face that slopes far from radial (ratchet.ring_steep_fraction = 0.7: it spans
+    //! 70 % of the pitch, ≈ 70° from radial) with frictionless tips cannot lock: the tips are
+    //! pushed up it and over the hills backwards, the tunnelling counter sees it and the metrics
+    //! carry the WARNING (and no misleading diagnosis of the coil's resonance).
+    let r = robot(&[
+        "ratchet.kind=contact",
+        "simulation.duration_s=0.15",
+        "ratchet.ring_steep_fraction=0.7",
+        "contact.friction_steep=0",
+        "contact.friction_gentle=0",
+    ]);
+    let (m, _) = rigid(&r);
+    let n = m.contact.tunnelling_events.unwrap();
+    println!("tunnelling {n}, f_wing {:.3}", m.f_wing_rev_s);
+    assert!(n > 0, "no tunnelling counted");
+    assert!(
+        m.warnings.iter().any(|w| w.contains("tunnelling events")),
+        "{:?}",
+        m.warnings
+    );
+    assert!(
+        !m.warnings.iter().any(|w| w.contains("resonance")),
+        "{:?}",
+        m.warnings
+    );
+}
+
+#[test]
+fn tip_torques_add_up_to_what_the_shaft_receives_and_the_ledger_closes() {
+    //! Σ tip torques (read from the contacts) against the shaft assembly's angular momentum
+    //! balance: RMS difference within 2 % of the RMS transmitted torque (the contact spike
+    //! measured 0.4 %: what remains is the solver's unconverged impulses within a step). The
+    //! energy ledger, with the ratchet's line booked from the assembly's balance, closes within
+    //! 0.5 % of the energy in.
+    let (m, run) = from_rest();
+    let d = &run.diagnostics;
+    println!(
+        "torque mismatch RMS {:.4} of {:.3} µN·m RMS (max {:.3}); ledger {:?}",
+        d.rms_torque_mismatch_unm,
+        d.rms_transmitted_torque_unm,
+        d.max_torque_mismatch_unm,
+        m.ledger
+    );
+    assert!(d.rms_transmitted_torque_unm > 1.0);
+    assert!(d.rms_torque_mismatch_unm < 0.02 * d.rms_transmitted_torque_unm);
+    assert!(m.ledger.residual_relative < 5e-3, "{:?}", m.ledger);
+    assert!(m.ledger.e_ratchet_uj > 0.0);
+    assert!(
+        m.p_ratchet_mw > 0.1 && m.p_ratchet_mw < 6.0,
+        "{}",
+        m.p_ratchet_mw
+    );
+}
+
+#[test]
+fn a_warm_started_window_costs_little_and_starts_where_the_clutch_was() {
+    //! The contact ratchet from the ideal clutch's state at t = 0.6 s: the trace is the ideal
+    //! clutch's up to there (same samples as an ideal run), the contact channels start there,
+    //! and the contact metrics cover only the contact part, with a warning that the steady
+    //! window reaches into the warm start.
+    let warm = robot(&[
+        "ratchet.kind=contact",
+        "contact.start_s=0.6",
+        "simulation.duration_s=0.65",
+    ]);
+    let ideal = robot(&["simulation.duration_s=0.65"]);
+    let (m, run) = rigid(&warm);
+    let (_, ideal_run) = rigid(&ideal);
+    let t = &run.trace;
+    let c = t.contact.as_ref().unwrap();
+    assert!((c.start_ms - 600.0).abs() < 0.02, "{}", c.start_ms);
+    let i = t.samples.partition_point(|s| s.t < 599.0);
+    assert!(t.samples[..i] == ideal_run.trace.samples[..i]);
+    assert!(c.samples[..i].iter().all(|s| s.loaded_beams == 0.0));
+    assert!(c.samples[i + 200..].iter().any(|s| s.loaded_beams > 0.0));
+    assert!(
+        m.warnings.iter().any(|w| w.contains("warm start")),
+        "{:?}",
+        m.warnings
+    );
+    assert_eq!(m.contact.tunnelling_events, Some(0));
+}
+
+#[test]
+fn halving_the_step_moves_the_steady_numbers_little() {
+    //! 2 s from rest at the shipped 10 µs and at 5 µs (both at steady state over the last 0.4 s,
+    //! where the spin-up's path no longer matters): f_wing within 0.5 %, the mean tip force
+    //! within 2 %, the ratchet's loss within 2 %. The peak force is not converged (it follows the
+    //! contact softness and the step): the metrics say so.
+    let run = |step: &str| {
+        let r = robot(&[
+            "ratchet.kind=contact",
+            "simulation.duration_s=2",
+            &format!("contact.step_us={step}"),
+        ]);
+        rigid(&r).0
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let a = s.spawn(|| run("10"));
+        let b = s.spawn(|| run("5"));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+    let (fa, fb) = (
+        a.contact.mean_tip_force_mn.unwrap(),
+        b.contact.mean_tip_force_mn.unwrap(),
+    );
+    println!(
+        "f_wing {:.4} / {:.4} rev/s, mean tip force {fa:.4} / {fb:.4} mN, ratchet {:.4} / {:.4} mW, \
+         peak force {:?} / {:?} mN",
+        a.f_wing_rev_s,
+        b.f_wing_rev_s,
+        a.p_ratchet_mw,
+        b.p_ratchet_mw,
+        a.contact.peak_tip_force_mn,
+        b.contact.peak_tip_force_mn
+    );
+    assert!(a.steady_state.steady && b.steady_state.steady);
+    assert!(rel(a.f_wing_rev_s, b.f_wing_rev_s) < 5e-3);
+    assert!(rel(fa, fb) < 0.02);
+    assert!(rel(a.p_ratchet_mw, b.p_ratchet_mw) < 0.02);
+    let dependent = a.contact.setting_dependent.as_ref().unwrap();
+    assert!(dependent.iter().any(|k| k == "contact.peak_tip_force_mn"));
+    assert!(!dependent.iter().any(|k| k == "contact.mean_tip_force_mn"));
+}
+
+#[test]
+fn many_shallow_teeth_approach_the_toothed_limit_of_the_same_catch_pitch() {
+    //! 0.6 s from rest, f_wing of the contact ratchet over that of the toothed joint limit with
+    //! the same catch positions: on the paper-like 20 teeth the beams' drag up the slopes and
+    //! their give at each catch cost a third (measured 0.64); on 80 teeth a quarter as deep
+    //! (hills at Ø3.5 mm, a 10 µm tip ball, stiffer contacts for the smaller overlap allowed) the
+    //! mechanism comes within 15 % of the limit (measured 0.89). Stiffer beams do not help: the
+    //! drag in the free direction grows with K (×3 Kapton: 0.69 on 80 teeth, 0.05 on 20;
+    //! README "The contact ratchet"), which is why this limit is taken in the tooth depth.
+    let f = |o: &[&str]| {
+        let mut all = vec!["simulation.duration_s=0.6"];
+        all.extend_from_slice(o);
+        rigid(&robot(&all)).0.f_wing_rev_s
+    };
+    let shallow = [
+        "ratchet.ring_teeth=80",
+        "ratchet.ring_tooth_tip_diameter_mm=3.5",
+        "contact.tip_radius_mm=0.01",
+        "contact.contact_frequency_per_ms=1000",
+    ];
+    let (c20, c80) = std::thread::scope(|s| {
+        let a = s.spawn(|| f(&["ratchet.kind=contact"]));
+        let mut o = vec!["ratchet.kind=contact"];
+        o.extend_from_slice(&shallow);
+        let b = s.spawn(move || f(&o));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    let t20 = f(&["ratchet.kind=toothed"]);
+    let t80 = f(&["ratchet.kind=toothed", "ratchet.ring_teeth=80"]);
+    let (r20, r80) = (c20 / t20, c80 / t80);
+    println!(
+        "20 teeth: {c20:.3} / {t20:.3} = {r20:.3}; 80 shallow: {c80:.3} / {t80:.3} = {r80:.3}"
+    );
+    assert!(r80 > 0.85, "{r80}");
+    assert!(r80 > r20 + 0.15, "{r20} {r80}");
+}
