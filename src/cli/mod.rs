@@ -47,6 +47,10 @@ pub enum Command {
     SweepMerge(study::MergeArgs),
     /// Fit parameters to measured metrics by least squares; writes a new robot file.
     Calibrate(study::CalibrateArgs),
+    /// Study the contact ratchet (§II-E): the reference's 2 mm / 6-beam design against the
+    /// paper's, tooth count and beam phasing, and what the ratchet costs; writes DIR/ratchet.md,
+    /// DIR/ratchet.csv and a figure.
+    Ratchet(study::RatchetArgs),
     /// Scale the robot geometrically by a mass factor and compare with the paper's §IV claim.
     Scale(study::ScaleArgs),
     /// The paper's robot end to end: simulations, plots, tables (and renders) into one folder.
@@ -84,6 +88,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::SweepMerge(a) => study::run_merge(&a)?,
         Command::Calibrate(a) => study::run_calibrate(&a)?,
         Command::Scale(a) => study::run_scale(&a)?,
+        Command::Ratchet(a) => study::run_ratchet(&a)?,
         Command::Render(a) => render::run_render(&a)?,
         Command::Snapshots(a) => drop(render::run_snapshots(&a)?),
         Command::Video(a) => video::run(&a)?,

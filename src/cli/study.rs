@@ -426,3 +426,90 @@ pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
     );
     Ok(())
 }
+
+/// Arguments of `ratchet`.
+#[derive(Debug, clap::Args)]
+pub struct RatchetArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Simulated time of each case, seconds (default: the robot file's simulation.duration_s;
+    /// the contact ratchet reaches its steady state in ≈ 1.4 s).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// Output folder: ratchet.md, ratchet.csv, ratchet.png and ratchet.svg.
+    #[arg(long, default_value = "renders/ratchet")]
+    pub out: PathBuf,
+}
+
+/// Runs `ratchet`.
+pub fn run_ratchet(a: &RatchetArgs) -> anyhow::Result<()> {
+    use spinwing::study::ratchet;
+    if let Some(d) = a.duration {
+        super::args::check_seconds(
+            "--duration (simulation.duration_s)",
+            d,
+            0.0,
+            true,
+            spinwing::params::MAX_DURATION_S,
+        )?;
+    }
+    let base = a.robot.load(a.duration, &[])?;
+    check_dir(&a.out)?;
+    let cases = ratchet::cases();
+    let pb = progress_bar(cases.len() as u64, "ratchet cases");
+    let outcomes = ratchet::run(&base, &cases, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let provenance = base.provenance(spinwing::trace::ModelKind::Rigid).summary();
+    let md = ratchet::markdown(&outcomes, &provenance);
+    let mut set = FileSet::begin(&a.out)?;
+    set.write_bytes("ratchet.md", md.as_bytes())?;
+    let line = |cells: &[String]| {
+        cells
+            .iter()
+            .map(|c| sweep::csv_cell(c).into_owned())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    set.write("ratchet.csv", |w| {
+        let columns: Vec<String> = outcomes
+            .iter()
+            .find_map(|o| o.result.as_ref().ok())
+            .map(|m| {
+                spinwing::study::flatten_metrics(m)
+                    .into_iter()
+                    .map(|(k, _)| k)
+                    .collect()
+            })
+            .unwrap_or_default();
+        let mut header = vec!["case".to_string(), "overrides".to_string()];
+        header.extend(columns.iter().cloned());
+        header.push("status".into());
+        writeln!(w, "{}", line(&header))?;
+        for o in &outcomes {
+            let mut cells = vec![o.case.name.to_string(), o.case.overrides.join(" ")];
+            match &o.result {
+                Ok(m) => {
+                    let flat = spinwing::study::flatten_metrics(m);
+                    cells.extend(columns.iter().map(|c| {
+                        flat.iter()
+                            .find(|(k, _)| k == c)
+                            .map(|(_, v)| v.clone())
+                            .unwrap_or_default()
+                    }));
+                    cells.push("ok".into());
+                }
+                Err(e) => {
+                    cells.extend(columns.iter().map(|_| String::new()));
+                    cells.push(e.clone());
+                }
+            }
+            writeln!(w, "{}", line(&cells))?;
+        }
+        Ok(())
+    })?;
+    spinwing::plot::ratchet::figure(&outcomes, &provenance).write_into(&mut set, "ratchet")?;
+    set.commit()?;
+    print!("{md}");
+    println!("wrote {}", a.out.join("ratchet.md").display());
+    Ok(())
+}

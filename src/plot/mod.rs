@@ -3,6 +3,7 @@
 
 mod compare;
 mod paper_figures;
+pub mod ratchet;
 pub mod sweep;
 
 pub use self::compare::{compare_overlay_png, engaged_share_per_cycle, OverlayStyle};

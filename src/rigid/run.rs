@@ -265,9 +265,13 @@ pub fn simulate(
             diag.mechanism = Some(mechanism);
             let r = ContactRatchet::build(&mut world, h[ROTOR], h[SHAFT], f, g, mechanism)?;
             let substeps = f64::from(f.contact.substeps.max(1));
+            let mut ch = channels.take().unwrap_or_default();
+            ch.catch_positions_per_turn = g.catches_per_turn();
+            ch.tip_area_mm2 = mechanism.tip_area_mm2;
+            ch.buckling_load_mn = mechanism.buckling_load_mn;
             contact_run = Some(ContactRun {
                 ratchet: r,
-                channels: channels.take().unwrap_or_default(),
+                channels: ch,
                 prev: rest.clone(),
                 now: rest.clone(),
                 alpha: (substeps - 1.0) / (2.0 * substeps),

@@ -2,6 +2,7 @@
 //! ([`calibrate`]) and geometric scaling of the robot ([`scale`]).
 
 pub mod calibrate;
+pub mod ratchet;
 pub mod scale;
 pub mod select;
 pub mod sweep;

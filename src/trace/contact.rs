@@ -225,7 +225,12 @@ impl ContactMetrics {
         let mut torque = vec![0.0; beams];
         let (mut driving, mut loaded_sum) = (0usize, 0.0);
         let (mut pressure_sum, mut pressure_n) = (0.0, 0usize);
-        let area = c.tip_area_mm2.max(1e-300);
+        // No area (channels built without a mechanism): no pressure.
+        let area = if c.tip_area_mm2 > 0.0 {
+            c.tip_area_mm2
+        } else {
+            f64::INFINITY
+        };
         for k in i0..n {
             let bs = c.beams_of(k);
             for (j, b) in bs.iter().enumerate() {
