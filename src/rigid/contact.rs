@@ -12,7 +12,7 @@
 //! (1 − γ)L from the root, a torsion spring K = γ·K_Θ·E·I/L with I = h·t³/12, the link carrying
 //! its real mass and inertia, and a ball of `contact.tip_radius_mm` at its tip, the only
 //! collider. Root, lean, length and the tip's rest in the valley corner come from
-//! [`crate::geometry::BeamGeometry`]. Only tips and teeth collide (collision groups).
+//! [`crate::geometry::part_geometry::BeamGeometry`]. Only tips and teeth collide (collision groups).
 //!
 //! Per step (called by the rigid model's loop): [`ContactRatchet::apply_beam_springs`] applies
 //! −K·δ to each link and +K·δ to the shaft, evaluated at the predicted deflection

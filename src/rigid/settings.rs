@@ -58,7 +58,7 @@ pub struct RigidSettings {
 
 impl RigidSettings {
     /// The settings the robot file's `[simulation]` asks for, the step `"auto"` resolved by
-    /// [`auto_step_ms`].
+    /// `auto_step_ms` (the fastest spring mode's period over `rigid.min_steps_per_spring_period`).
     #[must_use]
     pub fn new(file: &RobotFile, l: &Laws, g: &PartGeometry) -> Self {
         let s = &file.simulation;
