@@ -121,6 +121,7 @@ fn is_input(e: &(dyn std::error::Error + 'static)) -> bool {
         spinwing::plot::PlotError,
         spinwing::render::RenderError,
         spinwing::video::VideoError,
+        spinwing::video::VideoJobError,
         spinwing::study::sweep::SweepError,
         spinwing::study::calibrate::CalibrateError,
     );

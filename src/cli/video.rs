@@ -1,15 +1,10 @@
 //! `spinwing video`: a simulation as an image sequence or video — slow motion or stroboscopic,
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
-use super::args::{progress_bar, BadInput, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs};
-use super::render::{check_size, open_renderer};
-use anyhow::Context;
+use super::args::{progress_bar, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs};
+use super::render::check_size;
 use spinwing::output::ensure_parent;
-use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Timeline};
-use spinwing::robot::Robot;
-use spinwing::trace::{FineWindow, ModelKind, SampleClock, Trace};
-use spinwing::video::debug_panel::{side_by_side, DebugPanel};
-use spinwing::video::{frame_times, StreamSink, Timing, VideoSink, Written};
+use spinwing::video::{VideoJob, Written};
 use std::path::PathBuf;
 
 /// Arguments of `video`.
@@ -54,148 +49,54 @@ pub struct VideoArgs {
     pub out: PathBuf,
 }
 
-/// Samples inside a video's window at most (chosen: 2e6, ≈ 400 MB of trace; a strobe video over
-/// a long window gets fewer samples per frame rather than more memory).
-const MAX_WINDOW_SAMPLES: f64 = 2.0e6;
-
-/// Poses are interpolated linearly between samples: inside the window, keep them ≤ 20 µs apart
-/// (θ_coil within ~0.005°) where the budget allows (chosen).
-const POSE_INTERVAL_MS: f64 = 0.02;
-
-/// Samples before the window, ms (chosen: 10 ms, 100 a second, so a window at t = 500 s costs
-/// 50 000 samples (10 MB) more than one at t = 1 s; nothing before the window is drawn).
-const LEAD_INTERVAL_MS: f64 = 10.0;
-
-/// The sample clock for a video of frames `times` (evenly spaced): coarse up to the window,
-/// inside it a whole fraction of the frame spacing, so every frame falls on a sample.
-fn video_clock(times: &[f64], file_interval_ms: f64) -> SampleClock {
-    let (first, last) = (times[0], times[times.len() - 1]);
-    let spacing = if times.len() > 1 {
-        times[1] - times[0]
-    } else {
-        POSE_INTERVAL_MS
-    };
-    let per_frame = (spacing / POSE_INTERVAL_MS)
-        .ceil()
-        .min((MAX_WINDOW_SAMPLES / times.len() as f64).floor())
-        .max(1.0);
-    SampleClock {
-        interval_ms: file_interval_ms.max(LEAD_INTERVAL_MS),
-        fine: Some(FineWindow {
-            from_ms: first,
-            to_ms: last,
-            interval_ms: spacing / per_frame,
-        }),
+impl VideoArgs {
+    /// The video these flags ask for, as the library describes it.
+    #[must_use]
+    pub fn job(&self) -> VideoJob {
+        VideoJob {
+            model: self.model.into(),
+            camera: self.camera.into(),
+            from_s: self.from,
+            to_s: self.to,
+            fps: self.fps,
+            slowmo: self.slowmo,
+            strobe_deg: self.strobe,
+            debug: self.debug,
+            overlay: self.overlay,
+            format: self.format.into(),
+            options: self.image.render_options(),
+            out: self.out.clone(),
+        }
     }
-}
-
-/// Simulates up to the last frame, sampled by [`video_clock`].
-fn trace_for(
-    robot_args: &RobotArgs,
-    model: ModelKind,
-    to_s: f64,
-    times: &[f64],
-) -> anyhow::Result<(Robot, Trace)> {
-    let robot = robot_args.load(Some(to_s + 0.0005), &[])?;
-    robot.check(model)?;
-    let clock = video_clock(times, robot.file.simulation.sample_interval_ms());
-    let pb = progress_bar(1000, &format!("{model}"));
-    let trace = robot.simulate_sampled(model, clock, &mut |f| {
-        pb.set_position((f * 1000.0) as u64);
-    })?;
-    pb.finish_and_clear();
-    Ok((robot, trace))
 }
 
 /// Renders a video; returns what was written.
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     check_size(a.image.width, a.image.height)?;
-    let (from_ms, to_ms) = (a.from * 1000.0, a.to * 1000.0);
+    let job = a.job();
     let probe = a.robot.load(None, &[])?;
-    let coil_period_ms = 2000.0 / probe.file.drive.frequency_hz;
-    let timing = match a.strobe {
-        Some(phase_deg) => Timing::Strobe {
-            phase_deg,
-            coil_period_ms,
-        },
-        None => Timing::SlowMotion {
-            fps: a.fps,
-            slowmo: a.slowmo,
-        },
-    };
-    let times = frame_times(timing, from_ms, to_ms).map_err(BadInput)?;
-    if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
-        anyhow::bail!(BadInput(format!("--fps {}: need 0 < fps ≤ 240", a.fps)));
-    }
+    let times = job.frame_times(&probe)?;
     ensure_parent(&a.out)?;
-    let (robot, trace) = trace_for(&a.robot, a.model.into(), a.to, &times)?;
-    let view_w = if a.debug {
-        a.image.width / 2
-    } else {
-        a.image.width
-    };
-    let mut renderer = open_renderer(
+    let robot = a.robot.load(Some(job.duration_s()), &[])?;
+    let sim_bar = progress_bar(1000, &format!("{}", job.model));
+    let mut frame_bar = None;
+    let written = job.render(
         &robot,
-        &RenderOptions {
-            width: view_w,
-            ..a.image.render_options()
+        &times,
+        &mut |f| sim_bar.set_position((f * 1000.0) as u64),
+        &mut |done, total| {
+            sim_bar.finish_and_clear();
+            frame_bar
+                .get_or_insert_with(|| progress_bar(total as u64, "render"))
+                .set_position(done as u64);
+            true
         },
     )?;
-    let layout = robot.geometry.clone();
-    let camera = if a.debug {
-        CameraPreset::Ratchet
-    } else {
-        a.camera.into()
-    };
-    let view = camera.view(&layout);
-    let panel = a.debug.then(|| {
-        DebugPanel::new(
-            &trace,
-            from_ms,
-            to_ms,
-            a.image.width - view_w,
-            a.image.height,
-        )
-    });
-    let sink = VideoSink::create(
-        &a.out,
-        a.format.into(),
-        a.image.width,
-        a.image.height,
-        a.fps,
-    )?;
-    let mut stream = StreamSink::spawn(sink, 3);
-    let pb = progress_bar(times.len() as u64, "render");
-    let show_overlay = a.overlay || a.debug;
-    let frames = times.iter().map(|&t| {
-        let sample = trace.at(t);
-        let overlay = if show_overlay {
-            Overlay {
-                timeline: (!a.debug).then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)),
-                ..Overlay::all()
-            }
-        } else {
-            Overlay::default()
-        };
-        Frame {
-            sample,
-            view: view.clone(),
-            overlay,
-        }
-    });
-    renderer
-        .render_stream(frames, |i, img| {
-            let img = match &panel {
-                Some(p) => side_by_side(&img, &p.at(&trace.at(times[i]))),
-                None => img,
-            };
-            stream.push(img).map_err(|e| format!("{e:#}"))?;
-            pb.set_position(i as u64 + 1);
-            Ok(())
-        })
-        .context("rendering frames")?;
-    pb.finish_and_clear();
-    Ok(stream.finish()?)
+    sim_bar.finish_and_clear();
+    if let Some(pb) = frame_bar {
+        pb.finish_and_clear();
+    }
+    Ok(written)
 }
 
 /// The peak resident memory of this process so far, MiB (Linux; `None` elsewhere).

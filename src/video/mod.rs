@@ -4,8 +4,10 @@
 //! memory stays bounded.
 
 pub mod debug_panel;
+pub mod job;
 pub mod sink;
 pub mod timing;
 
+pub use self::job::{VideoJob, VideoJobError};
 pub use self::sink::{ffmpeg_available, Format, StreamSink, VideoError, VideoSink, Written};
 pub use self::timing::{frame_times, Timing};
