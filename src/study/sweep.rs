@@ -139,7 +139,9 @@ impl Vary {
 /// Formats a range value at full precision, as the shortest text that reads back to it; a value
 /// within 2 ulp of a 15-significant-digit number is written as that number (0.1:0.5:5 gives 0.3,
 /// not the lerp's 0.30000000000000004), which moves it by no more than the lerp's own rounding.
-fn short(v: f64) -> String {
+/// A sweep given numbers rather than a `--vary` text (the Python module's) writes them so too.
+#[must_use]
+pub fn short(v: f64) -> String {
     let snapped: f64 = format!("{v:.14e}").parse().unwrap_or(v);
     let ulp = f64::EPSILON * v.abs();
     let v = if (snapped - v).abs() <= 2.0 * ulp {

@@ -110,6 +110,31 @@ pub struct Column {
     pub get: fn(&Sample) -> f64,
 }
 
+impl Column {
+    /// Returns the column's unit as its header's suffix spells it (`theta_coil_deg` → `deg`,
+    /// `drag_torque_unm` → `µN·m`); `""` for a flag or a count (`engaged`, `engagements`).
+    #[must_use]
+    pub fn unit(&self) -> &'static str {
+        // Longest suffixes first: `_rad_per_ms` before `_ms`.
+        const SUFFIXES: [(&str, &str); 10] = [
+            ("_rad_per_ms", "rad/ms"),
+            ("_rev_s", "rev/s"),
+            ("_deg", "deg"),
+            ("_unm", "µN·m"),
+            ("_ms", "ms"),
+            ("_mw", "mW"),
+            ("_mn", "mN"),
+            ("_uj", "µJ"),
+            ("_ma", "mA"),
+            ("_v", "V"),
+        ];
+        SUFFIXES
+            .iter()
+            .find(|(suffix, _)| self.header.ends_with(suffix))
+            .map_or("", |(_, unit)| unit)
+    }
+}
+
 use crate::units::DEG_PER_RAD as DEG;
 
 /// The CSV columns, in order. Angles in degrees, speeds in rev/s, the rest in house units.
@@ -223,3 +248,27 @@ pub const COLUMNS: &[Column] = &[
         get: |s| (s.theta_coil - s.theta_shaft) * DEG,
     },
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::COLUMNS;
+
+    /// Every column but the ratchet's flag and count carries a unit, and the units are the ones
+    /// DESIGN.md §1 names for these quantities.
+    #[test]
+    fn every_column_has_its_unit() {
+        let unit = |h: &str| COLUMNS.iter().find(|c| c.header == h).map(|c| c.unit());
+        assert_eq!(unit("t_ms"), Some("ms"));
+        assert_eq!(unit("omega_coil_rad_per_ms"), Some("rad/ms"));
+        assert_eq!(unit("f_wing_rev_s"), Some("rev/s"));
+        assert_eq!(unit("v_s_v"), Some("V"));
+        assert_eq!(unit("drag_torque_unm"), Some("µN·m"));
+        assert_eq!(unit("t_engaged_ms"), Some("ms"));
+        let unitless: Vec<&str> = COLUMNS
+            .iter()
+            .filter(|c| c.unit().is_empty())
+            .map(|c| c.header)
+            .collect();
+        assert_eq!(unitless, ["engaged", "engagements"]);
+    }
+}
