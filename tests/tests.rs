@@ -7,6 +7,7 @@ mod fuzz;
 mod laws;
 mod layers;
 mod params;
+mod python;
 mod reading;
 mod reduced;
 mod reliability;

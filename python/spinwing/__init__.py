@@ -1,0 +1,112 @@
+"""spinwing from Python: the Bhushan & Tomlin spinning-wing robot simulator.
+
+The same library as the ``spinwing`` command line, so every result equals the CLI's byte for
+byte::
+
+    import spinwing
+    robot = spinwing.Robot("calibrated", set={"drive.voltage_v": 2.5})
+    trace = robot.simulate(model="reduced", duration=2.0)
+    trace["f_wing_rev_s"]          # numpy float64 array, rev/s
+    trace.metrics()["lift_mg"]     # metrics.json as a dict
+    image = spinwing.render(robot, at=1.9, camera="ratchet", overlay=True)  # (H, W, 4) uint8
+    table = spinwing.sweep(robot, vary={"drive.voltage_v": [2.0, 2.5, 3.0]})
+
+Bad input raises ``ValueError`` naming the key (as the CLI's messages do); a model that
+diverges, or a machine without a graphics adapter, raises ``RuntimeError``. Long runs release
+the GIL and stop on Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import os as _os
+import stat as _stat
+import tempfile as _tempfile
+from typing import Any, Dict, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+
+def _runtime_dir() -> None:
+    """Gives Mesa's EGL a private runtime folder when XDG_RUNTIME_DIR is unset or unusable, as
+    the spinwing binary does (src/main.rs), so headless renders find the same adapters and draw
+    the same pixels as the CLI, without EGL's complaint on stderr."""
+    d = _os.environ.get("XDG_RUNTIME_DIR")
+    try:
+        st = _os.stat(d) if d else None
+        if st and _stat.S_ISDIR(st.st_mode) and st.st_uid == _os.getuid() and not st.st_mode & 0o077:
+            return
+        path = _os.path.join(_tempfile.gettempdir(), f"spinwing-runtime-{_os.getuid()}")
+        _os.makedirs(path, exist_ok=True)
+        _os.chmod(path, 0o700)
+        _os.environ["XDG_RUNTIME_DIR"] = path
+    except OSError:
+        pass
+
+
+_runtime_dir()
+
+from ._spinwing import (  # noqa: E402 (after the environment is set for Mesa)
+    SPINWING_VERSION,
+    Robot,
+    Trace,
+    __version__,
+    render,
+    save_png,
+    sweep_table as _sweep_table,
+    video,
+)
+
+__all__ = [
+    "Robot",
+    "Trace",
+    "render",
+    "save_png",
+    "sweep",
+    "video",
+    "SPINWING_VERSION",
+    "__version__",
+]
+
+
+def _column(cells: Sequence[str]) -> np.ndarray:
+    """One sweep column as numpy: numbers as float64 (NaN where empty: a failed point or a
+    metric that has no value), true/false as bool, anything else as str."""
+    filled = [c for c in cells if c != ""]
+    if filled and all(c in ("true", "false") for c in filled):
+        return np.array([c == "true" for c in cells], dtype=bool)
+    try:
+        return np.array([float(c) if c != "" else np.nan for c in cells], dtype=np.float64)
+    except ValueError:
+        return np.array(list(cells), dtype=str)
+
+
+def sweep(
+    robot: Robot,
+    vary: Mapping[str, Union[Sequence[Any], np.ndarray]],
+    model: str = "reduced",
+    duration: Optional[float] = None,
+    csv: Optional[str] = None,
+) -> Dict[str, np.ndarray]:
+    """Sweeps robot-file keys over the full grid of ``vary`` in parallel, as ``spinwing sweep``.
+
+    ``vary`` maps each key (or the paper's symbol for it) to its values; the grid is row-major
+    with the first key slowest, as repeated ``--vary`` flags give it. Numbers are written as the
+    CLI writes a range's values, so ``{"drive.voltage_v": np.linspace(2, 3.5, 7)}`` is
+    ``--vary drive.voltage_v=2:3.5:7``. ``duration`` (seconds) is ``--duration``.
+
+    Returns a dict of numpy arrays, one entry per column of the CLI's ``sweep.csv``: ``index``,
+    each swept key, every metric (``f_wing_rev_s``, ``ledger.e_in_uj``, …; float64, bool for
+    flags, str for ``warnings``) and ``status`` (``"ok"`` or why the point failed; its metrics are
+    NaN). ``csv`` writes that ``sweep.csv`` (the CLI's bytes) to the given path.
+    """
+    header, rows = _sweep_table(robot, list(vary.items()), model, duration, csv)
+    columns = list(zip(*rows)) if rows else [() for _ in header]
+    out: Dict[str, np.ndarray] = {}
+    for name, cells in zip(header, columns):
+        if name == "index":
+            out[name] = np.array([int(c) for c in cells], dtype=np.int64)
+        elif name == "status":
+            out[name] = np.array(list(cells), dtype=str)
+        else:
+            out[name] = _column(cells)
+    return out

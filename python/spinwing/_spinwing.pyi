@@ -1,0 +1,129 @@
+"""Type stubs of the native half of spinwing (the Rust extension module)."""
+
+from os import PathLike
+from pathlib import Path
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+SPINWING_VERSION: str
+
+Model = Literal["reduced", "rigid"]
+Camera = Literal["hero", "bottom", "ratchet", "steel-spring", "exploded", "side"]
+BackendName = Literal["auto", "vulkan", "gl", "metal", "dx12"]
+VideoFormat = Literal["auto", "mp4", "gif", "png"]
+Value = Union[float, int, str, bool]
+StrPath = Union[str, PathLike[str]]
+
+class Robot:
+    """A robot ready to simulate: ``Robot("calibrated" | "printed" | path, set={key: value})``.
+
+    ``set`` overrides robot-file keys (or the paper's symbols, ``k_con``) in order, exactly as
+    ``spinwing --set key=value``; a bad key or value raises ``ValueError`` naming it.
+    """
+
+    def __init__(self, robot: str = "calibrated", set: Optional[Mapping[str, Value]] = None) -> None: ...
+    @property
+    def source(self) -> str:
+        """The robot as given: ``"calibrated"``, ``"printed"`` or a path."""
+    @property
+    def name(self) -> str:
+        """The robot file's ``name``."""
+    @property
+    def overrides(self) -> List[str]:
+        """The overrides applied, as ``key=value`` texts."""
+    def keys(self) -> List[str]:
+        """Every robot-file key (dotted), in file order."""
+    def __getitem__(self, key: str) -> Any:
+        """A robot-file key's value (``KeyError`` naming the nearest keys if there is none)."""
+    def __contains__(self, key: str) -> bool: ...
+    def to_toml(self) -> str:
+        """The robot file, overrides applied, as TOML text."""
+    def with_set(self, set: Mapping[str, Value]) -> "Robot":
+        """A copy with more overrides after these."""
+    def simulate(
+        self,
+        model: Model = "reduced",
+        duration: Optional[float] = None,
+        ratchet: Optional[Literal["ideal", "toothed", "contact"]] = None,
+    ) -> "Trace":
+        """Runs a model (``spinwing simulate``); ``duration`` in seconds (``None``: the file's),
+        ``ratchet`` sets ``ratchet.kind``. Releases the GIL; Ctrl-C raises ``KeyboardInterrupt``;
+        a run that diverges raises ``RuntimeError``."""
+
+class Trace:
+    """A simulation's time series: ``trace["f_wing_rev_s"]`` is a float64 array."""
+
+    def __getitem__(self, name: str) -> npt.NDArray[np.float64]:
+        """A channel by its ``trace.csv`` column name (``KeyError`` if there is none)."""
+    def __contains__(self, name: str) -> bool: ...
+    def __len__(self) -> int: ...
+    @property
+    def time_s(self) -> npt.NDArray[np.float64]:
+        """Sample times, seconds."""
+    @property
+    def channels(self) -> Dict[str, str]:
+        """Every channel's name (``trace.csv``'s columns, in order) → unit."""
+    @property
+    def model(self) -> Model: ...
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def provenance(self) -> Dict[str, Any]:
+        """What produced the trace, as in metrics.json."""
+    def metrics(self) -> Dict[str, Any]:
+        """The steady-state metrics: exactly ``metrics.json``."""
+    def metrics_json(self) -> str:
+        """``metrics.json``'s text as the CLI writes it."""
+    def to_csv(self, path: StrPath) -> Path:
+        """Writes the CLI's ``trace.csv`` to ``path``; returns the path."""
+    def save(self, out: StrPath) -> Tuple[Path, Path]:
+        """Writes ``trace.csv`` and ``metrics.json`` into the folder ``out``."""
+
+def render(
+    robot: Robot,
+    trace: Optional[Trace] = None,
+    at: float = 1.9,
+    camera: Camera = "hero",
+    width: int = 1280,
+    height: int = 720,
+    overlay: bool = False,
+    model: Model = "reduced",
+    backend: BackendName = "auto",
+    out: Optional[StrPath] = None,
+) -> npt.NDArray[np.uint8]:
+    """One still at ``at`` seconds as an ``(height, width, 4)`` RGBA array (``spinwing render``);
+    ``out`` also writes the CLI's PNG. ``RuntimeError`` when there is no graphics adapter."""
+
+def save_png(image: npt.NDArray[np.uint8], path: StrPath) -> Path:
+    """Writes an ``(height, width, 4)`` uint8 array as a PNG with spinwing's encoder."""
+
+def video(
+    robot: Robot,
+    out: StrPath,
+    model: Model = "reduced",
+    camera: Camera = "hero",
+    from_: float = 1.9,
+    to: float = 1.912,
+    fps: float = 30.0,
+    slowmo: float = 200.0,
+    strobe: Optional[float] = None,
+    debug: bool = False,
+    overlay: bool = False,
+    format: VideoFormat = "auto",
+    width: int = 1280,
+    height: int = 720,
+    backend: BackendName = "auto",
+) -> Path:
+    """A simulation as a video or image sequence (``spinwing video``); returns the path written."""
+
+def sweep_table(
+    robot: Robot,
+    vary: Sequence[Tuple[str, Union[Sequence[Value], npt.NDArray[Any]]]],
+    model: Model = "reduced",
+    duration: Optional[float] = None,
+    csv: Optional[StrPath] = None,
+) -> Tuple[List[str], List[List[str]]]:
+    """The native half of :func:`spinwing.sweep`: the CLI's sweep.csv as header and rows."""

@@ -1,0 +1,93 @@
+//! Library errors → Python exceptions, each classified once, as the command line's exit codes
+//! are: bad input → `ValueError`, a model that diverges or no graphics adapter → `RuntimeError`,
+//! a file that cannot be written → `OSError`, anything else → `RuntimeError`.
+
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::PyErr;
+use spinwing::InputError;
+
+/// The error and its causes joined by ": ", each cause left out where the text before it already
+/// says it: the text `spinwing` prints after `error: `.
+pub fn error_text(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = String::new();
+    let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(e);
+    while let Some(c) = cause {
+        let part = c.to_string();
+        if !text.contains(&part) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&part);
+        }
+        cause = c.source();
+    }
+    text
+}
+
+/// Whether an error is a model's state or metric becoming NaN/infinite: the CLI counts it as bad
+/// input (the parameters are far out), Python as a `RuntimeError` (the run diverged).
+fn diverged(e: &spinwing::robot::SimError) -> bool {
+    use spinwing::reduced::ReducedError;
+    use spinwing::rigid::RigidError;
+    use spinwing::robot::SimError;
+    matches!(
+        e,
+        SimError::NonFinite { .. }
+            | SimError::Reduced(ReducedError::NonFinite { .. })
+            | SimError::Rigid(RigidError::NonFinite { .. })
+    )
+}
+
+/// A simulation error, with `context` (e.g. "simulating") before it.
+pub fn sim(e: &spinwing::robot::SimError) -> PyErr {
+    let text = error_text(e);
+    if diverged(e) {
+        PyRuntimeError::new_err(text)
+    } else if e.is_input_error() {
+        PyValueError::new_err(text)
+    } else {
+        PyRuntimeError::new_err(text)
+    }
+}
+
+/// A robot that could not be built.
+pub fn robot(context: &str, e: &spinwing::robot::RobotError) -> PyErr {
+    let text = format!("{context}: {}", error_text(e));
+    if e.is_input_error() {
+        PyValueError::new_err(text)
+    } else {
+        PyRuntimeError::new_err(text)
+    }
+}
+
+/// A render error: no adapter is a `RuntimeError` (the machine lacks something), an unknown
+/// backend or a bad size a `ValueError`.
+pub fn render(e: &spinwing::render::RenderError) -> PyErr {
+    use spinwing::render::RenderError;
+    let text = format!("rendering: {}", error_text(e));
+    match e {
+        RenderError::NoAdapter { .. } => PyRuntimeError::new_err(text),
+        _ if e.is_input_error() => PyValueError::new_err(text),
+        _ => PyRuntimeError::new_err(text),
+    }
+}
+
+/// A file or folder that could not be written or encoded.
+pub fn output(e: &spinwing::output::OutputError) -> PyErr {
+    let text = error_text(e);
+    if e.is_input_error() {
+        PyOSError::new_err(text)
+    } else {
+        PyRuntimeError::new_err(text)
+    }
+}
+
+/// A sweep that cannot run.
+pub fn sweep(e: &spinwing::study::sweep::SweepError) -> PyErr {
+    PyValueError::new_err(error_text(e))
+}
+
+/// Bad input found by the binding itself (a type, a name), worded like the CLI's.
+pub fn bad(text: impl Into<String>) -> PyErr {
+    PyValueError::new_err(text.into())
+}

@@ -1,0 +1,33 @@
+//! `spinwing._spinwing`: the Python extension module over the `spinwing` library (PyO3).
+//!
+//! Thin on purpose: each function checks its arguments as the matching CLI command does, calls
+//! the same library functions in the same order, and converts the results (channels to numpy
+//! arrays, metrics to dicts, frames to `(H, W, 4)` arrays). No physics lives here, so a result
+//! from Python is the CLI's, byte for byte. Long work runs without the GIL and stops on Ctrl-C
+//! (`interrupt.rs`); library errors become `ValueError` / `RuntimeError` / `OSError` (`errors.rs`).
+
+mod bench;
+mod errors;
+mod interrupt;
+mod render;
+mod robot;
+mod sweep;
+mod trace;
+mod video;
+
+use pyo3::prelude::*;
+
+/// The native half of the `spinwing` package (import `spinwing`, not this).
+#[pymodule]
+fn _spinwing(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("SPINWING_VERSION", spinwing::trace::Provenance::version())?;
+    m.add_class::<robot::PyRobot>()?;
+    m.add_class::<trace::PyTrace>()?;
+    m.add_function(wrap_pyfunction!(render::render, m)?)?;
+    m.add_function(wrap_pyfunction!(render::save_png, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_table, m)?)?;
+    m.add_function(wrap_pyfunction!(video::video, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::library_simulate_seconds, m)?)?;
+    Ok(())
+}

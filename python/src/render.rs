@@ -1,0 +1,162 @@
+//! `spinwing.render` (one still, as `spinwing render`) and `spinwing.save_png`.
+
+use crate::robot::{duration_override, model_of, PyRobot};
+use crate::trace::PyTrace;
+use crate::{errors, interrupt};
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
+use std::path::PathBuf;
+
+/// A camera preset by its CLI name.
+pub fn camera_of(name: &str) -> PyResult<CameraPreset> {
+    CameraPreset::ALL
+        .into_iter()
+        .find(|c| c.name() == name)
+        .ok_or_else(|| {
+            errors::bad(format!(
+                "camera `{name}`: expected one of {}",
+                CameraPreset::ALL.map(CameraPreset::name).join(", ")
+            ))
+        })
+}
+
+/// A backend by its CLI name.
+pub fn backend_of(name: &str) -> PyResult<Backend> {
+    name.parse::<Backend>()
+        .map_err(|e| errors::bad(format!("backend: {e}")))
+}
+
+/// Checks an image size as the CLI does.
+pub fn check_size(width: u32, height: u32) -> PyResult<()> {
+    if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
+        return Err(errors::bad(format!(
+            "width {width} height {height}: each must be 16 to 8192 pixels"
+        )));
+    }
+    Ok(())
+}
+
+/// Encodes RGBA pixels with the encoder every spinwing PNG goes through, and writes them.
+fn write_png(path: &std::path::Path, img: &image::RgbaImage) -> PyResult<()> {
+    let bytes = spinwing::output::png::encode_rgba(img).map_err(|source| {
+        errors::output(&spinwing::output::OutputError::Encode {
+            what: path.display().to_string(),
+            source,
+        })
+    })?;
+    spinwing::output::write_bytes(path, &bytes).map_err(|e| errors::output(&e))
+}
+
+/// Checks that `out` names a writable `.png` file.
+fn check_png_path(out: &std::path::Path) -> PyResult<()> {
+    spinwing::output::check_file(out).map_err(|e| errors::output(&e))?;
+    if out.extension().and_then(|e| e.to_str()) != Some("png") {
+        return Err(errors::bad(format!(
+            "out {}: expected a .png file",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Renders one still of the robot at ``at`` seconds from a camera preset, as
+/// ``spinwing render`` does, and returns it as an ``(height, width, 4)`` uint8 RGBA array.
+///
+/// Without ``trace`` the model is run up to ``at`` + 1 ms exactly as the CLI runs it, so the image
+/// (and the PNG ``out`` writes) equals ``spinwing render --at AT …``'s bytes; with a trace, that
+/// trace's sample at ``at`` is drawn (the timeline of ``overlay`` shows the trace around it).
+/// Raises ``RuntimeError`` when there is no graphics adapter (the message names the packages to
+/// install), ``ValueError`` for a bad camera, size, time or backend.
+#[pyfunction]
+#[pyo3(signature = (robot, trace = None, at = 1.9, camera = "hero", width = 1280, height = 720,
+    overlay = false, model = "reduced", backend = "auto", out = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn render<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    trace: Option<&PyTrace>,
+    at: f64,
+    camera: &str,
+    width: u32,
+    height: u32,
+    overlay: bool,
+    model: &str,
+    backend: &str,
+    out: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    // The CLI's run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
+    let max_at = spinwing::params::MAX_DURATION_S - 0.002;
+    if !(at.is_finite() && (0.0..=max_at).contains(&at)) {
+        return Err(errors::bad(format!(
+            "at {}: expected seconds from 0 to {max_at}",
+            spinwing::params::fmt_value(at)
+        )));
+    }
+    check_size(width, height)?;
+    let camera = camera_of(camera)?;
+    let options = RenderOptions {
+        width,
+        height,
+        backend: backend_of(backend)?,
+    };
+    if let Some(out) = &out {
+        check_png_path(out)?;
+    }
+    let owned;
+    let (robot_used, trace) = match trace {
+        Some(t) => (robot.robot.clone(), t.trace.clone()),
+        None => {
+            let model = model_of(model)?;
+            let with_duration =
+                robot.with_extra(&[duration_override("at", at.max(0.001) + 0.001, true)?])?;
+            owned = PyTrace::run(py, with_duration.clone(), model)?;
+            (with_duration, owned.trace.clone())
+        }
+    };
+    let img = interrupt::run(py, move |_| {
+        let mut renderer = Renderer::new(&robot_used, &options)?;
+        let t = at * 1000.0;
+        let overlay = if overlay {
+            let p = trace.coil_period_ms();
+            Overlay {
+                timeline: Some(Timeline::from_trace(&trace, t - 3.0 * p, t + p, t)),
+                ..Overlay::all()
+            }
+        } else {
+            Overlay::default()
+        };
+        let frame = Frame {
+            sample: trace.at(t),
+            view: camera.view(renderer.geometry()),
+            overlay,
+        };
+        renderer.render(&frame)
+    })?
+    .map_err(|e| errors::render(&e))?;
+    if let Some(out) = &out {
+        spinwing::output::ensure_parent(out).map_err(|e| errors::output(&e))?;
+        write_png(out, &img)?;
+    }
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    PyArray1::from_vec(py, img.into_raw()).reshape([h, w, 4])
+}
+
+/// Writes an ``(height, width, 4)`` uint8 RGBA array as a PNG with spinwing's encoder (the
+/// bytes ``spinwing render`` writes for the same pixels); returns the path.
+#[pyfunction]
+pub fn save_png(image: PyReadonlyArray3<'_, u8>, path: PathBuf) -> PyResult<PathBuf> {
+    check_png_path(&path)?;
+    let shape = image.shape();
+    if shape[2] != 4 {
+        return Err(errors::bad(format!(
+            "image of shape {shape:?}: expected (height, width, 4) RGBA"
+        )));
+    }
+    let pixels = image.as_array().iter().copied().collect::<Vec<u8>>();
+    let img = image::RgbaImage::from_raw(shape[1] as u32, shape[0] as u32, pixels)
+        .ok_or_else(|| errors::bad("image: its size does not match its shape"))?;
+    spinwing::output::ensure_parent(&path).map_err(|e| errors::output(&e))?;
+    write_png(&path, &img)?;
+    Ok(path)
+}

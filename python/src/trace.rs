@@ -1,0 +1,182 @@
+//! `spinwing.Trace`: a run's time series as numpy arrays, its metrics, and the CLI's files.
+
+use crate::{errors, interrupt};
+use numpy::PyArray1;
+use pyo3::exceptions::PyKeyError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use spinwing::robot::Robot;
+use spinwing::trace::{Metrics, ModelKind, Trace, COLUMNS};
+use std::path::PathBuf;
+use std::sync::{Arc, OnceLock};
+
+/// A simulation's time series (``Robot.simulate`` makes one).
+///
+/// ``trace["f_wing_rev_s"]`` is a channel as a float64 numpy array, named and in the units of
+/// ``trace.csv``'s columns (``trace.channels`` maps each name to its unit); the values are the
+/// model's own doubles (the CSV holds their float32 rounding). ``trace.time_s`` is the sample
+/// times in seconds.
+#[pyclass(module = "spinwing", name = "Trace", frozen)]
+pub struct PyTrace {
+    /// The robot that produced it (with the duration and ratchet overrides applied).
+    pub robot: Arc<Robot>,
+    /// The trace.
+    pub trace: Arc<Trace>,
+    /// Its metrics, computed once when first asked for.
+    metrics: OnceLock<Result<Metrics, String>>,
+}
+
+impl PyTrace {
+    /// Runs `model` on `robot` as `spinwing simulate` does (the model's settings checked first),
+    /// the GIL released.
+    pub fn run(py: Python<'_>, robot: Arc<Robot>, model: ModelKind) -> PyResult<Self> {
+        robot.check(model).map_err(|e| errors::sim(&e))?;
+        let r = robot.clone();
+        let trace = interrupt::run(py, move |stop| r.simulate(model, &mut |_| stop.check()))?
+            .map_err(|e| errors::sim(&e))?;
+        Ok(Self {
+            robot,
+            trace: Arc::new(trace),
+            metrics: OnceLock::new(),
+        })
+    }
+
+    /// The metrics (computed once), or the error as a Python exception.
+    pub fn metrics_checked(&self) -> PyResult<&Metrics> {
+        match self.metrics.get_or_init(|| {
+            self.robot
+                .metrics(&self.trace)
+                .map_err(|e| errors::error_text(&e))
+        }) {
+            Ok(m) => Ok(m),
+            Err(text) => Err(pyo3::exceptions::PyRuntimeError::new_err(text.clone())),
+        }
+    }
+
+    /// metrics.json's text, as the CLI writes it (pretty JSON and a final newline).
+    fn metrics_text(&self) -> PyResult<String> {
+        let m = self.metrics_checked()?;
+        serde_json::to_string_pretty(m)
+            .map(|s| s + "\n")
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+    }
+
+    fn channel<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let Some(c) = COLUMNS.iter().find(|c| c.header == name) else {
+            let near = spinwing::params::suggest::nearest(name, COLUMNS.iter().map(|c| c.header));
+            let hint = if near.is_empty() {
+                " (trace.channels lists them)".to_string()
+            } else {
+                format!(" (did you mean `{}`?)", near.join("`, `"))
+            };
+            return Err(PyKeyError::new_err(format!(
+                "`{name}` is not a trace channel{hint}"
+            )));
+        };
+        let v: Vec<f64> = self.trace.samples.iter().map(|s| (c.get)(s)).collect();
+        Ok(PyArray1::from_vec(py, v))
+    }
+}
+
+#[pymethods]
+impl PyTrace {
+    /// A channel by its ``trace.csv`` column name, as a float64 array.
+    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.channel(py, name)
+    }
+
+    fn __contains__(&self, name: &str) -> bool {
+        COLUMNS.iter().any(|c| c.header == name)
+    }
+
+    fn __len__(&self) -> usize {
+        self.trace.samples.len()
+    }
+
+    /// Sample times, seconds.
+    #[getter]
+    fn time_s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let t: Vec<f64> = self.trace.samples.iter().map(|s| s.t / 1000.0).collect();
+        PyArray1::from_vec(py, t)
+    }
+
+    /// Every channel's name (the ``trace.csv`` columns, in order) and unit (``""`` for the
+    /// ratchet's flag and count).
+    #[getter]
+    fn channels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for c in COLUMNS {
+            d.set_item(c.header, c.unit())?;
+        }
+        Ok(d)
+    }
+
+    /// ``"reduced"`` or ``"rigid"``.
+    #[getter]
+    fn model(&self) -> String {
+        self.trace.model.to_string()
+    }
+
+    /// The simulated time, seconds.
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.robot.file.simulation.duration_s
+    }
+
+    /// What produced the trace (robot, overrides, model, step, version), as in metrics.json.
+    #[getter]
+    fn provenance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = serde_json::to_string(&self.trace.provenance)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// The steady-state metrics as a dict: exactly ``metrics.json`` (``spinwing simulate``).
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = self.metrics_text()?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// The text of ``metrics.json`` as ``spinwing simulate`` writes it.
+    fn metrics_json(&self) -> PyResult<String> {
+        self.metrics_text()
+    }
+
+    /// Writes the CLI's ``trace.csv`` (every channel; float32 shortest text) to ``path``,
+    /// atomically; returns the path.
+    fn to_csv(&self, py: Python<'_>, path: PathBuf) -> PyResult<PathBuf> {
+        spinwing::output::check_file(&path).map_err(|e| errors::output(&e))?;
+        let trace = self.trace.clone();
+        let p = path.clone();
+        py.allow_threads(move || spinwing::output::write_atomic(&p, |w| trace.write_csv(w)))
+            .map_err(|e| errors::output(&e))?;
+        Ok(path)
+    }
+
+    /// Writes ``trace.csv`` and ``metrics.json`` into the folder ``out`` as
+    /// ``spinwing simulate --out DIR`` does (together, or neither); returns both paths.
+    fn save(&self, py: Python<'_>, out: PathBuf) -> PyResult<(PathBuf, PathBuf)> {
+        spinwing::output::check_dir(&out).map_err(|e| errors::output(&e))?;
+        let json = self.metrics_text()?;
+        let trace = self.trace.clone();
+        let dir = out.clone();
+        py.allow_threads(move || -> Result<(), spinwing::output::OutputError> {
+            let mut set = spinwing::output::FileSet::begin(&dir)?;
+            set.write("trace.csv", |w| trace.write_csv(w))?;
+            set.write_bytes("metrics.json", json.as_bytes())?;
+            set.commit().map(drop)
+        })
+        .map_err(|e| errors::output(&e))?;
+        Ok((out.join("trace.csv"), out.join("metrics.json")))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Trace({}, {} samples over {} s, {})",
+            self.trace.model,
+            self.trace.samples.len(),
+            spinwing::params::fmt_value(self.robot.file.simulation.duration_s),
+            self.trace.provenance.summary()
+        )
+    }
+}

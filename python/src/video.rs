@@ -1,0 +1,105 @@
+//! `spinwing.video`: a simulation as a video or image sequence, as `spinwing video` makes it.
+
+use crate::render::{backend_of, camera_of, check_size};
+use crate::robot::{duration_override, model_of, PyRobot};
+use crate::{errors, interrupt};
+use pyo3::prelude::*;
+use spinwing::render::RenderOptions;
+use spinwing::video::{Format, VideoJob, VideoJobError};
+use std::path::PathBuf;
+
+/// A video format by its CLI name.
+fn format_of(name: &str) -> PyResult<Format> {
+    match name {
+        "auto" => Ok(Format::Auto),
+        "mp4" => Ok(Format::Mp4),
+        "gif" => Ok(Format::Gif),
+        "png" => Ok(Format::Png),
+        other => Err(errors::bad(format!(
+            "format `{other}`: expected auto, mp4, gif or png"
+        ))),
+    }
+}
+
+/// A video error as a Python exception: bad flags `ValueError`, no adapter or ffmpeg failing
+/// `RuntimeError`, an unwritable output `OSError`.
+fn video_error(e: &VideoJobError) -> PyErr {
+    use spinwing::InputError;
+    let text = errors::error_text(e);
+    match e {
+        VideoJobError::Sim(s) => errors::sim(s),
+        VideoJobError::Render(r) => errors::render(r),
+        VideoJobError::Video(spinwing::video::VideoError::Output(o)) => errors::output(o),
+        VideoJobError::Video(spinwing::video::VideoError::FfmpegMissing) => {
+            pyo3::exceptions::PyRuntimeError::new_err(text)
+        }
+        _ if e.is_input_error() => errors::bad(text),
+        _ => pyo3::exceptions::PyRuntimeError::new_err(text),
+    }
+}
+
+/// Renders a simulation as a video, as ``spinwing video`` does, and returns the path written
+/// (the format's extension set, as the CLI sets it; a folder of ``frame_00000.png``… for
+/// ``format="png"``).
+///
+/// Slow motion by default (``fps`` frames a second of video, simulated time slowed ``slowmo``
+/// times); ``strobe`` (degrees) takes one frame per coil cycle at that phase instead; ``debug``
+/// puts the ratchet close-up beside live plots. ``from_`` and ``to`` are the CLI's ``--from`` and
+/// ``--to`` (seconds). MP4 needs the ``ffmpeg`` program; ``"auto"`` falls back to GIF without it.
+#[pyfunction]
+#[pyo3(signature = (robot, out, model = "reduced", camera = "hero", from_ = 1.9, to = 1.912,
+    fps = 30.0, slowmo = 200.0, strobe = None, debug = false, overlay = false, format = "auto",
+    width = 1280, height = 720, backend = "auto"))]
+#[allow(clippy::too_many_arguments)]
+pub fn video(
+    py: Python<'_>,
+    robot: &PyRobot,
+    out: PathBuf,
+    model: &str,
+    camera: &str,
+    from_: f64,
+    to: f64,
+    fps: f64,
+    slowmo: f64,
+    strobe: Option<f64>,
+    debug: bool,
+    overlay: bool,
+    format: &str,
+    width: u32,
+    height: u32,
+    backend: &str,
+) -> PyResult<PathBuf> {
+    check_size(width, height)?;
+    let job = VideoJob {
+        model: model_of(model)?,
+        camera: camera_of(camera)?,
+        from_s: from_,
+        to_s: to,
+        fps,
+        slowmo,
+        strobe_deg: strobe,
+        debug,
+        overlay,
+        format: format_of(format)?,
+        options: RenderOptions {
+            width,
+            height,
+            backend: backend_of(backend)?,
+        },
+        out: out.clone(),
+    };
+    let times = job.frame_times(&robot.robot).map_err(|e| video_error(&e))?;
+    spinwing::output::ensure_parent(&out).map_err(|e| errors::output(&e))?;
+    let run_robot = robot.with_extra(&[duration_override(
+        "to (simulation.duration_s)",
+        job.duration_s(),
+        true,
+    )?])?;
+    let written = interrupt::run(py, move |stop| {
+        job.render(&run_robot, &times, &mut |_| stop.check(), &mut |_, _| {
+            !stop.requested()
+        })
+    })?
+    .map_err(|e| video_error(&e))?;
+    Ok(written.path)
+}

@@ -1,0 +1,76 @@
+"""Bad input raises ValueError (KeyError for a missing key or channel) naming what is wrong, in
+the CLI's words; nothing panics across the boundary."""
+
+import numpy as np
+import pytest
+
+import spinwing
+
+
+def _cli_error(cli, *args):
+    p = cli(*args, check=False)
+    assert p.returncode == 2, p.stderr
+    return p.stderr.strip().removeprefix("error: ")
+
+
+def test_misspelt_key_names_it_and_the_nearest(cli):
+    with pytest.raises(ValueError) as e:
+        spinwing.Robot("calibrated", set={"drive.voltag_v": 2})
+    message = str(e.value)
+    assert "drive.voltag_v" in message and "drive.voltage_v" in message
+    cli_message = _cli_error(cli, "simulate", "--set", "drive.voltag_v=2", "--out", "/tmp/x")
+    assert message == cli_message.replace("--set ", "set ", 1)
+
+
+def test_out_of_range_value_is_the_cli_message(cli):
+    with pytest.raises(ValueError) as e:
+        spinwing.Robot(set={"drive.voltage_v": -5})
+    assert "drive.voltage_v" in str(e.value) and "out of range" in str(e.value)
+    cli_message = _cli_error(cli, "simulate", "--set", "drive.voltage_v=-5", "--out", "/tmp/x")
+    assert str(e.value) == cli_message
+
+
+def test_missing_robot_file():
+    with pytest.raises(ValueError, match="no-such-robot.toml"):
+        spinwing.Robot("no-such-robot.toml")
+
+
+def test_bad_arguments_name_themselves():
+    robot = spinwing.Robot()
+    with pytest.raises(ValueError, match="rigi"):
+        robot.simulate(model="rigi")
+    with pytest.raises(ValueError, match="duration"):
+        robot.simulate(duration=-1.0)
+    with pytest.raises(ValueError, match="duration"):
+        robot.simulate(duration=float("nan"))
+    with pytest.raises(ValueError, match="ratchet.kind"):
+        robot.simulate(ratchet="sprocket")
+    with pytest.raises(ValueError, match="set drive.voltage_v"):
+        spinwing.Robot(set={"drive.voltage_v": [1, 2]})
+    with pytest.raises(ValueError, match="camera `nope`"):
+        spinwing.render(robot, at=0.01, camera="nope")
+    with pytest.raises(ValueError, match="width"):
+        spinwing.render(robot, at=0.01, width=4)
+    with pytest.raises(ValueError, match="at"):
+        spinwing.render(robot, at=-1.0)
+    with pytest.raises(ValueError, match="drive.voltag_v"):
+        spinwing.sweep(robot, vary={"drive.voltag_v": [1.0, 2.0]}, duration=0.1)
+    with pytest.raises(ValueError, match="drive.voltage_v"):
+        spinwing.sweep(robot, vary={"drive.voltage_v": []})
+    with pytest.raises(ValueError, match="fps"):
+        spinwing.video(robot, "/tmp/never.gif", fps=1000.0)
+    with pytest.raises(KeyError, match="drive.voltage_v"):
+        robot["drive.voltag_v"]
+    trace = robot.simulate(duration=0.05)
+    with pytest.raises(KeyError, match="f_wing_rev_s"):
+        trace["f_wing_revs"]
+    with pytest.raises(ValueError, match="RGBA"):
+        spinwing.save_png(np.zeros((16, 16, 3), dtype=np.uint8), "/tmp/never.png")
+
+
+def test_unwritable_output_is_oserror(tmp_path):
+    trace = spinwing.Robot().simulate(duration=0.05)
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(OSError):
+        trace.to_csv(blocker / "trace.csv")

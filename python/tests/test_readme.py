@@ -1,0 +1,25 @@
+"""The README's Python example runs as pasted (matplotlib or not) and says what it shows."""
+
+import pathlib
+import re
+import runpy
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+
+def test_readme_example_runs(tmp_path, monkeypatch, capsys):
+    readme = (REPO / "README.md").read_text()
+    section = readme.split("## Python", 1)[1]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    script = tmp_path / "example.py"
+    script.write_text(code)
+    monkeypatch.chdir(tmp_path)
+    runpy.run_path(str(script), run_name="__main__")
+    out = capsys.readouterr().out
+    assert "955.0 µN·m/rad" in out  # the calibrated robot's k_coil (README "Calibration")
+    assert "(720, 1280, 4) uint8" in out
+    assert (tmp_path / "ratchet.png").stat().st_size > 10_000
+    speeds = [float(x) for x in re.findall(r"V -> ([0-9.]+) rev/s", out)]
+    assert len(speeds) == 7 and speeds == sorted(speeds)  # more voltage, faster (Fig. 6)
+    f_wing = float(re.search(r"f_wing ([0-9.]+) rev/s", out).group(1))
+    assert 40 < f_wing < 55  # the paper's ~47 rev/s

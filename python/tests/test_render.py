@@ -1,0 +1,53 @@
+"""A Python render is the CLI's: the same PNG bytes, and the array is those pixels."""
+
+import numpy as np
+
+import spinwing
+
+
+def test_render_equals_cli_png(cli, tmp_path):
+    cli_png = tmp_path / "cli.png"
+    cli(
+        "render", "--robot", "calibrated", "--set", "drive.voltage_v=2.5", "--at", 0.2,
+        "--camera", "ratchet", "--overlay", "--width", 320, "--height", 192, "--out", cli_png,
+    )
+    robot = spinwing.Robot("calibrated", set={"drive.voltage_v": 2.5})
+    out = tmp_path / "py.png"
+    image = spinwing.render(
+        robot, at=0.2, camera="ratchet", width=320, height=192, overlay=True, out=out
+    )
+    assert image.shape == (192, 320, 4) and image.dtype == np.uint8
+    assert out.read_bytes() == cli_png.read_bytes()
+    # The array holds exactly those pixels: encoding it gives the CLI's bytes again.
+    again = spinwing.save_png(image, tmp_path / "again.png")
+    assert again.read_bytes() == cli_png.read_bytes()
+    # A picture, not a blank: the ratchet's engaged/free tint and the robot vary the pixels.
+    assert len(np.unique(image.reshape(-1, 4), axis=0)) > 100
+
+    # From a trace of the CLI's length (at + 1 ms): the same image.
+    trace = robot.simulate(duration=0.2 + 0.001)
+    same = spinwing.render(robot, trace, at=0.2, camera="ratchet", width=320, height=192,
+                           overlay=True)
+    np.testing.assert_array_equal(same, image)
+
+
+def test_render_without_overlay_hero(cli, tmp_path):
+    cli_png = tmp_path / "cli.png"
+    cli("render", "--at", 0.05, "--width", 256, "--height", 128, "--out", cli_png)
+    image = spinwing.render(spinwing.Robot(), at=0.05, width=256, height=128)
+    assert spinwing.save_png(image, tmp_path / "py.png").read_bytes() == cli_png.read_bytes()
+
+
+def test_video_frames_equal_cli(cli, tmp_path):
+    """`spinwing.video` writes the CLI's frames (PNG sequence: comparable bytes)."""
+    args = ["--from", 0.1, "--to", 0.102, "--slowmo", 100, "--fps", 30,
+            "--width", 128, "--height", 64, "--format", "png", "--debug"]
+    cli("video", *args, "--out", tmp_path / "cli")
+    path = spinwing.video(spinwing.Robot(), tmp_path / "py", from_=0.1, to=0.102, slowmo=100,
+                          fps=30, width=128, height=64, format="png", debug=True)
+    assert path == tmp_path / "py"
+    cli_frames = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    py_frames = sorted(p.name for p in path.iterdir())
+    assert py_frames == cli_frames and len(py_frames) == 7  # 2 ms at 30 fps × 100
+    for name in cli_frames:
+        assert (path / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name

@@ -1,0 +1,47 @@
+"""Long runs release the GIL (another Python thread keeps running) and stop on Ctrl-C."""
+
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+import spinwing
+
+
+def test_gil_released_during_rigid_run():
+    robot = spinwing.Robot()
+    result = {}
+
+    def run():
+        t0 = time.perf_counter()
+        result["trace"] = robot.simulate(model="rigid", duration=2.0)
+        result["wall"] = time.perf_counter() - t0
+
+    worker = threading.Thread(target=run)
+    ticks = []
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+    worker.join()
+    assert len(result["trace"]) == 20001
+    # The run takes ~0.6 s of CPU; this thread must have kept running throughout it: with the
+    # GIL held it would not run at all until the run returned (one gap as long as the run).
+    gaps = [b - a for a, b in zip(ticks, ticks[1:])]
+    assert result["wall"] > 0.2
+    assert len(ticks) > 1000, len(ticks)
+    assert max(gaps) < 0.5 * result["wall"], (max(gaps), result["wall"])
+
+
+def test_ctrl_c_stops_a_long_run():
+    robot = spinwing.Robot()
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        # 60 s of rigid simulation is ~20 s of CPU: only an interrupt ends it this soon.
+        robot.simulate(model="rigid", duration=60.0)
+    elapsed = time.perf_counter() - t0
+    timer.join()
+    assert elapsed < 3.0, elapsed
