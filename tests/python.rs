@@ -95,6 +95,9 @@ fn python_package_installs_and_equals_the_cli() {
         .find(|(_, w)| w.starts_with("passed"))
         .and_then(|(n, _)| n.parse().ok())
         .unwrap_or(0);
-    assert!(passed >= 15, "too few Python tests ran:\n{out}");
+    assert!(
+        passed >= 21,
+        "fewer Python tests ran than python/tests holds (21):\n{out}"
+    );
     println!("{out}");
 }

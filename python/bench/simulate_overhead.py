@@ -2,15 +2,17 @@
 
 Both run in this process on the same robot: the library's Robot::simulate timed in Rust
 (spinwing._spinwing.library_simulate_seconds, no Python in the loop), and Robot.simulate from
-Python (argument checks, the worker thread that lets Ctrl-C in, the Trace object). Reports the
-fastest and the median run of each (in alternating blocks) and the differences; the target is within 5 %. Converting channels to numpy is
-timed apart (it is not part of simulate).
+Python (argument checks, the signal checks that let Ctrl-C in, the Trace object). Reports the
+fastest and the median run of each (in alternating blocks) and the differences; the target is
+within 5 %. Converting channels to numpy is timed apart (it is not part of simulate).
 
-Measured on the 2-core development machine (load ≈ 5 from other builds), 2 s reduced runs:
-fastest +4.1 % (6.36 against 6.11 ms), median +40 %; with MALLOC_ARENA_MAX=1 +2.1 % / +1.8 %.
-The median's excess is glibc's allocator, not the binding: the binding's own cost is 0.04 ms a
-call (a 0.1 ms run: 0.042 against 0.0014 ms), and with one malloc arena it goes. Rigid runs
-(0.5 s): −1.9 % fastest, +3.5 % median.
+Measured on the 2-core development machine (load ≈ 5 from other builds), two runs of
+`python simulate_overhead.py 20`: reduced 2 s, fastest +0.25 % and −0.15 % (6.06 against
+6.05 ms), median +0.01 % and +0.11 %; rigid 0.5 s, median +1.6 % and +0.5 % (fastest ±20 %: the
+machine's swings). A 0.1 ms run costs 2.1 µs through Python against 1.4 µs. (Running each
+simulation on a thread of its own, as sweeps and renders do, cost +40 % at the median: the new
+thread's malloc arena pays page faults for the trace's memory; simulate runs on the calling thread
+for that reason, python/src/interrupt.rs.)
 """
 
 import statistics
@@ -36,8 +38,7 @@ def main():
         robot = spinwing.Robot("calibrated", set={"simulation.duration_s": duration})
         robot.simulate(model=model)  # warm caches and the allocator
         # Blocks of runs, the two alternating, so that drift of the machine's speed hits both
-        # alike while each block runs in the allocator's steady state (a run right after the
-        # other kind pays page faults for the trace's memory: measured +2.5 ms of 6 ms at random).
+        # alike while each block runs in the allocator's steady state.
         lib, py = [], []
         block = max(1, n // 10)
         for _ in range(10):

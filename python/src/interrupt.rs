@@ -6,7 +6,8 @@
 //!   library calls its progress callback now and then (every 4096 model steps), and at most
 //!   every [`POLL`] that takes the GIL back for a moment to let Python run its handlers. The
 //!   calling thread, not a new one, so the run costs what the library call costs: a fresh thread
-//!   per run paid ≈ 4 ms of page faults on a 2 s reduced run (10 → 14 ms, measured).
+//!   per run (its own malloc arena) paid page faults for the trace's memory, +40 % at the median
+//!   on a 2 s reduced run (6.3 → 8.9 ms, measured; python/bench/simulate_overhead.py).
 //! - [`run`] (sweeps, whose points run on rayon's threads; renders and videos): the work runs on
 //!   a worker thread while the calling thread waits for it and checks for signals every
 //!   [`POLL`]; when a handler raises, a flag is set that the work's progress callbacks look at

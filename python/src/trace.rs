@@ -32,7 +32,7 @@ impl PyTrace {
     pub fn run(py: Python<'_>, robot: Arc<Robot>, model: ModelKind) -> PyResult<Self> {
         robot.check(model).map_err(|e| errors::sim(&e))?;
         let r = robot.clone();
-        let trace = interrupt::run(py, move |stop| r.simulate(model, &mut |_| stop.check()))?
+        let trace = interrupt::run_here(py, move |poll| r.simulate(model, &mut |_| poll()))?
             .map_err(|e| errors::sim(&e))?;
         Ok(Self {
             robot,

@@ -74,3 +74,29 @@ def test_unwritable_output_is_oserror(tmp_path):
     blocker.write_text("")
     with pytest.raises(OSError):
         trace.to_csv(blocker / "trace.csv")
+
+
+def test_divergence_is_runtime_error_in_the_cli_words(cli):
+    """A value inside its range that drives the model to NaN/∞ (a 1e-300 Ω coil: the current
+    overflows) raises RuntimeError naming the key, as the CLI's message does."""
+    robot = spinwing.Robot(set={"coil.resistance_ohm": "1e-300"})
+    for model in ["reduced", "rigid"]:
+        with pytest.raises(RuntimeError) as e:
+            robot.simulate(model=model, duration=0.02)
+        assert "non-finite" in str(e.value) and "coil.resistance_ohm = 1e-300" in str(e.value)
+        cli_message = _cli_error(cli, "simulate", "--model", model, "--set",
+                                 "coil.resistance_ohm=1e-300", "--duration", 0.02,
+                                 "--out", "/tmp/never")
+        assert str(e.value) == cli_message
+
+
+def test_failed_sweep_point_is_a_nan_row(cli, tmp_path):
+    table = spinwing.sweep(spinwing.Robot(), vary={"coil.resistance_ohm": [108.0, 1e-300]},
+                           duration=0.05, csv=tmp_path / "py.csv")
+    cli("sweep", "--vary", "coil.resistance_ohm=108,1e-300", "--duration", 0.05,
+        "--out", tmp_path / "cli")
+    assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli" / "sweep.csv").read_bytes()
+    assert table["status"][0] == "ok" and "non-finite" in table["status"][1]
+    assert np.isfinite(table["f_wing_rev_s"][0]) and np.isnan(table["f_wing_rev_s"][1])
+    with pytest.raises(ValueError, match="every point of the sweep failed"):
+        spinwing.sweep(spinwing.Robot(), vary={"coil.resistance_ohm": [1e-300]}, duration=0.05)
