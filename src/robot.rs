@@ -14,6 +14,9 @@
 //! let m = robot.metrics(&trace).unwrap();
 //! assert!(m.coil_frequency_hz > 240.0);
 //! ```
+//!
+//! Long file: the composition root — checked robot, model dispatch, metrics, warnings and
+//! provenance — each small, all of them what a caller of `Robot` needs in one place.
 
 use std::sync::Arc;
 

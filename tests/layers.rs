@@ -102,3 +102,30 @@ fn clap_and_anyhow_live_only_in_the_binary() {
         }
     }
 }
+
+/// Every source file (the binary's too) over 500 lines says at its top why it is long.
+#[test]
+fn long_files_say_why() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut stack = vec![src.clone()];
+    let mut files = 0;
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                files += 1;
+                let text = std::fs::read_to_string(&path).unwrap();
+                let lines = text.lines().count();
+                let header: Vec<&str> = text.lines().take_while(|l| l.starts_with("//!")).collect();
+                assert!(
+                    lines <= 500 || header.iter().any(|l| l.contains("Long file:")),
+                    "{} has {lines} lines and no `//! Long file: <reason>` in its header",
+                    path.display()
+                );
+            }
+        }
+    }
+    assert!(files > 50, "only {files} source files found");
+}

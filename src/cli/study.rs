@@ -1,4 +1,7 @@
 //! `spinwing sweep`, `sweep-merge`, `calibrate` and `scale`: design studies.
+//!
+//! Long file: the study commands' flags and their mapping onto the library (sweep, sweep-merge,
+//! calibrate, scale, ratchet), each a short function sharing the argument checks above them.
 
 use super::args::{progress_bar, RobotArgs, RunArgs};
 use super::simulate::metrics_table;

@@ -3,6 +3,9 @@
 //! Every field is in the house units of DESIGN.md §1 unless its name carries a unit. These structs are
 //! only *read*; they are checked by [`RobotFile::validate`] and composed with the laws built from
 //! them into a [`crate::robot::Robot`].
+//!
+//! Long file: the robot file's whole schema, one struct per TOML table with its documented fields
+//! and defaults; one file keeps the schema readable top to bottom as the TOML is.
 
 use serde::{Deserialize, Serialize};
 

@@ -2,6 +2,10 @@
 //! bounds on the work a file asks for (samples, table points, drive cycles), checked before
 //! anything is allocated or run. Every rule is recorded with its key as it is applied, so
 //! [`rules`] can list each key's accepted range (`spinwing keys`) from the one set of checks.
+//!
+//! Long file: every rule of the robot file in one checker, so `spinwing keys` lists each key's
+//! range from the one set of checks; the sections (contact, simulation, ratchet, geometry) are
+//! functions.
 
 use super::file::{BScale, RobotFile};
 use super::ParamError;

@@ -1,6 +1,9 @@
 //! Plots of a sweep: the wing speed against a swept key (the resonance curve when the drive
 //! frequency is swept), lift against power with lines of constant g/W, and heatmaps of two-key
 //! grids; each marks the sample points, the points that fail `--where` and the `--best` one.
+//!
+//! Long file: three sweep figures (curve, lift against power, heatmap) sharing the marks of
+//! samples, `--where` boundaries and the best point; split, the marks would be shared across files.
 
 use std::path::PathBuf;
 

@@ -11,6 +11,9 @@
 //! | engaged         | θ_con ↓ 0                 | release (θ_con never negative)      |
 //! | wing moving     | ω_wing ↓ 0                | stick                               |
 //! | stuck, engaged  | k_con·θ_con − τ_losses ↑ 0 | the spring breaks the wheel free    |
+//!
+//! Long file: the reduced model's right-hand side, its ratchet events and their location, and its
+//! run loop, which share the state layout and must change together.
 
 use super::dopri;
 use crate::laws::{CoilOutOfRange, Laws, RatchetState};

@@ -26,6 +26,9 @@
 //! balance (the ring's contact work, less the steel spring's pull and the change of the shaft's,
 //! links' and beam springs' energy), its friction part measured at the contacts. The engaged
 //! state is "a beam carries load", the transmitted torque the sum of the tips' torques.
+//!
+//! Long file: the step loop is one function by design (the order of springs, ratchet, contact
+//! measurement and sampling within a step is the physics); its helpers stay beside it.
 
 use super::contact::{ContactRatchet, Mechanism};
 use super::ratchet::RatchetLimit;

@@ -1,4 +1,7 @@
 //! Parameter sweeps: a full grid over robot-file keys, run in parallel, one CSV row per point.
+//!
+//! Long file: the grid, its run, and its CSV with shards and their merge — one format written and
+//! read back in one place.
 
 use super::{flatten_metrics, Runner};
 use crate::robot::{Robot, RobotError};
