@@ -250,8 +250,9 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
              other losses, and its backlash and backswing cost more stroke than that. The shipped \
              calibration (titanium_spring.stiffness, fitted with the ideal clutch) would have to \
              be redone with the contact ratchet to reach 47 rev/s: `spinwing calibrate --model \
-             rigid --set ratchet.kind=contact --fit drive.voltage_v=2.75:4 --target \
-             f_wing_rev_s=47.3` (README \"The contact ratchet\" has its result).",
+             rigid --set ratchet.kind=contact --fit drive.voltage_v=2.75:3.6 --target \
+             f_wing_rev_s=47.3` does not converge (README \"The contact ratchet\" has the voltage \
+             sweep that shows why).",
             p.p_ratchet_mw,
             100.0 * p.p_ratchet_mw / 6.0,
         );
