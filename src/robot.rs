@@ -242,6 +242,27 @@ impl Robot {
         }
     }
 
+    /// A note for a picture of the contact ratchet at `first_s` seconds and later (render,
+    /// snapshots, video, export): with `contact.start_s = 0` the contacts run from rest, seconds of
+    /// work per simulated second, where a warm start a few coil cycles before the first frame
+    /// shows the same mechanism for a fraction of it. `None` for other models and ratchets, an
+    /// explicit warm start, or a first frame within the first 0.2 s.
+    #[must_use]
+    pub fn contact_window_note(&self, model: ModelKind, first_s: f64) -> Option<String> {
+        let c = &self.file.contact;
+        let contact = self.file.ratchet.kind == crate::params::RatchetKind::Contact;
+        (model == ModelKind::Rigid && contact && c.start_s == 0.0 && first_s > 0.2).then(|| {
+            let start = first_s - 0.02;
+            let cycles = 20.0 * self.file.drive.frequency_hz / 2000.0;
+            format!(
+                "NOTE: the contact ratchet runs from rest to {first_s} s here (seconds of work per \
+                 simulated second); `--set contact.start_s={start:.3}` starts its contacts 20 ms \
+                 ({cycles:.0} coil cycles) before, from the ideal clutch's state, which spins the wings \
+                 faster than the contact ratchet's own steady state"
+            )
+        })
+    }
+
     /// The rigid step as a report says it: `5 µs`, or `10.9 µs (auto)`.
     fn rigid_step_text(&self) -> String {
         let us = self.rigid_settings().dt_ms * 1000.0;

@@ -211,3 +211,28 @@ fn many_shallow_teeth_approach_the_toothed_limit_of_the_same_catch_pitch() {
     assert!(r80 > 0.85, "{r80}");
     assert!(r80 > r20 + 0.15, "{r20} {r80}");
 }
+
+/// A picture of the contact ratchet late in a run from rest says how to warm-start it, with a
+/// start that the robot file accepts; nothing is said for a warm start, another model or ratchet,
+/// or an early frame.
+#[test]
+fn a_late_picture_from_rest_says_how_to_warm_start() {
+    use spinwing::trace::ModelKind;
+    let r = robot(&["ratchet.kind=contact"]);
+    let note = r
+        .contact_window_note(ModelKind::Rigid, 1.9)
+        .expect("a note at 1.9 s");
+    assert!(note.contains("contact.start_s=1.880"), "{note}");
+    let start = note.split("contact.start_s=").nth(1).unwrap();
+    let start = start.split('`').next().unwrap();
+    let warm = r
+        .with_overrides(&[
+            format!("contact.start_s={start}"),
+            "simulation.duration_s=1.901".into(),
+        ])
+        .expect("the suggested start is accepted");
+    assert_eq!(warm.contact_window_note(ModelKind::Rigid, 1.9), None);
+    assert_eq!(r.contact_window_note(ModelKind::Reduced, 1.9), None);
+    assert_eq!(r.contact_window_note(ModelKind::Rigid, 0.1), None);
+    assert_eq!(robot(&[]).contact_window_note(ModelKind::Rigid, 1.9), None);
+}

@@ -107,6 +107,9 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
     check_file(&a.out)?;
+    if let Some(note) = robot.contact_window_note(model, a.at) {
+        eprintln!("{note}");
+    }
     let trace = simulate(&robot, model)?;
     let t = a.at * 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
@@ -205,6 +208,10 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let robot = a.run.load(&[])?;
     robot.check(a.run.model())?;
     check_dir(&a.out)?;
+    let last_cycle_s = robot.file.simulation.duration_s - 2.0 / robot.file.drive.frequency_hz;
+    if let Some(note) = robot.contact_window_note(a.run.model(), last_cycle_s) {
+        eprintln!("{note}");
+    }
     let trace = simulate(&robot, a.run.model())?;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let layout = robot.geometry.clone();

@@ -98,6 +98,12 @@ fn trace_for(
 ) -> anyhow::Result<(Robot, Trace)> {
     let robot = robot_args.load(Some(to_s + 0.0005), &[])?;
     robot.check(model)?;
+    if let Some(note) = times
+        .first()
+        .and_then(|t| robot.contact_window_note(model, t / 1000.0))
+    {
+        eprintln!("{note}");
+    }
     let clock = video_clock(times, robot.file.simulation.sample_interval_ms());
     let pb = progress_bar(1000, &format!("{model}"));
     let trace = robot.simulate_sampled(model, clock, &mut |f| {
