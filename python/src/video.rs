@@ -95,6 +95,20 @@ pub fn video(
         job.duration_s(),
         true,
     )?])?;
+    run_robot.check(job.model).map_err(|e| errors::sim(&e))?;
+    // The CLI prints this note on stderr; Python says it as a warning.
+    if let Some(note) = times
+        .first()
+        .and_then(|t| run_robot.contact_window_note(job.model, t / 1000.0))
+    {
+        let text = std::ffi::CString::new(note).unwrap_or_default();
+        PyErr::warn(
+            py,
+            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+            &text,
+            1,
+        )?;
+    }
     let written = interrupt::run(py, move |stop| {
         job.render(&run_robot, &times, &mut |_| stop.check(), &mut |_, _| {
             !stop.requested()

@@ -78,6 +78,13 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let times = job.frame_times(&probe)?;
     ensure_parent(&a.out)?;
     let robot = a.robot.load(Some(job.duration_s()), &[])?;
+    robot.check(job.model)?;
+    if let Some(note) = times
+        .first()
+        .and_then(|t| robot.contact_window_note(job.model, t / 1000.0))
+    {
+        eprintln!("{note}");
+    }
     let sim_bar = progress_bar(1000, &format!("{}", job.model));
     let mut frame_bar = None;
     let written = job.render(
