@@ -45,3 +45,18 @@ def test_ctrl_c_stops_a_long_run():
     elapsed = time.perf_counter() - t0
     timer.join()
     assert elapsed < 3.0, elapsed
+
+
+def test_ctrl_c_stops_a_parallel_sweep():
+    """The sweep's points run on rayon's threads; Ctrl-C stops every one of them."""
+    robot = spinwing.Robot()
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        # 4 points of 30 s rigid runs: ~40 s of CPU on 2 cores.
+        spinwing.sweep(robot, vary={"drive.voltage_v": [2.5, 2.7, 2.9, 3.1]}, model="rigid",
+                       duration=30.0)
+    elapsed = time.perf_counter() - t0
+    timer.join()
+    assert elapsed < 3.0, elapsed
