@@ -213,7 +213,7 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         ),
         (
             "ratchet-debug",
-            "ratchet debug video: close-up with engaged/free tint beside live θ_con, engaged, θ_coil, f_wing",
+            "ratchet debug video: close-up with engaged/free tint beside live θ_con, engaged, θ_coil, ring − shaft, ratchet torque, f_wing (and per-beam tip forces with the contact ratchet)",
             VideoArgs { from: (end - 2.0 * period).max(0.0), to: end, slowmo: 300.0, debug: true, ..video_defaults(&cal) },
         ),
     ] {
