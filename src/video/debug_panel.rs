@@ -33,10 +33,13 @@ const ENGAGED: usize = 1;
 /// Index of the ring − shaft strip (drawn and read from the window's start).
 const RELATIVE: usize = 3;
 
+/// A curve: (time ms, value) points and its colour.
+type Curve = (Vec<(f64, f64)>, [u8; 4]);
+
 /// One strip: its name and curves (points in ms and the strip's unit, each with its colour).
 struct Strip {
     name: String,
-    curves: Vec<(Vec<(f64, f64)>, [u8; 4])>,
+    curves: Vec<Curve>,
 }
 
 /// The colour of beam `i` of `n` (blue → red around the shaft).
