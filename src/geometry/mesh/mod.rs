@@ -239,6 +239,49 @@ mod tests {
         }
     }
 
+    /// The ring and the shaft carry index marks of a contrasting material, proud of both faces
+    /// of their part, the ring's at 90° inside its solid band and the shaft's from the axis out.
+    #[test]
+    fn ring_and_shaft_carry_index_marks_proud_of_their_faces() {
+        let (g, s) = mesh();
+        for (part, mark, span, body) in [
+            (
+                Part::Ring,
+                Material::Glue,
+                g.ring.span,
+                Material::CarbonFibre,
+            ),
+            (
+                Part::Shaft,
+                Material::CarbonFibre,
+                g.shaft.span,
+                Material::Aluminium,
+            ),
+        ] {
+            let v = s.part_vertices(part);
+            let marks: Vec<&Vertex> = v.iter().filter(|x| x.material == mark as u32).collect();
+            assert!(!marks.is_empty(), "{part:?} has no index mark");
+            assert!(v.iter().any(|x| x.material == body as u32));
+            let zs = marks.iter().map(|x| x.position[2]);
+            let (lo, hi) = zs.fold((f32::MAX, f32::MIN), |(l, h), z| (l.min(z), h.max(z)));
+            let (z_top, z_bottom) = (z(mm(span.high)), z(mm(span.low)));
+            assert!(
+                lo < z_top && hi > z_bottom,
+                "{part:?}'s mark is not proud of both faces"
+            );
+            let c = marks.iter().fold(Vec2::ZERO, |a, x| {
+                a + Vec2::new(x.position[0], x.position[1])
+            }) / marks.len() as f32;
+            if part == Part::Ring {
+                let r = c.length();
+                assert!(r > mm(g.ring.profile.r_valley) && r < mm(g.ring.outer_radius));
+                assert!((c.y.atan2(c.x) - std::f32::consts::FRAC_PI_2).abs() < 0.01);
+            } else {
+                assert!(c.length() < mm(g.shaft.radius) && c.x > 0.0 && c.y.abs() < 1e-3);
+            }
+        }
+    }
+
     #[test]
     fn wing_span_is_twice_r() {
         let (_, s) = mesh();

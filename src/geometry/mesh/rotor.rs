@@ -68,5 +68,31 @@ pub(super) fn ring(b: &mut Builder, g: &PartGeometry) {
         &Shape::extrude_annulus(&inner, &outer, z(mm(s.high)), z(mm(s.low))),
         Material::CarbonFibre,
     );
+    // An index mark across the solid band at ring angle 90° (clear of the arms at 0° and 180°),
+    // standing proud of both faces, so a swing of the ring reads against the shaft's mark (20
+    // identical teeth show no orientation).
+    let (r0, r1) = (mm(p.r_valley) + INDEX_INSET_MM, ring_r - INDEX_INSET_MM);
+    let w = 2.0 * INDEX_HALF_WIDTH_MM;
+    b.rigid(
+        &Shape::bar(
+            [r0, r1],
+            [-w, w],
+            [
+                z(mm(s.high)) - INDEX_PROUD_MM,
+                z(mm(s.low)) + INDEX_PROUD_MM,
+            ],
+            1,
+        )
+        .transformed(Mat4::from_rotation_z(std::f32::consts::FRAC_PI_2)),
+        Material::Glue,
+    );
     b.end();
 }
+
+/// Half the width of the ring's and the shaft's index marks, mm (drawn only: seen at the
+/// ratchet close-up's scale).
+pub(super) const INDEX_HALF_WIDTH_MM: f32 = 0.07;
+/// How far an index mark stands proud of its part's faces, mm (so it is never z-fighting).
+pub(super) const INDEX_PROUD_MM: f32 = 0.02;
+/// How far an index mark stops short of its part's edges, mm.
+pub(super) const INDEX_INSET_MM: f32 = 0.05;

@@ -36,6 +36,19 @@ pub(super) fn shaft(b: &mut Builder, g: &PartGeometry) {
         &axial_cylinder(mm(s.radius), mm(s.span.low), mm(s.span.high), 64),
         Material::Aluminium,
     );
+    // An index mark from the axis to the rim at shaft angle 0, proud of both end faces: with
+    // the ring's, it shows the ring's swing relative to the shaft (slip and backswing).
+    let w = super::rotor::INDEX_HALF_WIDTH_MM;
+    let proud = super::rotor::INDEX_PROUD_MM;
+    b.rigid(
+        &Shape::bar(
+            [0.0, mm(s.radius) - super::rotor::INDEX_INSET_MM],
+            [-w, w],
+            [z(mm(s.span.high)) - proud, z(mm(s.span.low)) + proud],
+            1,
+        ),
+        Material::CarbonFibre,
+    );
     b.end();
 }
 
