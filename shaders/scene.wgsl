@@ -17,7 +17,9 @@ struct Globals {
     eye: vec4<f32>,
     angles: vec4<f32>,      // base, coil rotor, shaft, wings (rad)
     ratchet: vec4<f32>,     // r_hill, r_valley, teeth, steep share
-    beam: vec4<f32>,        // r_shaft, beam length, lean (rad), clearance
+    beam: vec4<f32>,        // r_shaft, beam length, lean (rad), pivot share 1 − γ
+    beam_count: vec4<f32>,  // x: number of beams
+    beam_deflection: array<vec4<f32>, 25>, // each beam's link turn from rest (rad), four a slot
     key_light: vec4<f32>,   // xyz direction towards the light, w intensity
     fill_light: vec4<f32>,
     rim_light: vec4<f32>,
@@ -58,35 +60,12 @@ fn rotate_z(p: vec2<f32>, a: f32) -> vec2<f32> {
     return vec2<f32>(c * p.x - s * p.y, s * p.x + c * p.y);
 }
 
-// The ring's inner radius at ring-frame angle phi: hill → valley across the steep face, then a
-// gentle slope back up to the next hill (mirrors RatchetProfile::radius_at).
-fn ring_radius(phi: f32) -> f32 {
-    let u = fract(phi * g.ratchet.z / TAU);
-    let steep = g.ratchet.w;
-    if u < steep {
-        return mix(g.ratchet.x, g.ratchet.y, u / steep);
-    }
-    return mix(g.ratchet.y, g.ratchet.x, (u - steep) / (1.0 - steep));
-}
-
-// How far (rad) a Kapton beam rooted at `root_angle` on the shaft must swing about its root so
-// its tip stays inside the ring's teeth: solves |R + rot(γ)·d| = r_target for γ ≥ 0.
-fn beam_swing(root_angle: f32) -> f32 {
-    let r_shaft = g.beam.x;
-    let len = g.beam.y;
-    let root = r_shaft * vec2<f32>(cos(root_angle), sin(root_angle));
-    let d = len * vec2<f32>(cos(root_angle + g.beam.z), sin(root_angle + g.beam.z));
-    let tip = root + d;
-    let tip_angle = atan2(tip.y, tip.x);
-    // The tip's angle seen from the ring: shaft frame → world → ring frame.
-    let phi_ring = tip_angle + g.angles.z - g.angles.y;
-    let r_target = ring_radius(phi_ring) - g.beam.w;
-    if length(tip) <= r_target {
-        return 0.0;
-    }
-    let k = (r_target * r_target - r_shaft * r_shaft - len * len) / (2.0 * r_shaft * len);
-    let psi0 = g.beam.z;
-    return max(acos(clamp(k, -1.0, 1.0)) - psi0, 0.0);
+// The deflection (rad) of the Kapton beam rooted at `root_angle` on the shaft: its
+// pseudo-rigid-body link's turn about its pivot, from the frame's table (beam i at i·2π/n).
+fn beam_turn(root_angle: f32) -> f32 {
+    let n = max(g.beam_count.x, 1.0);
+    let i = u32(round(root_angle / TAU * n)) % u32(n);
+    return g.beam_deflection[i / 4u][i % 4u];
 }
 
 @vertex
@@ -94,13 +73,16 @@ fn vs_main(v: VertexIn) -> VertexOut {
     let part = g.parts[min(v.part, 23u)];
     var p = v.position;
     var n = v.normal;
-    if v.deform.y > 0.5 {
-        // A ratchet beam: bend progressively from root (s = 0) to tip (s = 1).
+    if v.deform.y > 0.5 && v.deform.w > g.beam.w {
+        // A ratchet beam as its pseudo-rigid-body model (as the contact ratchet simulates it):
+        // straight from the root (s = 0) to the pivot at s = 1 − γ, the link beyond it turned
+        // about the pivot by the beam's deflection, so the tip is where its ball collider is.
         let root_angle = v.deform.z;
-        let root = g.beam.x * vec2<f32>(cos(root_angle), sin(root_angle));
-        let swing = beam_swing(root_angle) * v.deform.w;
-        p = vec3<f32>(root + rotate_z(p.xy - root, swing), p.z);
-        n = vec3<f32>(rotate_z(n.xy, swing), n.z);
+        let dir = vec2<f32>(cos(root_angle + g.beam.z), sin(root_angle + g.beam.z));
+        let pivot = g.beam.x * vec2<f32>(cos(root_angle), sin(root_angle)) + g.beam.w * g.beam.y * dir;
+        let turn = beam_turn(root_angle);
+        p = vec3<f32>(pivot + rotate_z(p.xy - pivot, turn), p.z);
+        n = vec3<f32>(rotate_z(n.xy, turn), n.z);
     }
     let a = mix(body_angle(part.info.x), body_angle(part.info.y), v.deform.x);
     p = vec3<f32>(rotate_z(p.xy, a), p.z + part.info.z);

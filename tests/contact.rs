@@ -236,3 +236,63 @@ fn a_late_picture_from_rest_says_how_to_warm_start() {
     assert_eq!(r.contact_window_note(ModelKind::Rigid, 0.1), None);
     assert_eq!(robot(&[]).contact_window_note(ModelKind::Rigid, 1.9), None);
 }
+
+/// The deepest any drawn beam reaches into the ring's teeth over `run` (mm; < 0 inside), each
+/// beam drawn as the renderer draws it (its pseudo-rigid-body centre line, `BeamGeometry::
+/// centre_line`) at the deflection `deflection(sample index, beam)`.
+fn deepest_beam_point(
+    r: &Robot,
+    run: &spinwing::rigid::RigidRun,
+    from_ms: f64,
+    deflection: &dyn Fn(usize, u32) -> f64,
+) -> f64 {
+    let g = &r.geometry;
+    let mut deepest = f64::INFINITY;
+    for (k, s) in run
+        .trace
+        .samples
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.t >= from_ms)
+    {
+        let turn = glam::DVec2::from_angle(-(s.theta_coil - s.theta_shaft));
+        for i in 0..g.beams.count {
+            for p in g.beams.centre_line(i, deflection(k, i), 24) {
+                deepest = deepest.min(g.ring.profile.signed_distance(turn.rotate(p)));
+            }
+        }
+    }
+    deepest
+}
+
+/// No beam is drawn through a tooth: with the contact ratchet's simulated poses, and with the
+/// poses the renderer gives the joint-limit ratchets (pressed just clear of the teeth), every
+/// point of every drawn beam stays out of the teeth but for at most its tip ball's radius (the
+/// drawn centre line ends at the ball's centre), at every sample.
+#[test]
+fn no_beam_is_drawn_through_a_tooth() {
+    let (_, run) = from_rest();
+    let r = robot(&["ratchet.kind=contact", "simulation.duration_s=0.5"]);
+    let c = run.trace.contact.as_ref().expect("contact channels");
+    let tip = r.geometry.beams.tip_radius;
+    let d = deepest_beam_point(&r, run, 0.0, &|k, i| {
+        f64::from(c.beams_of(k)[i as usize].deflection)
+    });
+    println!("contact: deepest drawn beam point {d:.4} mm (tip radius {tip} mm)");
+    assert!(d >= -tip, "a simulated beam is drawn {d} mm into a tooth");
+    // The ideal clutch, whose beams are not simulated: the renderer's rule.
+    let r = robot(&["simulation.duration_s=0.3"]);
+    let (_, run) = rigid(&r);
+    let g = &r.geometry;
+    let samples = &run.trace.samples;
+    let d = deepest_beam_point(&r, &run, 0.0, &|k, i| {
+        let s = &samples[k];
+        g.clear_deflection(i, s.theta_coil - s.theta_shaft)
+            .unwrap_or(0.0)
+    });
+    println!("ideal: deepest drawn beam point {d:.4} mm");
+    assert!(
+        d >= -tip,
+        "a beam posed by clear_deflection is drawn {d} mm into a tooth"
+    );
+}

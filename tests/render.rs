@@ -50,6 +50,7 @@ fn sample(engaged: bool) -> Sample {
 
 fn frame(r: &Renderer, preset: CameraPreset, engaged: bool, overlay: Overlay) -> Frame {
     Frame {
+        beams: None,
         sample: sample(engaged),
         view: preset.view(r.geometry()),
         overlay,
@@ -290,6 +291,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
     let mut narrow = renderer(100, 60);
     let a = narrow
         .render(&Frame {
+            beams: None,
             sample: sample(true),
             view: view(&narrow),
             overlay: Overlay::default(),
@@ -298,6 +300,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
     let mut wide = renderer(128, 60);
     let b = wide
         .render(&Frame {
+            beams: None,
             sample: sample(true),
             view: view(&wide),
             overlay: Overlay::default(),
@@ -341,6 +344,7 @@ fn render_stream_delivers_every_frame_in_order() {
     let frames: Vec<Frame> = views
         .iter()
         .map(|v| Frame {
+            beams: None,
             sample: sample(true),
             view: v.clone(),
             overlay: Overlay::default(),
@@ -443,6 +447,7 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
     let view = CameraPreset::Hero.view(r.geometry());
     let mut at = |s: Sample| {
         r.render(&Frame {
+            beams: None,
             sample: s,
             view: view.clone(),
             overlay: Overlay::default(),
@@ -508,4 +513,185 @@ fn render_geometry_keys_are_range_checked() {
         let e = Robot::load("calibrated", &[set.to_string()]).expect_err(set);
         assert!(e.to_string().contains(key), "{set}: {e}");
     }
+}
+
+/// Beam pixels lying over the ring's teeth deeper than a tip ball's radius (plus the edge's
+/// blur), in a straight-down view of the beams alone with the ring turned `ring_deg` from the
+/// shaft; and how many beam pixels there are.
+fn beam_pixels_in_teeth(
+    r: &mut Renderer,
+    ring_deg: f64,
+    beams: Option<Vec<f32>>,
+) -> (usize, usize) {
+    use glam::{DVec2, Vec3};
+    use spinwing::geometry::{Part, PartGeometry};
+    use spinwing::render::{project_to_pixel, Camera};
+    let g = r.geometry().clone();
+    let z = PartGeometry::z(g.beams.center) as f32;
+    let target = Vec3::new(0.0, 0.0, z);
+    let camera = Camera {
+        eye: target + Vec3::new(0.0, 0.0, -9.0),
+        target,
+        up: Vec3::Y,
+        fov_y_deg: 30.0,
+    };
+    let view = View {
+        camera,
+        hidden: Part::ALL
+            .into_iter()
+            .filter(|p| *p != Part::KaptonBeams)
+            .collect(),
+        explode: false,
+        labels: false,
+        spin_arrow: false,
+    };
+    let sample = Sample {
+        theta_coil: ring_deg.to_radians(),
+        ..Sample::default()
+    };
+    let (w, h) = (480_u32, 480_u32);
+    let img = r
+        .render(&Frame {
+            sample,
+            beams,
+            view: view.clone(),
+            overlay: Overlay::default(),
+        })
+        .expect("renders");
+    // Kapton's amber against the blue-grey background.
+    let is_beam = |x: f32, y: f32| {
+        let (x, y) = (x.round() as i64, y.round() as i64);
+        (0..i64::from(w)).contains(&x)
+            && (0..i64::from(h)).contains(&y)
+            && img.get_pixel(x as u32, y as u32).0[0] as i32
+                - img.get_pixel(x as u32, y as u32).0[2] as i32
+                > 60
+    };
+    let beam_pixels = img
+        .pixels()
+        .filter(|p| i32::from(p.0[0]) - i32::from(p.0[2]) > 60)
+        .count();
+    let clip = camera.clip_from_world(w as f32 / h as f32);
+    let mm_per_px = 2.0 * 9.0 * (15f64).to_radians().tan() / f64::from(h);
+    let margin = g.beams.tip_radius + 3.0 * mm_per_px;
+    let ring_turn = DVec2::from_angle(-ring_deg.to_radians());
+    let r_out = g.ring.outer_radius;
+    let mut inside = 0;
+    let n = 400;
+    for i in 0..n {
+        for j in 0..n {
+            let p = DVec2::new(
+                -r_out + 2.0 * r_out * f64::from(i) / f64::from(n - 1),
+                -r_out + 2.0 * r_out * f64::from(j) / f64::from(n - 1),
+            );
+            if p.length() > r_out || g.ring.profile.signed_distance(ring_turn.rotate(p)) > -margin {
+                continue;
+            }
+            let world = PartGeometry::point(p.length(), p.y.atan2(p.x), g.beams.center).as_vec3();
+            if let Some((x, y)) = project_to_pixel(&clip, world, w as f32, h as f32) {
+                if is_beam(x, y) {
+                    inside += 1;
+                }
+            }
+        }
+    }
+    (inside, beam_pixels)
+}
+
+/// No beam is drawn through a tooth, by the pixels: the beams alone, seen along the axis, cover
+/// no point that lies deeper in the teeth than a tip ball's radius — with the ring at rest, part
+/// way up a slope and at the next catch, and with a contact run's simulated poses. The same check
+/// finds beams left straight at rest with the ring half a pitch on (so it can fail).
+#[test]
+fn render_no_beam_is_drawn_through_a_tooth() {
+    let mut r = renderer(480, 480);
+    let pitch = 360.0 / f64::from(r.geometry().ring.profile.teeth);
+    for share in [0.0, 0.2, 0.45, 0.7, 0.95, -0.3] {
+        let (inside, beams) = beam_pixels_in_teeth(&mut r, share * pitch, None);
+        assert!(
+            beams > 200,
+            "only {beams} beam pixels at {share} of a pitch"
+        );
+        assert_eq!(
+            inside, 0,
+            "{inside} beam pixels inside the teeth at {share} of a pitch"
+        );
+    }
+    let n = r.geometry().beams.count as usize;
+    let (inside, _) = beam_pixels_in_teeth(&mut r, 0.5 * pitch, Some(vec![0.0; n]));
+    assert!(
+        inside > 20,
+        "straight beams half a pitch on show only {inside} pixels in the teeth"
+    );
+    // A contact run's own poses, mid-catch.
+    let (trace, k) = contact_mid_catch();
+    let c = trace.contact.as_ref().unwrap();
+    let s = &trace.samples[*k];
+    let beams: Vec<f32> = c.beams_of(*k).iter().map(|b| b.deflection).collect();
+    // Draw that pose with the shaft at 0 (the check above turns only the ring).
+    let rel = (s.theta_coil - s.theta_shaft).to_degrees();
+    let (inside, count) = beam_pixels_in_teeth(&mut r, rel, Some(beams));
+    assert!(count > 200);
+    assert_eq!(
+        inside, 0,
+        "{inside} pixels of simulated beams inside the teeth"
+    );
+}
+
+/// 0.1 s of the contact ratchet from rest, and its last sample with the most beams loaded
+/// (mid-catch, the drive stroke of the last coil cycle).
+fn contact_mid_catch() -> &'static (spinwing::trace::Trace, usize) {
+    static RUN: std::sync::OnceLock<(spinwing::trace::Trace, usize)> = std::sync::OnceLock::new();
+    RUN.get_or_init(|| {
+        let robot = Robot::load(
+            "calibrated",
+            &[
+                "ratchet.kind=contact".into(),
+                "simulation.duration_s=0.1".into(),
+            ],
+        )
+        .unwrap();
+        let trace = robot
+            .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+            .unwrap();
+        let c = trace.contact.as_ref().unwrap();
+        let last_cycle = trace.samples.last().unwrap().t - trace.coil_period_ms();
+        let k = (0..trace.samples.len())
+            .filter(|&k| trace.samples[k].t >= last_cycle)
+            .max_by(|&a, &b| {
+                c.samples[a]
+                    .loaded_beams
+                    .total_cmp(&c.samples[b].loaded_beams)
+            })
+            .unwrap();
+        assert!(
+            c.samples[k].loaded_beams >= 1.0,
+            "no beam is loaded in the last cycle"
+        );
+        (trace, k)
+    })
+}
+
+/// The contact ratchet's close-up mid-catch, beams in their simulated poses, against its golden.
+#[test]
+fn render_golden_contact_mid_catch() {
+    let (trace, k) = contact_mid_catch();
+    let r = renderer(640, 360);
+    let t = trace.samples[*k].t;
+    let frame = Frame::of_trace(
+        trace,
+        t,
+        CameraPreset::Ratchet.view(r.geometry()),
+        Overlay {
+            engagement: true,
+            ..Overlay::default()
+        },
+    );
+    assert!(
+        frame.beams.is_some(),
+        "a contact trace gives the frame its beams"
+    );
+    let mut r = r;
+    let img = r.render(&frame).expect("renders");
+    check_golden("contact-mid-catch", &img);
 }

@@ -123,11 +123,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         Overlay::default()
     };
     let camera = CameraPreset::from(a.camera);
-    let frame = Frame {
-        sample: trace.at(t),
-        view: camera.view(renderer.geometry()),
-        overlay,
-    };
+    let frame = Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay);
     let img = renderer.render(&frame).context("rendering")?;
     ensure_parent(&a.out)?;
     write_png(&a.out, &img)?;
@@ -222,10 +218,8 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let t_hero = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 30f64.to_radians());
     let t_side = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 0.0);
     let timeline = |t: f64| Some(Timeline::from_trace(&trace, t0 - 0.5 * p, t0 + 1.5 * p, t));
-    let still = |camera: CameraPreset, t: f64, overlay: Overlay| Frame {
-        sample: trace.at(t),
-        view: camera.view(&layout),
-        overlay,
+    let still = |camera: CameraPreset, t: f64, overlay: Overlay| {
+        Frame::of_trace(&trace, t, camera.view(&layout), overlay)
     };
     let caption = |s: &str| Overlay {
         caption: Some(s.to_string()),

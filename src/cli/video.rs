@@ -174,7 +174,6 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let pb = progress_bar(times.len() as u64, "render");
     let show_overlay = a.overlay || a.debug;
     let frames = times.iter().map(|&t| {
-        let sample = trace.at(t);
         let overlay = if show_overlay {
             Overlay {
                 timeline: (!a.debug).then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)),
@@ -183,11 +182,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         } else {
             Overlay::default()
         };
-        Frame {
-            sample,
-            view: view.clone(),
-            overlay,
-        }
+        Frame::of_trace(&trace, t, view.clone(), overlay)
     });
     renderer
         .render_stream(frames, |i, img| {

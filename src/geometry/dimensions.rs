@@ -199,6 +199,24 @@ impl BeamGeometry {
             + glam::DVec2::from_angle(self.rest_direction(i) + deflection) * self.link_length()
     }
 
+    /// Points along beam `i`'s centre line as it is drawn with its link turned `deflection`
+    /// (rad): straight from the root to the pivot, then the link to the tip's centre — the
+    /// pseudo-rigid-body pose the contact ratchet simulates and the shader draws; `n` ≥ 2 points
+    /// on the link. In the shaft's plane, mm.
+    #[must_use]
+    pub fn centre_line(&self, i: u32, deflection: f64, n: u32) -> Vec<glam::DVec2> {
+        let (root, pivot) = (self.root(i), self.pivot(i));
+        let n = n.max(2);
+        std::iter::once(root)
+            .chain((0..n).map(|k| {
+                let u = f64::from(k) / f64::from(n - 1);
+                pivot
+                    + glam::DVec2::from_angle(self.rest_direction(i) + deflection)
+                        * (u * self.link_length())
+            }))
+            .collect()
+    }
+
     /// The sense in which a deflection pulls a tip towards the axis (−1 or +1: the lean's sign).
     #[must_use]
     pub fn inward(&self) -> f64 {

@@ -4,7 +4,7 @@
 use super::adapter::Backend;
 use super::camera::View;
 use super::canvas::Timeline;
-use crate::trace::Sample;
+use crate::trace::{Sample, Trace};
 
 /// What the renderer is asked for once.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,10 +61,31 @@ impl Overlay {
 pub struct Frame {
     /// The state (angles and channels) to draw.
     pub sample: Sample,
+    /// Each Kapton beam's deflection, rad (its pseudo-rigid-body link turned about its pivot,
+    /// positive in +θ): the contact ratchet's simulated poses. `None` draws each beam pressed
+    /// just clear of the teeth at the sample's ring–shaft angle
+    /// ([`crate::geometry::PartGeometry::clear_deflection`]), the pose of the joint-limit
+    /// ratchets, whose beams are not simulated.
+    pub beams: Option<Vec<f32>>,
     /// From where, with what hidden or exploded.
     pub view: View,
     /// Debug overlays.
     pub overlay: Overlay,
+}
+
+impl Frame {
+    /// The frame of `trace` at `t` ms: its sample and, with the contact ratchet, its beams.
+    #[must_use]
+    pub fn of_trace(trace: &Trace, t: f64, view: View, overlay: Overlay) -> Self {
+        Self {
+            sample: trace.at(t),
+            beams: trace
+                .beams_at(t)
+                .map(|b| b.iter().map(|x| x.deflection).collect()),
+            view,
+            overlay,
+        }
+    }
 }
 
 /// The tint of an engaged ratchet (linear RGB) — tests look for it.

@@ -7,7 +7,8 @@
 //! let robot = spinwing::robot::Robot::load("calibrated", &[]).unwrap();
 //! let mut renderer = Renderer::new(&robot, &RenderOptions::default()).unwrap();
 //! let frame = Frame {
-//!     sample: Default::default(), // a trace's `Trace::at(t)`
+//!     sample: Default::default(), // a trace's `Trace::at(t)`; `Frame::of_trace` fills both
+//!     beams: None,                // the contact ratchet's beam deflections, if simulated
 //!     view: CameraPreset::Ratchet.view(renderer.geometry()),
 //!     overlay: Overlay::all(),
 //! };

@@ -437,6 +437,7 @@ impl Renderer {
             }
             Frame {
                 sample,
+                beams: None,
                 view: view.clone(),
                 overlay,
             }

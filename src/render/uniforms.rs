@@ -19,6 +19,8 @@ pub(super) struct Globals {
     angles: [f32; 4],
     ratchet: [f32; 4],
     beam: [f32; 4],
+    beam_count: [f32; 4],
+    beam_deflection: [[f32; 4]; MAX_BEAMS / 4],
     key_light: [f32; 4],
     fill_light: [f32; 4],
     rim_light: [f32; 4],
@@ -27,6 +29,11 @@ pub(super) struct Globals {
     materials: [[f32; 4]; 2 * Material::COUNT],
     parts: [[f32; 4]; 2 * MAX_PARTS],
 }
+
+/// Size of the shader's beam-deflection table (four to a slot; ≥ the largest `ratchet.beams`
+/// the robot file accepts).
+pub(super) const MAX_BEAMS: usize = 100;
+const _: () = assert!(MAX_BEAMS.is_multiple_of(4));
 
 /// Size of the shader's part table (≥ [`Part::COUNT`]).
 pub(super) const MAX_PARTS: usize = 24;
@@ -119,8 +126,10 @@ impl Renderer {
                 k.root_radius as f32,
                 k.length as f32,
                 k.lean as f32,
-                k.clearance as f32,
+                (1.0 - k.prbm_gamma) as f32,
             ],
+            beam_count: [k.count.min(MAX_BEAMS as u32) as f32, 0.0, 0.0, 0.0],
+            beam_deflection: self.beam_table(frame),
             key_light: light(-0.55 * right + 0.75 * up + 0.6 * back, 2.2),
             fill_light: light(0.85 * right + 0.05 * up + 0.5 * back, 0.9),
             rim_light: light(0.2 * right + 0.6 * up - 0.9 * back, 1.6),
@@ -129,6 +138,27 @@ impl Renderer {
             materials: material_table(),
             parts,
         }
+    }
+}
+
+impl Renderer {
+    /// Each beam's deflection for `frame`, four to a slot: the frame's simulated poses where it
+    /// has one per beam, else each beam pressed just clear of the teeth at the sample's ring–shaft
+    /// angle (at rest where no bend clears them).
+    fn beam_table(&self, frame: &Frame) -> [[f32; 4]; MAX_BEAMS / 4] {
+        let g = &self.geometry;
+        let n = (g.beams.count as usize).min(MAX_BEAMS);
+        let s = &frame.sample;
+        let mut t = [[0.0; 4]; MAX_BEAMS / 4];
+        for i in 0..n {
+            t[i / 4][i % 4] = match &frame.beams {
+                Some(b) if b.len() == g.beams.count as usize => b[i],
+                _ => g
+                    .clear_deflection(i as u32, s.theta_coil - s.theta_shaft)
+                    .unwrap_or(0.0) as f32,
+            };
+        }
+        t
     }
 }
 
@@ -175,7 +205,7 @@ mod tests {
         //! The uniform block is copied byte for byte into the shader's `Globals`: every member's
         //! offset, every array's length and the total size must agree, as naga lays the WGSL out.
         let (fields, span) = wgsl_globals();
-        let rust: [(&str, usize, Option<usize>); 12] = [
+        let rust: [(&str, usize, Option<usize>); 14] = [
             (
                 "clip_from_world",
                 offset_of!(Globals, clip_from_world),
@@ -185,6 +215,12 @@ mod tests {
             ("angles", offset_of!(Globals, angles), None),
             ("ratchet", offset_of!(Globals, ratchet), None),
             ("beam", offset_of!(Globals, beam), None),
+            ("beam_count", offset_of!(Globals, beam_count), None),
+            (
+                "beam_deflection",
+                offset_of!(Globals, beam_deflection),
+                Some(MAX_BEAMS / 4),
+            ),
             ("key_light", offset_of!(Globals, key_light), None),
             ("fill_light", offset_of!(Globals, fill_light), None),
             ("rim_light", offset_of!(Globals, rim_light), None),
