@@ -126,11 +126,7 @@ pub fn render<'py>(
         } else {
             Overlay::default()
         };
-        let frame = Frame {
-            sample: trace.at(t),
-            view: camera.view(renderer.geometry()),
-            overlay,
-        };
+        let frame = Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay);
         renderer.render(&frame)
     })?
     .map_err(|e| errors::render(&e))?;

@@ -180,7 +180,6 @@ impl VideoJob {
         let mut stream = StreamSink::spawn(sink, 3);
         let show_overlay = self.overlay || self.debug;
         let frames = times.iter().map(|&t| {
-            let sample = trace.at(t);
             let overlay = if show_overlay {
                 Overlay {
                     timeline: (!self.debug)
@@ -190,11 +189,7 @@ impl VideoJob {
             } else {
                 Overlay::default()
             };
-            Frame {
-                sample,
-                view: view.clone(),
-                overlay,
-            }
+            Frame::of_trace(&trace, t, view.clone(), overlay)
         });
         let mut stopped = false;
         renderer
