@@ -521,7 +521,7 @@ fn render_geometry_keys_are_range_checked() {
 fn beam_pixels_in_teeth(
     r: &mut Renderer,
     ring_deg: f64,
-    beams: Option<Vec<f32>>,
+    beams: Option<Vec<spinwing::trace::BeamSample>>,
 ) -> (usize, usize) {
     use glam::{DVec2, Vec3};
     use spinwing::geometry::{Part, PartGeometry};
@@ -618,7 +618,7 @@ fn render_no_beam_is_drawn_through_a_tooth() {
         );
     }
     let n = r.geometry().beams.count as usize;
-    let (inside, _) = beam_pixels_in_teeth(&mut r, 0.5 * pitch, Some(vec![0.0; n]));
+    let (inside, _) = beam_pixels_in_teeth(&mut r, 0.5 * pitch, Some(vec![Default::default(); n]));
     assert!(
         inside > 20,
         "straight beams half a pitch on show only {inside} pixels in the teeth"
@@ -627,7 +627,7 @@ fn render_no_beam_is_drawn_through_a_tooth() {
     let (trace, k) = contact_mid_catch();
     let c = trace.contact.as_ref().unwrap();
     let s = &trace.samples[*k];
-    let beams: Vec<f32> = c.beams_of(*k).iter().map(|b| b.deflection).collect();
+    let beams = c.beams_of(*k).to_vec();
     // Draw that pose with the shaft at 0 (the check above turns only the ring).
     let rel = (s.theta_coil - s.theta_shaft).to_degrees();
     let (inside, count) = beam_pixels_in_teeth(&mut r, rel, Some(beams));
@@ -694,4 +694,47 @@ fn render_golden_contact_mid_catch() {
     let mut r = r;
     let img = r.render(&frame).expect("renders");
     check_golden("contact-mid-catch", &img);
+}
+
+/// With the ratchet overlay, tips in contact get a dot and a force arrow (and the key says how
+/// many): the same frame with its tips marked out of contact differs only by them.
+#[test]
+fn render_tip_force_arrows_mark_the_tips_in_contact() {
+    let (trace, k) = contact_mid_catch();
+    let mut r = renderer(640, 360);
+    let frame = Frame::of_trace(
+        trace,
+        trace.samples[*k].t,
+        CameraPreset::Ratchet.view(r.geometry()),
+        Overlay {
+            engagement: true,
+            ..Overlay::default()
+        },
+    );
+    let touching = frame
+        .beams
+        .as_ref()
+        .unwrap()
+        .iter()
+        .filter(|b| b.contact > 0.5)
+        .count();
+    assert!(touching >= 1);
+    let with = r.render(&frame).expect("renders");
+    let mut apart = frame.clone();
+    for b in apart.beams.as_mut().unwrap() {
+        b.contact = 0.0;
+    }
+    let without = r.render(&apart).expect("renders");
+    let differ = with
+        .pixels()
+        .zip(without.pixels())
+        .filter(|(a, b)| a.0 != b.0)
+        .count();
+    assert!(
+        differ > 40 * touching,
+        "{touching} tips in contact change only {differ} pixels"
+    );
+    // The beams' poses are the same: the two renders differ by the 2-D marks alone, so the
+    // change is confined to a small share of the image.
+    assert!(differ < with.pixels().len() / 10, "{differ} pixels changed");
 }

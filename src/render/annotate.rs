@@ -12,6 +12,12 @@ use super::readback::Readback;
 use super::renderer::Renderer;
 use crate::geometry::Part;
 
+/// The tip force drawn at full length and in full red, mN (drawing scale, chosen: the paper's
+/// design carries ≈ 5 mN a tip on average, peaks reach ≈ 20–40 mN).
+pub const TIP_FORCE_FULL_SCALE_MN: f32 = 20.0;
+/// Tip forces below this are not drawn, mN (chosen: a resting contact's noise).
+const TIP_FORCE_MIN_MN: f32 = 0.05;
+
 impl Renderer {
     /// Puts the background under the robot and draws the 2-D overlays (CPU only).
     pub(super) fn post_process(&self, r: Readback) -> Result<RgbaImage, RenderError> {
@@ -34,6 +40,9 @@ impl Renderer {
         }
         if frame.view.spin_arrow {
             self.draw_spin_arrow(img, frame, px);
+        }
+        if frame.overlay.engagement {
+            self.draw_tip_forces(img, frame, px);
         }
         if frame.overlay.hud {
             canvas::text_panel(
@@ -116,6 +125,89 @@ impl Renderer {
             [255, 255, 255, 255],
             &limit,
         );
+    }
+
+    /// With the contact ratchet's beams: a dot at each tip in contact and an arrow along the
+    /// contact force on it, its length and colour by magnitude (blue → red at
+    /// [`TIP_FORCE_FULL_SCALE_MN`]), with a key at the bottom left.
+    fn draw_tip_forces(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
+        let Some(beams) = &frame.beams else {
+            return;
+        };
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let k = &self.geometry.beams;
+        let z = -(k.center as f32);
+        let shaft = Self::body_angles(&frame.sample)[2];
+        let turn = glam::Vec2::from_angle(shaft);
+        let mut shown = 0;
+        for (i, b) in beams.iter().enumerate().take(k.count as usize) {
+            let f = b.force_mn() as f32;
+            if b.contact < 0.5 || f < TIP_FORCE_MIN_MN {
+                continue;
+            }
+            let tip = turn.rotate(k.tip(i as u32, f64::from(b.deflection)).as_vec2());
+            let Some(a) = project_to_pixel(&clip_from_world, tip.extend(z), w, h) else {
+                continue;
+            };
+            // The arrow's direction on screen: project a point a little along the force.
+            let dir = glam::Vec2::new(b.force[0], b.force[1]) / f;
+            let Some(b2) = project_to_pixel(&clip_from_world, (tip + 0.05 * dir).extend(z), w, h)
+            else {
+                continue;
+            };
+            let d = glam::Vec2::new(b2.0 - a.0, b2.1 - a.1).normalize_or_zero();
+            let share = (f / TIP_FORCE_FULL_SCALE_MN).min(1.0);
+            let c = canvas::deflection_color(share);
+            let srgb = c.map(|v| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0) as u8);
+            let color = [srgb[0], srgb[1], srgb[2], 255];
+            let len = px * (0.8 + 3.2 * share);
+            let end = (a.0 + d.x * len, a.1 + d.y * len);
+            for o in [-1.0, 0.0, 1.0] {
+                let n = (-d.y * o * 0.5, d.x * o * 0.5);
+                canvas::draw_line(
+                    img,
+                    (a.0 + n.0, a.1 + n.1),
+                    (end.0 + n.0, end.1 + n.1),
+                    color,
+                );
+            }
+            let head = px * 0.45;
+            for s in [-1.0_f32, 1.0] {
+                let (c, sn) = (0.5_f32.cos(), 0.5_f32.sin() * s);
+                let back = (-(d.x * c - d.y * sn), -(d.x * sn + d.y * c));
+                canvas::draw_line(
+                    img,
+                    end,
+                    (end.0 + back.0 * head, end.1 + back.1 * head),
+                    color,
+                );
+            }
+            let dot = (px * 0.25).max(2.0) as i32;
+            canvas::fill_rect(
+                img,
+                a.0 as i32 - dot / 2,
+                a.1 as i32 - dot / 2,
+                dot,
+                dot,
+                [255, 255, 255, 255],
+            );
+            shown += 1;
+        }
+        if shown > 0 {
+            let text = format!(
+                "tip forces: {shown} in contact, arrow blue 0 → red ≥ {TIP_FORCE_FULL_SCALE_MN} mN"
+            );
+            let small = px * 0.75;
+            // Above the timeline strip where there is one (the spring key's rule).
+            let above = if frame.overlay.timeline.is_some() {
+                (h * 0.12).clamp(24.0, 90.0)
+            } else {
+                0.0
+            };
+            canvas::text_panel(img, px * 0.5, h - above - small * 2.6, small, &[text]);
+        }
     }
 
     /// Draws an arc with an arrowhead at 0.6 R, from just ahead of the first wing

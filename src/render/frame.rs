@@ -4,7 +4,7 @@
 use super::adapter::Backend;
 use super::camera::View;
 use super::canvas::Timeline;
-use crate::trace::{Sample, Trace};
+use crate::trace::{BeamSample, Sample, Trace};
 
 /// What the renderer is asked for once.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -61,12 +61,13 @@ impl Overlay {
 pub struct Frame {
     /// The state (angles and channels) to draw.
     pub sample: Sample,
-    /// Each Kapton beam's deflection, rad (its pseudo-rigid-body link turned about its pivot,
-    /// positive in +θ): the contact ratchet's simulated poses. `None` draws each beam pressed
+    /// Each Kapton beam's simulated state (the contact ratchet's): its deflection (rad, the
+    /// pseudo-rigid-body link turned about its pivot, positive in +θ) poses it, and the tip's
+    /// contact force is drawn as an arrow with the ratchet overlays. `None` draws each beam pressed
     /// just clear of the teeth at the sample's ring–shaft angle
     /// ([`crate::geometry::PartGeometry::clear_deflection`]), the pose of the joint-limit
     /// ratchets, whose beams are not simulated.
-    pub beams: Option<Vec<f32>>,
+    pub beams: Option<Vec<BeamSample>>,
     /// From where, with what hidden or exploded.
     pub view: View,
     /// Debug overlays.
@@ -79,9 +80,7 @@ impl Frame {
     pub fn of_trace(trace: &Trace, t: f64, view: View, overlay: Overlay) -> Self {
         Self {
             sample: trace.at(t),
-            beams: trace
-                .beams_at(t)
-                .map(|b| b.iter().map(|x| x.deflection).collect()),
+            beams: trace.beams_at(t),
             view,
             overlay,
         }

@@ -152,7 +152,7 @@ impl Renderer {
         let mut t = [[0.0; 4]; MAX_BEAMS / 4];
         for i in 0..n {
             t[i / 4][i % 4] = match &frame.beams {
-                Some(b) if b.len() == g.beams.count as usize => b[i],
+                Some(b) if b.len() == g.beams.count as usize => b[i].deflection,
                 _ => g
                     .clear_deflection(i as u32, s.theta_coil - s.theta_shaft)
                     .unwrap_or(0.0) as f32,
