@@ -176,6 +176,7 @@ fn demo_writes_every_file_its_index_lists() {
         "video/slowmo",
         "video/strobe-spinup",
         "video/ratchet-debug",
+        "video/contact-cycle",
         "compare/compare.md",
         "snapshots/cycle-sheet.png",
         "plots/fig5-dynamics.png",

@@ -216,6 +216,30 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
             "ratchet debug video: close-up with engaged/free tint beside live θ_con, engaged, θ_coil, ring − shaft, ratchet torque, f_wing (and per-beam tip forces with the contact ratchet)",
             VideoArgs { from: (end - 2.0 * period).max(0.0), to: end, slowmo: 300.0, debug: true, ..video_defaults(&cal) },
         ),
+        (
+            "contact-cycle",
+            "the contact ratchet (rigid model, beams as simulated) through its last coil cycle at 250× slow motion: close-up with tip-force arrows beside the strips, per-beam tip forces included; the contacts start 20 ms before from the ideal clutch's state",
+            VideoArgs {
+                robot: RobotArgs {
+                    robot: cal.robot.clone(),
+                    set: [
+                        cal.set.clone(),
+                        vec![
+                            "ratchet.kind=contact".into(),
+                            format!("contact.start_s={}", (end - period - 0.02).max(0.0)),
+                        ],
+                    ]
+                    .concat(),
+                },
+                model: ModelArg::Rigid,
+                camera: CameraArg::Ratchet,
+                from: (end - period).max(0.0),
+                to: end,
+                slowmo: 250.0,
+                debug: true,
+                ..video_defaults(&cal)
+            },
+        ),
     ] {
         eprintln!("[demo] video: {what} …");
         let w = super::video::render_video(&VideoArgs { out: a.out.join("video").join(name), ..args })?;
