@@ -26,7 +26,7 @@
 //! Units: mm, mg, ms, rad (mN, µN·m, µJ). Spin axis +z; the ring drives the shaft when it turns
 //! +θ relative to it.
 //!
-//! The mechanism's numbers and the refused settings are in [`mechanism`].
+//! The mechanism's numbers and the refused settings are in `mechanism.rs`.
 
 mod measure;
 mod mechanism;
