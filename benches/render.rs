@@ -1,9 +1,10 @@
-//! Rendering throughput: the full robot at 1280×720 with 4× MSAA, including readback and PNG
-//! encoding, through the double-buffered frame stream with PNG encoding on a worker thread.
+//! Rendering throughput: the full robot at 1280×720 with 4× MSAA and the key light's shadow map,
+//! including readback and PNG encoding, through the double-buffered frame stream with PNG
+//! encoding on a worker thread; and a motion-blurred 1/1000 s still (its sub-frames averaged).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use spinwing::output::png::encode_rgba;
-use spinwing::render::{Backend, CameraPreset, Overlay, RenderOptions, Renderer};
+use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer};
 use spinwing::robot::Robot;
 use spinwing::trace::Sample;
 use std::sync::mpsc;
@@ -80,6 +81,34 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("hero_1280x720_msaa4_readback_png_stream", |b| {
         b.iter(|| render_and_encode(&mut r, &view, &s))
+    });
+    g.finish();
+
+    // A 1/1000 s exposure at steady state (47 rev/s), sub-frames from the reduced model's trace.
+    let trace = Robot::load("calibrated", &["simulation.duration_s=1.92".to_string()])
+        .expect("robot")
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .expect("simulates");
+    let t = 1900.0;
+    let frame = Frame {
+        subframes: r.shutter().samples(&trace, t, 1.0),
+        ..Frame::instant(trace.at(t), view.clone(), Overlay::default())
+    };
+    let blurred = |r: &mut Renderer| {
+        let img = r.render(&frame).expect("renders");
+        encode_rgba(&img).expect("encodes").len()
+    };
+    let t0 = Instant::now();
+    blurred(&mut r);
+    eprintln!(
+        "render: 1/1000 s blurred still, 1280×720 + PNG: {} sub-frames in {:.2} s",
+        frame.subframes.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    let mut g = c.benchmark_group("render_blurred");
+    g.sample_size(10);
+    g.bench_function("hero_1280x720_exposure_1ms_png", |b| {
+        b.iter(|| blurred(&mut r))
     });
     g.finish();
 }

@@ -1,5 +1,8 @@
 //! Rendering: shaders validate on the CPU; a few views match golden images within a perceptual
-//! tolerance; overlays and readback do what they claim; a missing backend is a clear error.
+//! tolerance (shadowed hero, the quarter-dollar scale view, a 1/1000 s motion-blurred still);
+//! a blurred wing covers the sector the trace says it swept; `--exposure-us 0` is the instant
+//! render byte for byte; overlays and readback do what they claim; a missing backend is a clear
+//! error.
 //!
 //! Tests that render need an adapter (Mesa's lavapipe or llvmpipe on CI: `apt-get install -y
 //! libvulkan1 mesa-vulkan-drivers`); without one they fail loudly rather than skip.
@@ -53,6 +56,7 @@ fn frame(r: &Renderer, preset: CameraPreset, engaged: bool, overlay: Overlay) ->
         sample: sample(engaged),
         view: preset.view(r.geometry()),
         overlay,
+        subframes: Vec::new(),
     }
 }
 
@@ -198,6 +202,7 @@ fn render_golden_views_match() {
             },
         ),
         ("exploded", CameraPreset::Exploded, Overlay::default()),
+        ("scale", CameraPreset::Scale, Overlay::default()),
         (
             "steel-spring",
             CameraPreset::SteelSpring,
@@ -293,6 +298,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             sample: sample(true),
             view: view(&narrow),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .expect("renders");
     let mut wide = renderer(128, 60);
@@ -301,6 +307,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             sample: sample(true),
             view: view(&wide),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .expect("renders");
     let crop = image::imageops::crop_imm(&b, 14, 0, 100, 60).to_image();
@@ -344,6 +351,7 @@ fn render_stream_delivers_every_frame_in_order() {
             sample: sample(true),
             view: v.clone(),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .collect();
     let singles: Vec<RgbaImage> = frames
@@ -446,6 +454,7 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
             sample: s,
             view: view.clone(),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .expect("renders")
     };
@@ -508,4 +517,269 @@ fn render_geometry_keys_are_range_checked() {
         let e = Robot::load("calibrated", &[set.to_string()]).expect_err(set);
         assert!(e.to_string().contains(key), "{set}: {e}");
     }
+}
+
+/// The calibrated robot's reduced-model trace over 1.92 s (at steady state from 1.5 s).
+fn steady_trace() -> spinwing::trace::Trace {
+    Robot::load("calibrated", &["simulation.duration_s=1.92".to_string()])
+        .expect("the calibrated robot loads")
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .expect("simulates")
+}
+
+#[test]
+fn render_golden_motion_blurred_still_matches() {
+    // A 1/1000 s exposure at steady state: the wings a blurred sector, the coils smeared along
+    // their swing, the shaft and base sharp.
+    let trace = steady_trace();
+    let mut r = renderer(384, 216);
+    let t = 1900.0;
+    let frame = Frame {
+        subframes: r.shutter().samples(&trace, t, 1.0),
+        ..Frame::instant(
+            trace.at(t),
+            CameraPreset::Hero.view(r.geometry()),
+            Overlay::default(),
+        )
+    };
+    assert!(
+        (12..=24).contains(&frame.subframes.len()),
+        "{} sub-frames for 1/1000 s at 47 rev/s (about one per degree of the wings' 17°)",
+        frame.subframes.len()
+    );
+    let img = r.render(&frame).expect("renders");
+    check_golden("hero-blurred-1ms", &img);
+}
+
+/// The angular runs (degrees, each a (start, length)) of a circle of world radius `radius_mm` at
+/// world height z = `z_mm` around the spin axis where `img` differs from `reference` by more than
+/// `threshold` levels in some channel.
+fn covered_runs(
+    view: &View,
+    img: &RgbaImage,
+    reference: &RgbaImage,
+    radius_mm: f32,
+    z_mm: f32,
+    threshold: u8,
+) -> Vec<(f32, f32)> {
+    let (w, h) = img.dimensions();
+    let m = view.camera.clip_from_world(w as f32 / h as f32);
+    let steps = 1440;
+    let covered: Vec<bool> = (0..steps)
+        .map(|k| {
+            let a = (k as f32 * 360.0 / steps as f32).to_radians();
+            let p = glam::Vec3::new(radius_mm * a.cos(), radius_mm * a.sin(), z_mm);
+            let (x, y) = spinwing::render::project_to_pixel(&m, p, w as f32, h as f32)
+                .expect("in front of the camera");
+            let (x, y) = (x as u32, y as u32);
+            assert!(x < w && y < h, "the circle leaves the image");
+            let (a, b) = (img.get_pixel(x, y).0, reference.get_pixel(x, y).0);
+            (0..3).any(|c| a[c].abs_diff(b[c]) > threshold)
+        })
+        .collect();
+    // Runs of covered samples, joined across 0°.
+    let start = covered
+        .iter()
+        .position(|&c| !c)
+        .expect("somewhere uncovered");
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k < steps {
+        let i = (start + k) % steps;
+        if covered[i] {
+            let mut n = 0;
+            while n < steps && covered[(start + k + n) % steps] {
+                n += 1;
+            }
+            runs.push((
+                i as f32 * 360.0 / steps as f32,
+                n as f32 * 360.0 / steps as f32,
+            ));
+            k += n;
+        } else {
+            k += 1;
+        }
+    }
+    runs
+}
+
+#[test]
+fn render_blurred_wing_covers_the_swept_sector() {
+    //! Seen along the spin axis, a wing through an exposure e covers the sector it sweeps,
+    //! 2π·f_wing·e, beyond its own width: measured on a circle at 85 % of the wing's length, the
+    //! covered arc through 1/1000 s minus the arc of the instant must equal the trace's sweep
+    //! within 3° (the box shutter's first and last sub-frames are (N−1)/N of the sweep apart,
+    //! 1° short of it at N = 17, and the run's ends are found to the 0.25° of the sampling).
+    let trace = steady_trace();
+    let mut r = renderer(512, 384);
+    let t = 1900.0;
+    let e = 1.0;
+    // The bottom view from twice as far, so the whole wing circle is in frame.
+    let mut view = CameraPreset::Bottom.view(r.geometry());
+    view.camera.eye = view.camera.target + 2.0 * (view.camera.eye - view.camera.target);
+    view.spin_arrow = false;
+    let no_wings = View {
+        hidden: vec![spinwing::geometry::Part::Wings],
+        ..view.clone()
+    };
+    let s = trace.at(t);
+    let instant = r
+        .render(&Frame::instant(s, view.clone(), Overlay::default()))
+        .expect("renders");
+    let blurred = r
+        .render(&Frame {
+            subframes: r.shutter().samples(&trace, t, e),
+            ..Frame::instant(s, view.clone(), Overlay::default())
+        })
+        .expect("renders");
+    let reference = r
+        .render(&Frame::instant(s, no_wings, Overlay::default()))
+        .expect("renders");
+    let g = r.geometry();
+    let radius = 0.85 * g.wings.tip_radius as f32;
+    let z = -(g.wings.center as f32);
+    let runs = |img: &RgbaImage| covered_runs(&view, img, &reference, radius, z, 1);
+    let (sharp, blur) = (runs(&instant), runs(&blurred));
+    assert_eq!(sharp.len(), 2, "two wings in the instant: {sharp:?}");
+    assert_eq!(blur.len(), 2, "two blurred wings: {blur:?}");
+    // f_wing from the wings' speed at t (rad/ms): the sweep 2π·f_wing·e.
+    let expected = (s.omega_wing * e).to_degrees() as f32;
+    assert!(
+        (14.0..20.0).contains(&expected),
+        "47 rev/s sweeps ~17° in 1 ms, got {expected}"
+    );
+    for (b, a) in blur.iter().zip(&sharp) {
+        let swept = b.1 - a.1;
+        eprintln!(
+            "blurred arc {:.2}° − instant {:.2}° = {swept:.2}° vs {expected:.2}°",
+            b.1, a.1
+        );
+        assert!(
+            (swept - expected).abs() < 3.0,
+            "blurred arc {:.2}° − instant {:.2}° = {swept:.2}°, trace sweep {expected:.2}°",
+            b.1,
+            a.1
+        );
+    }
+}
+
+fn spinwing_cli(args: &[&str], out: &Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_spinwing"))
+        .args(args)
+        .arg(out)
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn render_exposure_zero_is_the_instant_byte_for_byte() {
+    // `--exposure-us 0` must be today's instant render (shadows included), and every render,
+    // blurred or not, the same bytes run to run.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = [
+        "render", "--at", "0.2", "--width", "192", "--height", "128", "--camera", "hero",
+    ];
+    let run = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let args: Vec<&str> = base
+            .iter()
+            .chain(extra)
+            .chain(&["--out"])
+            .copied()
+            .collect();
+        let o = spinwing_cli(&args, &out);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read(&out).expect("a PNG")
+    };
+    let plain = run(&[], "plain.png");
+    let zero = run(&["--exposure-us", "0"], "zero.png");
+    assert!(plain == zero, "--exposure-us 0 differs from no flag");
+    let blur_a = run(&["--exposure-us", "1000"], "blur-a.png");
+    let blur_b = run(&["--exposure-us", "1000"], "blur-b.png");
+    assert!(blur_a == blur_b, "a blurred still differs run to run");
+    assert!(blur_a != plain, "1000 µs drew the instant");
+}
+
+#[test]
+fn render_bad_exposure_is_a_clear_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (args, needle) in [
+        (
+            vec!["render", "--at", "0.1", "--exposure-us", "-5", "--out"],
+            "--exposure-us -5",
+        ),
+        (
+            vec!["render", "--at", "0.1", "--exposure-us", "NaN", "--out"],
+            "--exposure-us",
+        ),
+        (
+            vec![
+                "video",
+                "--debug",
+                "--from",
+                "0.1",
+                "--to",
+                "0.101",
+                "--exposure-us",
+                "20",
+                "--out",
+            ],
+            "debug view stays sharp",
+        ),
+        (
+            vec![
+                "video",
+                "--slowmo",
+                "1",
+                "--fps",
+                "30",
+                "--from",
+                "0.1",
+                "--to",
+                "0.2",
+                "--exposure-us",
+                "40000",
+                "--out",
+            ],
+            "between two frames",
+        ),
+    ] {
+        let out = dir.path().join("x.png");
+        let o = spinwing_cli(&args, &out);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+        assert!(!out.exists(), "no partial output");
+    }
+}
+
+#[test]
+fn render_strobe_video_with_an_exposure_still_works() {
+    // Stroboscopic frames (one per coil cycle) through a 500 µs shutter.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("strobe");
+    let o = spinwing_cli(
+        &[
+            "video",
+            "--strobe",
+            "90",
+            "--from",
+            "1.0",
+            "--to",
+            "1.016",
+            "--exposure-us",
+            "500",
+            "--format",
+            "png",
+            "--width",
+            "64",
+            "--height",
+            "64",
+            "--out",
+        ],
+        &out,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frames = std::fs::read_dir(&out).expect("frames").count();
+    assert_eq!(frames, 4, "one frame per 4 ms coil cycle over 16 ms");
 }

@@ -133,6 +133,8 @@ pub enum CameraArg {
     Exploded,
     /// The whole robot from the side, level with it.
     Side,
+    /// The robot on a table beside a US quarter dollar, for scale (like the paper's Fig. 1).
+    Scale,
 }
 
 impl From<CameraArg> for CameraPreset {
@@ -144,6 +146,7 @@ impl From<CameraArg> for CameraPreset {
             CameraArg::SteelSpring => Self::SteelSpring,
             CameraArg::Exploded => Self::Exploded,
             CameraArg::Side => Self::Side,
+            CameraArg::Scale => Self::Scale,
         }
     }
 }
@@ -211,7 +214,16 @@ pub struct ImageArgs {
     /// Graphics API (`auto` honours WGPU_BACKEND).
     #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
     pub backend: BackendArg,
+    /// Camera exposure, µs of simulated time, centred on each frame's instant: the poses seen
+    /// while the shutter is open are averaged into a motion blur (1000: a 1/1000 s still shows
+    /// the wings as a blurred sector). 0 = an instant.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub exposure_us: f64,
 }
+
+/// The longest `--exposure-us`, µs (chosen: 0.1 s, a long hand-held exposure; the sub-frame cap
+/// keeps its cost bounded).
+pub const MAX_EXPOSURE_US: f64 = 100_000.0;
 
 impl ImageArgs {
     /// The renderer's options for these flags.
@@ -223,6 +235,18 @@ impl ImageArgs {
             backend: self.backend.into(),
         }
     }
+
+    /// The checked `--exposure-us`, in ms (the trace's unit).
+    pub fn exposure_ms(&self) -> anyhow::Result<f64> {
+        let e = self.exposure_us;
+        if !(e.is_finite() && (0.0..=MAX_EXPOSURE_US).contains(&e)) {
+            anyhow::bail!(BadInput(format!(
+                "--exposure-us {}: expected microseconds from 0 to {MAX_EXPOSURE_US}",
+                spinwing::params::fmt_value(e)
+            )));
+        }
+        Ok(e / 1000.0)
+    }
 }
 
 impl Default for ImageArgs {
@@ -231,6 +255,7 @@ impl Default for ImageArgs {
             width: 1280,
             height: 720,
             backend: BackendArg::Auto,
+            exposure_us: 0.0,
         }
     }
 }

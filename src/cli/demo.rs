@@ -170,6 +170,13 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
                 "view along the spin axis from below: the wings turn anticlockwise".to_string()
             }
             "side.png" => "side view".to_string(),
+            "scale.png" => {
+                "on a table beside a US quarter dollar (24.26 mm), for scale, like Fig. 1"
+                    .to_string()
+            }
+            "hero-blurred.png" => {
+                "hero still through a 1/1000 s exposure: the wings a blurred sector".to_string()
+            }
             "exploded.png" => "exploded view with part labels, like Fig. 2".to_string(),
             "ratchet-engaged.png" => {
                 "ratchet close-up (like Fig. 4) while engaged: ring tinted green".to_string()

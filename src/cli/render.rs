@@ -94,6 +94,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         spinwing::params::MAX_DURATION_S - 0.002,
     )?;
     check_size(a.image.width, a.image.height)?;
+    let exposure_ms = a.image.exposure_ms()?;
     check_file(&a.out)?;
     if a.out.extension().and_then(|e| e.to_str()) != Some("png") {
         anyhow::bail!(BadInput(format!(
@@ -101,8 +102,8 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
             a.out.display()
         )));
     }
-    // Simulate a little past T so the sample at T is interior.
-    let duration_s = a.at.max(0.001) + 0.001;
+    // Simulate a little past T (and the exposure's second half) so the samples are interior.
+    let duration_s = a.at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
     let robot = a.robot.load(Some(duration_s), &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
@@ -120,10 +121,12 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         Overlay::default()
     };
     let camera = CameraPreset::from(a.camera);
+    let shutter = renderer.shutter();
     let frame = Frame {
         sample: trace.at(t),
         view: camera.view(renderer.geometry()),
         overlay,
+        subframes: shutter.samples(&trace, t, exposure_ms),
     };
     let img = renderer.render(&frame).context("rendering")?;
     ensure_parent(&a.out)?;
@@ -196,9 +199,14 @@ fn time_with_wing_angle(trace: &Trace, t0: f64, t1: f64, angle: f64) -> f64 {
         .map_or(t1, |s| s.t)
 }
 
+/// The exposure of the snapshots' motion-blurred hero still, ms (1/1000 s, a fast camera
+/// shutter: the wings sweep 17° at 47 rev/s).
+const HERO_EXPOSURE_MS: f64 = 1.0;
+
 /// Runs `snapshots`; returns the files written.
 pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     check_size(a.image.width, a.image.height)?;
+    let exposure_ms = a.image.exposure_ms()?;
     if !(2..=24).contains(&a.frames) {
         anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
     }
@@ -208,6 +216,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let trace = simulate(&robot, a.run.model())?;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let layout = robot.geometry.clone();
+    let shutter = renderer.shutter();
     let p = trace.coil_period_ms();
     let t0 = last_cycle_start(&trace);
     let (t_engaged, t_free) = mid_engaged_and_free(&trace, t0, p);
@@ -219,6 +228,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         sample: trace.at(t),
         view: camera.view(&layout),
         overlay,
+        subframes: shutter.samples(&trace, t, exposure_ms),
     };
     let caption = |s: &str| Overlay {
         caption: Some(s.to_string()),
@@ -244,6 +254,25 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         (
             "side.png".into(),
             still(CameraPreset::Side, t_side, Overlay::default()),
+        ),
+        (
+            "hero-blurred.png".into(),
+            Frame {
+                subframes: shutter.samples(&trace, t_hero, HERO_EXPOSURE_MS),
+                ..still(
+                    CameraPreset::Hero,
+                    t_hero,
+                    caption("1/1000 s exposure: the wings blur"),
+                )
+            },
+        ),
+        (
+            "scale.png".into(),
+            still(
+                CameraPreset::Scale,
+                t_hero,
+                caption("for scale: a US quarter dollar, 24.26 mm (cf. Fig. 1)"),
+            ),
         ),
         (
             "exploded.png".into(),

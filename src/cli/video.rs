@@ -68,8 +68,12 @@ const LEAD_INTERVAL_MS: f64 = 10.0;
 
 /// The sample clock for a video of frames `times` (evenly spaced): coarse up to the window,
 /// inside it a whole fraction of the frame spacing, so every frame falls on a sample.
-fn video_clock(times: &[f64], file_interval_ms: f64) -> SampleClock {
-    let (first, last) = (times[0], times[times.len() - 1]);
+fn video_clock(times: &[f64], file_interval_ms: f64, exposure_ms: f64) -> SampleClock {
+    // Sub-frames reach half an exposure either side of a frame's instant.
+    let (first, last) = (
+        times[0] - 0.5 * exposure_ms,
+        times[times.len() - 1] + 0.5 * exposure_ms,
+    );
     let spacing = if times.len() > 1 {
         times[1] - times[0]
     } else {
@@ -95,16 +99,49 @@ fn trace_for(
     model: ModelKind,
     to_s: f64,
     times: &[f64],
+    exposure_ms: f64,
 ) -> anyhow::Result<(Robot, Trace)> {
-    let robot = robot_args.load(Some(to_s + 0.0005), &[])?;
+    let robot = robot_args.load(Some(to_s + 0.0005 + 0.5e-3 * exposure_ms), &[])?;
     robot.check(model)?;
-    let clock = video_clock(times, robot.file.simulation.sample_interval_ms());
+    let clock = video_clock(
+        times,
+        robot.file.simulation.sample_interval_ms(),
+        exposure_ms,
+    );
     let pb = progress_bar(1000, &format!("{model}"));
     let trace = robot.simulate_sampled(model, clock, &mut |f| {
         pb.set_position((f * 1000.0) as u64);
     })?;
     pb.finish_and_clear();
     Ok((robot, trace))
+}
+
+/// Checks `--exposure-us` (ms here) against the video: a shutter cannot stay open longer than
+/// the time between two frames (in simulated time), and the debug view shows instants.
+fn check_exposure(exposure_ms: f64, times: &[f64], debug: bool) -> anyhow::Result<()> {
+    if exposure_ms == 0.0 {
+        return Ok(());
+    }
+    if debug {
+        anyhow::bail!(BadInput(
+            "--exposure-us with --debug: the debug view stays sharp (its plots and tints are \
+             of one instant); drop one of them"
+                .into()
+        ));
+    }
+    if let [a, b, ..] = times {
+        let spacing = b - a;
+        if exposure_ms > spacing + 1e-9 {
+            anyhow::bail!(BadInput(format!(
+                "--exposure-us {}: longer than the {} µs of simulated time between two frames \
+                 (a shutter closes before the next frame; at --slowmo 1 and --fps 30, 1/60 s is \
+                 16667)",
+                spinwing::params::fmt_value(exposure_ms * 1000.0),
+                spinwing::params::fmt_value(spacing * 1000.0)
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Renders a video; returns what was written.
@@ -127,8 +164,10 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 240.0) {
         anyhow::bail!(BadInput(format!("--fps {}: need 0 < fps ≤ 240", a.fps)));
     }
+    let exposure_ms = a.image.exposure_ms()?;
+    check_exposure(exposure_ms, &times, a.debug)?;
     ensure_parent(&a.out)?;
-    let (robot, trace) = trace_for(&a.robot, a.model.into(), a.to, &times)?;
+    let (robot, trace) = trace_for(&a.robot, a.model.into(), a.to, &times, exposure_ms)?;
     let view_w = if a.debug {
         a.image.width / 2
     } else {
@@ -167,6 +206,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let mut stream = StreamSink::spawn(sink, 3);
     let pb = progress_bar(times.len() as u64, "render");
     let show_overlay = a.overlay || a.debug;
+    let shutter = renderer.shutter();
     let frames = times.iter().map(|&t| {
         let sample = trace.at(t);
         let overlay = if show_overlay {
@@ -181,6 +221,7 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
             sample,
             view: view.clone(),
             overlay,
+            subframes: shutter.samples(&trace, t, exposure_ms),
         }
     });
     renderer

@@ -39,6 +39,33 @@ pub enum Material {
 impl Material {
     /// Number of materials.
     pub const COUNT: usize = 8;
+
+    /// Every material, in index order.
+    pub const ALL: [Material; Self::COUNT] = [
+        Material::Aluminium,
+        Material::Copper,
+        Material::Titanium,
+        Material::Steel,
+        Material::Kapton,
+        Material::NickelNdFeB,
+        Material::CarbonFibre,
+        Material::Glue,
+    ];
+
+    /// The material's name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Material::Aluminium => "aluminium",
+            Material::Copper => "copper",
+            Material::Titanium => "titanium",
+            Material::Steel => "spring steel",
+            Material::Kapton => "Kapton",
+            Material::NickelNdFeB => "nickel-plated NdFeB",
+            Material::CarbonFibre => "carbon fibre",
+            Material::Glue => "glue",
+        }
+    }
 }
 
 /// One part of Table III (some split further so each moves as one piece).

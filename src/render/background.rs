@@ -19,6 +19,9 @@ impl Background {
     /// Linear RGB at the top and bottom of the image.
     const TOP: [f32; 3] = [0.23, 0.26, 0.31];
     const BOTTOM: [f32; 3] = [0.035, 0.04, 0.05];
+    /// The same, for the shader (the table fades into the gradient there).
+    pub(super) const TOP_LINEAR: glam::Vec3 = glam::Vec3::from_array(Self::TOP);
+    pub(super) const BOTTOM_LINEAR: glam::Vec3 = glam::Vec3::from_array(Self::BOTTOM);
 
     pub(super) fn new(height: u32) -> Self {
         let rows_linear: Vec<[f32; 3]> = (0..height)
@@ -41,6 +44,11 @@ impl Background {
             rows_linear,
             to_linear,
         }
+    }
+
+    /// sRGB byte → linear value.
+    pub(super) fn to_linear(&self) -> &[f32; 256] {
+        &self.to_linear
     }
 
     /// Puts the gradient under every pixel whose alpha is below 1 (rows of `width` RGBA pixels).
@@ -69,7 +77,7 @@ impl Background {
 }
 
 /// Encodes a linear value as an sRGB byte.
-fn srgb_byte(c: f32) -> u8 {
+pub(super) fn srgb_byte(c: f32) -> u8 {
     let c = c.clamp(0.0, 1.0);
     let s = if c <= 0.003_130_8 {
         12.92 * c

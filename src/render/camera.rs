@@ -1,4 +1,4 @@
-//! Cameras and the named views of the robot (hero, bottom, close-ups, exploded, side).
+//! Cameras and the named views of the robot (hero, bottom, close-ups, exploded, side, scale).
 
 use glam::{Mat4, Vec3};
 
@@ -78,17 +78,20 @@ pub enum CameraPreset {
     Exploded,
     /// The whole robot from the side, level with it.
     Side,
+    /// The robot on a table beside a US quarter dollar, lit like a product photo (Fig. 1).
+    Scale,
 }
 
 impl CameraPreset {
     /// Every preset.
-    pub const ALL: [CameraPreset; 6] = [
+    pub const ALL: [CameraPreset; 7] = [
         CameraPreset::Hero,
         CameraPreset::Bottom,
         CameraPreset::Ratchet,
         CameraPreset::SteelSpring,
         CameraPreset::Exploded,
         CameraPreset::Side,
+        CameraPreset::Scale,
     ];
 
     /// The preset's name on the command line.
@@ -101,6 +104,7 @@ impl CameraPreset {
             Self::SteelSpring => "steel-spring",
             Self::Exploded => "exploded",
             Self::Side => "side",
+            Self::Scale => "scale",
         }
     }
 
@@ -164,14 +168,14 @@ impl CameraPreset {
             }
             Self::Exploded => {
                 explode = true;
-                let target =
-                    Vec3::new(1.5, 0.0, z(explode_offset(Part::Shaft) + l.shaft_top - 2.5));
-                Camera {
-                    eye: target + dir(-62.0, 18.0) * 57.0,
-                    target,
-                    up: Vec3::NEG_Z,
-                    fov_y_deg: 30.0,
-                }
+                // Fitted, so the wing tips stay in frame at every wing angle, the left part
+                // of the frame holding the parts and the right the labels.
+                fit_camera(
+                    &exploded_outline(g),
+                    dir(-62.0, 18.0),
+                    30.0,
+                    ([-0.96, 0.36], [-0.94, 0.94]),
+                )
             }
             Self::Side => Camera {
                 eye: mid + dir(-90.0, 4.0) * span * 2.35,
@@ -179,13 +183,27 @@ impl CameraPreset {
                 up: Vec3::NEG_Z,
                 fov_y_deg: 30.0,
             },
+            Self::Scale => {
+                // Between the robot and the coin, on the table.
+                let coin = super::stage::coin_center(g);
+                let target = Vec3::new(0.42 * coin.x, 0.42 * coin.y, z(0.35 * l.wing_center));
+                Camera {
+                    eye: target + dir(-15.0, 32.0) * span * 6.0,
+                    target,
+                    up: Vec3::NEG_Z,
+                    fov_y_deg: 22.0,
+                }
+            }
         };
+        let table = matches!(self, Self::Hero | Self::Side | Self::Scale);
         View {
             camera,
             hidden,
             explode,
             labels: explode,
             spin_arrow: self == Self::Bottom,
+            table,
+            coin: self == Self::Scale,
         }
     }
 }
@@ -196,12 +214,119 @@ impl std::fmt::Display for CameraPreset {
     }
 }
 
+/// The aspect ratio the presets frame for (the default 1280×720).
+const FRAME_ASPECT: f32 = 16.0 / 9.0;
+
+/// Points around the exploded robot's outline: every part's reach from the axis at its lifted
+/// heights, on circles (the bodies turn, so a part can be at any angle), world frame, mm.
+fn exploded_outline(g: &PartGeometry) -> Vec<Vec3> {
+    let lifted = |part: Part, h: f64| PartGeometry::z(h) as f32 - explode_offset(part);
+    let w = &g.wings;
+    let wing_rise = 0.5 * w.chord * w.pitch.sin();
+    let coil_reach = g.coil.arc_radius + g.coil.outer_radius.hypot(0.5 * g.coil.length);
+    let rings = [
+        (
+            Part::Wings,
+            w.tip_radius.hypot(0.5 * w.chord),
+            w.center - wing_rise,
+        ),
+        (
+            Part::Wings,
+            w.tip_radius.hypot(0.5 * w.chord),
+            w.center + wing_rise,
+        ),
+        (
+            Part::SupportBase,
+            g.base.half_side * std::f64::consts::SQRT_2,
+            g.base.span.low,
+        ),
+        (
+            Part::SupportBase,
+            g.base.half_side * std::f64::consts::SQRT_2,
+            g.base.span.high,
+        ),
+        (Part::Coil, coil_reach, g.coil.center),
+        (Part::LowerRod, g.joints.rod_radius, g.joints.lower_rod.low),
+        (Part::UpperRod, g.joints.rod_radius, g.joints.upper_rod.high),
+    ];
+    let mut points = Vec::new();
+    for (part, r, h) in rings {
+        for k in 0..32 {
+            let a = std::f32::consts::TAU * k as f32 / 32.0;
+            let r = r as f32;
+            points.push(Vec3::new(r * a.cos(), r * a.sin(), lifted(part, h)));
+        }
+    }
+    points
+}
+
+/// A camera looking along `-towards_eye` that fits `points` into the normalised-device box
+/// `(x range, y range)` of a [`FRAME_ASPECT`] image at vertical field of view `fov_y_deg`, as
+/// close as it can.
+fn fit_camera(
+    points: &[Vec3],
+    towards_eye: Vec3,
+    fov_y_deg: f32,
+    ndc: ([f32; 2], [f32; 2]),
+) -> Camera {
+    let (lo, hi) = points.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let mut target = 0.5 * (lo + hi);
+    let camera = |target: Vec3, d: f32| Camera {
+        eye: target + towards_eye.normalize() * d,
+        target,
+        up: Vec3::NEG_Z,
+        fov_y_deg,
+    };
+    let extent = |c: &Camera| {
+        let m = c.clip_from_world(FRAME_ASPECT);
+        points.iter().fold(
+            (
+                [f32::INFINITY, f32::NEG_INFINITY],
+                [f32::INFINITY, f32::NEG_INFINITY],
+            ),
+            |(x, y), &p| {
+                let q = m * p.extend(1.0);
+                let (px, py) = (q.x / q.w, q.y / q.w);
+                ([x[0].min(px), x[1].max(px)], [y[0].min(py), y[1].max(py)])
+            },
+        )
+    };
+    let (want_x, want_y) = (ndc.0[1] - ndc.0[0], ndc.1[1] - ndc.1[0]);
+    let mut d = 100.0;
+    for _ in 0..4 {
+        // The nearest distance at which the outline's spans fit (bisection: spans shrink
+        // with distance).
+        let (mut near, mut far) = (1.0f32, 2000.0f32);
+        for _ in 0..40 {
+            let mid = 0.5 * (near + far);
+            let (x, y) = extent(&camera(target, mid));
+            if x[1] - x[0] <= want_x && y[1] - y[0] <= want_y {
+                far = mid;
+            } else {
+                near = mid;
+            }
+        }
+        d = far;
+        // Slide the target so the outline sits in the box's middle.
+        let c = camera(target, d);
+        let (x, y) = extent(&c);
+        let (right, up, _) = c.basis();
+        let half_h = d * (0.5 * fov_y_deg.to_radians()).tan();
+        let dx = 0.5 * (x[0] + x[1]) - 0.5 * (ndc.0[0] + ndc.0[1]);
+        let dy = 0.5 * (y[0] + y[1]) - 0.5 * (ndc.1[0] + ndc.1[1]);
+        target += right * dx * half_h * FRAME_ASPECT + up * dy * half_h;
+    }
+    camera(target, d)
+}
+
 /// The heights (mm above the base's bottom) and sizes the cameras aim by.
 struct Aim {
     base_top: f32,
     ring_bottom: f32,
     coil_center: f32,
-    shaft_top: f32,
     hub_bottom: f32,
     wing_center: f32,
     wing_length: f32,
@@ -213,7 +338,6 @@ impl Aim {
             base_top: g.base.span.high as f32,
             ring_bottom: g.ring.span.low as f32,
             coil_center: g.coil.center as f32,
-            shaft_top: g.shaft.span.high as f32,
             hub_bottom: g.hub.span.low as f32,
             wing_center: g.wings.center as f32,
             wing_length: g.wings.tip_radius as f32,
@@ -235,6 +359,10 @@ pub struct View {
     /// Draw an arrow along the wings' path showing their drive sense (+θ, anticlockwise seen
     /// from below).
     pub spin_arrow: bool,
+    /// Stand the robot on a table (the plane under its base), which receives its shadow.
+    pub table: bool,
+    /// Lay a US quarter dollar on the table beside the robot, for scale (the paper's Fig. 1).
+    pub coin: bool,
 }
 
 /// How far a part is lifted along the spin axis in the exploded view, mm (upwards).
@@ -273,6 +401,34 @@ mod tests {
         };
         let (a, b, c) = (p(0.0), p(0.5), p(1.0));
         (b - a).perp_dot(c - b)
+    }
+
+    #[test]
+    fn exploded_view_fits_the_wing_tips_at_every_angle() {
+        // Every vertex of the lifted wings, turned through a whole turn, lands inside the
+        // frame of a 16:9 image (the view used to crop the tips at some angles).
+        let robot = Robot::load("calibrated", &[]).unwrap();
+        let g = &robot.geometry;
+        let mesh = crate::geometry::RobotMesh::build(g);
+        let m = CameraPreset::Exploded
+            .view(g)
+            .camera
+            .clip_from_world(16.0 / 9.0);
+        let lift = explode_offset(Part::Wings);
+        let mut worst = 0f32;
+        for k in 0..72 {
+            let a = std::f32::consts::TAU * k as f32 / 72.0;
+            let turn = glam::Quat::from_rotation_z(a);
+            for v in mesh.part_vertices(Part::Wings) {
+                let p = turn * Vec3::from_array(v.position) - Vec3::Z * lift;
+                let c = m * p.extend(1.0);
+                worst = worst.max((c.x / c.w).abs()).max((c.y / c.w).abs());
+            }
+        }
+        assert!(
+            worst < 1.0,
+            "a wing tip leaves the frame (|ndc| = {worst:.3})"
+        );
     }
 
     #[test]

@@ -247,12 +247,22 @@ pub fn draw_labels(img: &mut RgbaImage, items: &[(String, (f32, f32))], px: f32)
     let w = img.width() as f32;
     let column = w * 0.70;
     let line_h = px * 1.35;
+    // Each label as near its anchor as the one above allows, then, where the stack runs off the
+    // bottom, pushed back up from there (a compact robot leaves the labels a short column).
+    let mut ys: Vec<f32> = Vec::with_capacity(sorted.len());
     let mut next_y = px * 0.5;
-    let color = [255, 255, 255, 255];
-    for (text, (ax, ay)) in sorted {
-        let y = ay.max(next_y) - px * 0.6;
-        let y = y.max(next_y);
+    for (_, (_, ay)) in &sorted {
+        let y = (ay - px * 0.6).max(next_y);
         next_y = y + line_h;
+        ys.push(y);
+    }
+    let mut limit = img.height() as f32 - line_h;
+    for y in ys.iter_mut().rev() {
+        *y = y.min(limit);
+        limit = *y - line_h;
+    }
+    let color = [255, 255, 255, 255];
+    for ((text, (ax, ay)), y) in sorted.into_iter().zip(ys) {
         let tx = column.max(*ax + 20.0).min(w - text_width(text, px) - 4.0);
         draw_line(
             img,

@@ -65,6 +65,23 @@ pub struct Frame {
     pub view: View,
     /// Debug overlays.
     pub overlay: Overlay,
+    /// The poses seen while the shutter is open (a motion-blurred frame averages their renders;
+    /// [`crate::render::Shutter::samples`] picks them from a trace). Empty: an instant,
+    /// `sample` alone.
+    pub subframes: Vec<Sample>,
+}
+
+impl Frame {
+    /// An instant (no exposure) of `sample` seen through `view` with `overlay`.
+    #[must_use]
+    pub fn instant(sample: Sample, view: View, overlay: Overlay) -> Self {
+        Self {
+            sample,
+            view,
+            overlay,
+            subframes: Vec::new(),
+        }
+    }
 }
 
 /// The tint of an engaged ratchet (linear RGB) — tests look for it.

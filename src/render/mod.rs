@@ -6,11 +6,11 @@
 //! use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer};
 //! let robot = spinwing::robot::Robot::load("calibrated", &[]).unwrap();
 //! let mut renderer = Renderer::new(&robot, &RenderOptions::default()).unwrap();
-//! let frame = Frame {
-//!     sample: Default::default(), // a trace's `Trace::at(t)`
-//!     view: CameraPreset::Ratchet.view(renderer.geometry()),
-//!     overlay: Overlay::all(),
-//! };
+//! let frame = Frame::instant(
+//!     Default::default(), // a trace's `Trace::at(t)`
+//!     CameraPreset::Ratchet.view(renderer.geometry()),
+//!     Overlay::all(),
+//! );
 //! let image = renderer.render(&frame).unwrap();
 //! image.save("ratchet.png").unwrap();
 //! ```
@@ -21,15 +21,20 @@ mod background;
 mod camera;
 pub mod canvas;
 mod error;
+mod exposure;
 mod frame;
 mod readback;
 mod renderer;
 pub mod shaders;
+mod stage;
 mod uniforms;
 
 pub use self::adapter::{Backend, APT_HINT};
 pub use self::camera::{explode_offset, project_to_pixel, Camera, CameraPreset, View};
 pub use self::canvas::Timeline;
 pub use self::error::RenderError;
+pub use self::exposure::{Shutter, MAX_SUBFRAMES, SUBFRAME_ARC_MM};
 pub use self::frame::{Frame, Overlay, RenderOptions, ENGAGED_TINT, FREE_TINT};
 pub use self::renderer::Renderer;
+pub use self::stage::{coin_center, QUARTER_DIAMETER_MM, QUARTER_THICKNESS_MM};
+pub use self::uniforms::material_pbr;

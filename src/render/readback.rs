@@ -15,6 +15,9 @@ pub(super) struct Targets {
     pub(super) msaa_view: wgpu::TextureView,
     pub(super) resolve: wgpu::Texture,
     pub(super) resolve_view: wgpu::TextureView,
+    /// The table pass's output: the table, the background and the resolved robot over them.
+    pub(super) composed: wgpu::Texture,
+    pub(super) composed_view: wgpu::TextureView,
     pub(super) depth_view: wgpu::TextureView,
     pub(super) readback: [wgpu::Buffer; 2],
 }
@@ -69,6 +72,14 @@ impl Renderer {
             "resolved colour",
             COLOR_FORMAT,
             1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let composed = texture(
+            "composed colour",
+            COLOR_FORMAT,
+            1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
         let depth = texture(
@@ -95,6 +106,8 @@ impl Renderer {
             msaa_view: msaa.create_view(&Default::default()),
             resolve_view: resolve.create_view(&Default::default()),
             resolve,
+            composed_view: composed.create_view(&Default::default()),
+            composed,
             depth_view: depth.create_view(&Default::default()),
             readback,
         }

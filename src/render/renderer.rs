@@ -12,7 +12,7 @@ use super::error::RenderError;
 use super::frame::{Frame, Overlay, RenderOptions};
 use super::readback::{Pending, Readback, Targets};
 use super::shaders;
-use super::uniforms::Globals;
+use super::uniforms::{Globals, PartBounds};
 use crate::geometry::{PartGeometry, RobotMesh};
 use crate::robot::Robot;
 use crate::trace::Sample;
@@ -21,6 +21,9 @@ use crate::trace::Sample;
 const SAMPLES: u32 = 4;
 pub(super) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub(super) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Side of the key light's shadow map, texels (chosen: 0.05 mm a texel over the hero view's
+/// caster sphere, about a pixel of the 1280×720 hero view).
+pub(super) const SHADOW_MAP_SIZE: u32 = 1024;
 
 /// The off-screen renderer of one robot at one image size.
 pub struct Renderer {
@@ -29,8 +32,13 @@ pub struct Renderer {
     info: wgpu::AdapterInfo,
     samples: u32,
     scene_pipeline: wgpu::RenderPipeline,
+    shadow_pipeline: wgpu::RenderPipeline,
+    table_pipeline: wgpu::RenderPipeline,
+    table_bind: wgpu::BindGroup,
     globals: wgpu::Buffer,
     scene_bind: wgpu::BindGroup,
+    shadow_bind: wgpu::BindGroup,
+    shadow_view: wgpu::TextureView,
     pub(super) background: Background,
     vertices: wgpu::Buffer,
     vertex_count: u32,
@@ -38,6 +46,7 @@ pub struct Renderer {
     pub(super) mesh: RobotMesh,
     pub(super) geometry: std::sync::Arc<PartGeometry>,
     pub(super) max_steel_deg: f32,
+    pub(super) part_bounds: Vec<PartBounds>,
     pub(super) errors: DeviceErrors,
 }
 
@@ -111,10 +120,14 @@ impl Renderer {
         };
 
         let mesh = RobotMesh::build(&robot.geometry);
+        let part_bounds = PartBounds::of(&mesh);
+        // The robot, then the coin (hidden unless a view shows it).
+        let mut all = mesh.vertices.clone();
+        all.extend(super::stage::build(&robot.geometry));
         use wgpu::util::DeviceExt;
         let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("robot vertices"),
-            contents: bytemuck::cast_slice(&mesh.vertices),
+            label: Some("robot and stage vertices"),
+            contents: bytemuck::cast_slice(&all),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
@@ -133,13 +146,79 @@ impl Renderer {
             },
             count: None,
         };
+        let shadow_texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shadow map"),
+            size: wgpu::Extent3d {
+                width: SHADOW_MAP_SIZE,
+                height: SHADOW_MAP_SIZE,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let shadow_view = shadow_texture.create_view(&Default::default());
+        // Bilinear comparison: each tap is itself a 2×2 percentage-closer filter.
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow comparison"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("scene"),
-            entries: &[layout_entry(wgpu::ShaderStages::VERTEX_FRAGMENT)],
+            entries: &[
+                layout_entry(wgpu::ShaderStages::VERTEX_FRAGMENT),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+            ],
         });
         let scene_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene"),
             layout: &scene_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&shadow_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow_sampler),
+                },
+            ],
+        });
+        // The shadow pass binds only the uniforms (its target is the shadow map itself).
+        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow"),
+            entries: &[layout_entry(wgpu::ShaderStages::VERTEX)],
+        });
+        let shadow_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow"),
+            layout: &shadow_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
                 resource: globals.as_entire_binding(),
@@ -202,7 +281,130 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        let shadow_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shadow"),
+            bind_group_layouts: &[Some(&shadow_layout)],
+            immediate_size: 0,
+        });
+        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow"),
+            layout: Some(&shadow_pl),
+            vertex: wgpu::VertexState {
+                module: &scene_module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<crate::geometry::Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                // Against acne on surfaces at a grazing angle to the light (with the normal
+                // offset in the shader).
+                bias: wgpu::DepthBiasState {
+                    constant: 2,
+                    slope_scale: 2.0,
+                    clamp: 0.0,
+                },
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
         let targets = Self::make_targets(&device, opts.width, opts.height, samples);
+        // The table pass: everything the scene binds, and the robot pass's resolved colour.
+        let table_entries = [
+            layout_entry(wgpu::ShaderStages::VERTEX_FRAGMENT),
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 2,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 3,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+        ];
+        let table_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("table"),
+            entries: &table_entries,
+        });
+        let table_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("table"),
+            layout: &table_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&shadow_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow_sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&targets.resolve_view),
+                },
+            ],
+        });
+        let table_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("table"),
+            bind_group_layouts: &[Some(&table_layout)],
+            immediate_size: 0,
+        });
+        let table_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("table"),
+            layout: Some(&table_pl),
+            vertex: wgpu::VertexState {
+                module: &scene_module,
+                entry_point: Some("vs_fullscreen"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &scene_module,
+                entry_point: Some("fs_table"),
+                compilation_options: Default::default(),
+                targets: &color_target,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         check_errors(&errors)?;
         Ok(Self {
             device,
@@ -210,15 +412,21 @@ impl Renderer {
             info,
             samples,
             scene_pipeline,
+            shadow_pipeline,
+            table_pipeline,
+            table_bind,
             globals,
             scene_bind,
+            shadow_bind,
+            shadow_view,
             background: Background::new(opts.height),
-            vertex_count: mesh.vertices.len() as u32,
+            vertex_count: all.len() as u32,
             vertices,
             targets,
             mesh,
             geometry: robot.geometry.clone(),
             max_steel_deg: robot.file.steel_spring.max_rotation_deg as f32,
+            part_bounds,
             errors,
         })
     }
@@ -255,7 +463,7 @@ impl Renderer {
 
     /// Writes the frame's uniforms, records the passes and the copy into readback slot `slot`,
     /// submits, and asks for the slot to be mapped.
-    fn submit(&self, index: usize, slot: usize, frame: Frame) -> Pending {
+    pub(super) fn submit(&self, index: usize, slot: usize, frame: Frame) -> Pending {
         let g = self.globals_for(&frame);
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
@@ -265,6 +473,27 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
+        {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.shadow_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.shadow_pipeline);
+            pass.set_bind_group(0, &self.shadow_bind, &[]);
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.draw(0..self.vertex_count, 0..1);
+        }
         {
             let (view, resolve_target) = if self.samples > 1 {
                 (&t.msaa_view, Some(&t.resolve_view))
@@ -303,9 +532,31 @@ impl Renderer {
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.draw(0..self.vertex_count, 0..1);
         }
+        let table = frame.view.table;
+        if table {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("table"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &t.composed_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.table_pipeline);
+            pass.set_bind_group(0, &self.table_bind, &[]);
+            pass.draw(0..3, 0..1);
+        }
         enc.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &t.resolve,
+                texture: if table { &t.composed } else { &t.resolve },
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
@@ -342,8 +593,7 @@ impl Renderer {
 
     /// Renders one frame and reads it back.
     pub fn render(&mut self, frame: &Frame) -> Result<RgbaImage, RenderError> {
-        let p = self.submit(0, 0, frame.clone());
-        let r = self.read_back(p)?;
+        let r = self.render_readback(0, frame.clone())?;
         self.post_process(r)
     }
 
@@ -395,6 +645,20 @@ impl Renderer {
         };
         let mut pending: Option<Pending> = None;
         for (i, frame) in frames.into_iter().enumerate() {
+            if !frame.subframes.is_empty() {
+                // A motion-blurred frame renders its sub-frames through both readback slots:
+                // finish the frame in flight first.
+                if let Some(p) = pending.take() {
+                    raw_tx.send(self.read_back(p)?).map_err(|_| stopped())?;
+                }
+                raw_tx
+                    .send(self.accumulate(i, frame)?)
+                    .map_err(|_| stopped())?;
+                while let Ok(done) = img_rx.try_recv() {
+                    deliver(done)?;
+                }
+                continue;
+            }
             let next = self.submit(i, i % 2, frame);
             if let Some(p) = pending.take() {
                 raw_tx.send(self.read_back(p)?).map_err(|_| stopped())?;
@@ -435,11 +699,7 @@ impl Renderer {
             if let Some(t) = overlay.timeline.as_mut() {
                 t.cursor = sample.t;
             }
-            Frame {
-                sample,
-                view: view.clone(),
-                overlay,
-            }
+            Frame::instant(sample, view.clone(), overlay)
         });
         self.render_stream(frames, sink)
     }

@@ -1,12 +1,14 @@
 //! The scene's uniform block (`Globals` in `shaders/scene.wgsl`): the camera, the bodies' angles,
 //! the ratchet's profile, lights, materials and the per-part tints and visibility of one frame.
 
-use glam::{Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
+use super::background::Background;
 use super::camera::explode_offset;
 use super::canvas;
 use super::frame::{Frame, ENGAGED_TINT, FREE_TINT};
-use super::renderer::Renderer;
+use super::renderer::{Renderer, SHADOW_MAP_SIZE};
+use super::stage;
 use crate::geometry::{Body, Material, Part};
 use crate::trace::Sample;
 
@@ -24,29 +26,60 @@ pub(super) struct Globals {
     rim_light: [f32; 4],
     sky: [f32; 4],
     ground: [f32; 4],
-    materials: [[f32; 4]; 2 * Material::COUNT],
+    light_from_world: [[f32; 4]; 4],
+    shadow: [f32; 4],
+    backdrop_top: [f32; 4],
+    backdrop_bottom: [f32; 4],
+    world_from_clip: [[f32; 4]; 4],
+    table: [f32; 4],
+    materials: [[f32; 4]; 2 * MAX_MATERIALS],
     parts: [[f32; 4]; 2 * MAX_PARTS],
 }
 
 /// Size of the shader's part table (≥ [`Part::COUNT`]).
 pub(super) const MAX_PARTS: usize = 24;
-const _: () = assert!(Part::COUNT <= MAX_PARTS);
+const _: () = assert!(Part::COUNT <= stage::COIN_PART as usize);
+/// Size of the shader's material table: the robot's and the stage's.
+pub(super) const MAX_MATERIALS: usize = Material::COUNT + 2;
+
+/// Radii (mm from the spin axis) over which the table fades into the background.
+pub(super) const TABLE_FADE_MM: (f32, f32) = (28.0, 80.0);
+
+/// A robot material's look: linear base colour, metallic and roughness (the renderer's and the
+/// glTF export's).
+#[must_use]
+pub fn material_pbr(m: Material) -> ([f32; 3], f32, f32) {
+    match m {
+        Material::Aluminium => ([0.74, 0.75, 0.77], 1.0, 0.5),
+        Material::Copper => ([0.93, 0.50, 0.28], 1.0, 0.35),
+        Material::Titanium => ([0.50, 0.47, 0.43], 1.0, 0.45),
+        Material::Steel => ([0.62, 0.64, 0.67], 1.0, 0.28),
+        Material::Kapton => ([0.80, 0.38, 0.03], 0.0, 0.30),
+        Material::NickelNdFeB => ([0.72, 0.72, 0.70], 1.0, 0.22),
+        Material::CarbonFibre => ([0.035, 0.035, 0.04], 0.0, 0.35),
+        Material::Glue => ([0.95, 0.92, 0.70], 0.0, 0.55),
+    }
+}
 
 /// The linear base colour, metallic and roughness of each material.
-fn material_table() -> [[f32; 4]; 2 * Material::COUNT] {
-    let mut t = [[0.0; 4]; 2 * Material::COUNT];
-    let mut set = |m: Material, color: [f32; 3], metallic: f32, roughness: f32| {
-        t[2 * m as usize] = [color[0], color[1], color[2], 1.0];
-        t[2 * m as usize + 1] = [metallic, roughness, 0.0, 0.0];
+fn material_table() -> [[f32; 4]; 2 * MAX_MATERIALS] {
+    let mut t = [[0.0; 4]; 2 * MAX_MATERIALS];
+    let mut slot = |i: usize, color: [f32; 3], metallic: f32, roughness: f32| {
+        t[2 * i] = [color[0], color[1], color[2], 1.0];
+        t[2 * i + 1] = [metallic, roughness, 0.0, 0.0];
     };
-    set(Material::Aluminium, [0.74, 0.75, 0.77], 1.0, 0.5);
-    set(Material::Copper, [0.93, 0.50, 0.28], 1.0, 0.35);
-    set(Material::Titanium, [0.50, 0.47, 0.43], 1.0, 0.45);
-    set(Material::Steel, [0.62, 0.64, 0.67], 1.0, 0.28);
-    set(Material::Kapton, [0.80, 0.38, 0.03], 0.0, 0.30);
-    set(Material::NickelNdFeB, [0.72, 0.72, 0.70], 1.0, 0.22);
-    set(Material::CarbonFibre, [0.035, 0.035, 0.04], 0.0, 0.35);
-    set(Material::Glue, [0.95, 0.92, 0.70], 0.0, 0.55);
+    // The stage: a matte warm-brown table top and the quarter's cupronickel cladding.
+    slot(
+        stage::TABLE_MATERIAL as usize,
+        [0.15, 0.115, 0.085],
+        0.0,
+        0.8,
+    );
+    slot(stage::COIN_MATERIAL as usize, [0.88, 0.86, 0.83], 1.0, 0.3);
+    for m in Material::ALL {
+        let (color, metallic, roughness) = material_pbr(m);
+        slot(m as usize, color, metallic, roughness);
+    }
     t
 }
 
@@ -105,8 +138,15 @@ impl Renderer {
             parts[2 * part as usize] = tint;
             parts[2 * part as usize + 1] = [body_index(b0), body_index(b1), offset, visible];
         }
+        let view = &frame.view;
+        let base = body_index(Body::Base);
+        parts[2 * stage::COIN_PART as usize + 1] =
+            [base, base, 0.0, f32::from(u8::from(view.coin))];
+        let key = (-0.55 * right + 0.75 * up + 0.6 * back).normalize();
+        let clip_from_world = cam.clip_from_world(aspect);
+        let (light_from_world, texel) = self.light_from_world(view, key);
         Globals {
-            clip_from_world: cam.clip_from_world(aspect).to_cols_array_2d(),
+            clip_from_world: clip_from_world.to_cols_array_2d(),
             eye: cam.eye.extend(1.0).to_array(),
             angles: Self::body_angles(s),
             ratchet: [
@@ -121,14 +161,105 @@ impl Renderer {
                 k.lean as f32,
                 k.clearance as f32,
             ],
-            key_light: light(-0.55 * right + 0.75 * up + 0.6 * back, 2.2),
+            key_light: light(key, 2.2),
             fill_light: light(0.85 * right + 0.05 * up + 0.5 * back, 0.9),
             rim_light: light(0.2 * right + 0.6 * up - 0.9 * back, 1.6),
             sky: Vec4::new(0.55, 0.60, 0.70, 1.0).to_array(),
             ground: Vec4::new(0.22, 0.21, 0.20, 1.0).to_array(),
+            light_from_world: light_from_world.to_cols_array_2d(),
+            shadow: [texel, 1.0, TABLE_FADE_MM.0, TABLE_FADE_MM.1],
+            backdrop_top: Background::TOP_LINEAR.extend(t.height as f32).to_array(),
+            backdrop_bottom: Background::BOTTOM_LINEAR.extend(t.width as f32).to_array(),
+            world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
+            table: [stage::TABLE_Z_MM, stage::TABLE_MATERIAL as f32, 0.0, 0.0],
             materials: material_table(),
             parts,
         }
+    }
+
+    /// The key light's clip-from-world: an orthographic box along the light that holds every
+    /// shadow caster of `view` (its bounding sphere), and the size of one shadow-map texel, mm.
+    fn light_from_world(&self, view: &super::camera::View, key: Vec3) -> (Mat4, f32) {
+        let (center, radius) = self.caster_sphere(view);
+        let up = if key.cross(Vec3::Z).length() < 1e-3 {
+            Vec3::X
+        } else {
+            Vec3::Z
+        };
+        let eye = center + key * (2.0 * radius);
+        let light_from_view = glam::camera::rh::view::look_at_mat4(eye, center, up);
+        let clip = glam::camera::rh::proj::directx::orthographic(
+            -radius,
+            radius,
+            -radius,
+            radius,
+            0.5 * radius,
+            3.5 * radius,
+        );
+        (
+            clip * light_from_view,
+            2.0 * radius / SHADOW_MAP_SIZE as f32,
+        )
+    }
+
+    /// The sphere (centre, radius, mm) around every visible part that casts a shadow in `view`:
+    /// the robot's parts (each spans every angle about the axis, so their rest extent holds at any
+    /// pose), lifted as the exploded view lifts them, and the coin.
+    fn caster_sphere(&self, view: &super::camera::View) -> (Vec3, f32) {
+        let mut z = (f32::INFINITY, f32::NEG_INFINITY);
+        let mut r_max = 0f32;
+        for part in Part::ALL {
+            if view.hidden.contains(&part) {
+                continue;
+            }
+            let b = self.part_bounds[part as usize];
+            let lift = if view.explode {
+                -explode_offset(part)
+            } else {
+                0.0
+            };
+            z = (z.0.min(b.z.0 + lift), z.1.max(b.z.1 + lift));
+            r_max = r_max.max(b.radius);
+        }
+        if !z.0.is_finite() {
+            return (Vec3::ZERO, 1.0);
+        }
+        let center = Vec3::new(0.0, 0.0, 0.5 * (z.0 + z.1));
+        let mut radius = (r_max * r_max + 0.25 * (z.1 - z.0).powi(2)).sqrt();
+        if view.coin {
+            let c = stage::coin_center(&self.geometry);
+            let reach = Vec3::new(c.x, c.y, 0.0).length() + 0.5 * stage::QUARTER_DIAMETER_MM;
+            radius = radius.max((reach * reach + 0.25 * (z.1 - z.0).powi(2)).sqrt());
+        }
+        (center, radius.max(1.0))
+    }
+}
+
+/// A part's extent in its rest pose: z range and largest distance from the spin axis, mm.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PartBounds {
+    pub(super) z: (f32, f32),
+    pub(super) radius: f32,
+}
+
+impl PartBounds {
+    /// The bounds of every robot part of `mesh`, by part index.
+    pub(super) fn of(mesh: &crate::geometry::RobotMesh) -> Vec<PartBounds> {
+        Part::ALL
+            .iter()
+            .map(|&p| {
+                let mut b = PartBounds {
+                    z: (f32::INFINITY, f32::NEG_INFINITY),
+                    radius: 0.0,
+                };
+                for v in mesh.part_vertices(p) {
+                    let [x, y, z] = v.position;
+                    b.z = (b.z.0.min(z), b.z.1.max(z));
+                    b.radius = b.radius.max(x.hypot(y));
+                }
+                b
+            })
+            .collect()
     }
 }
 
@@ -175,7 +306,7 @@ mod tests {
         //! The uniform block is copied byte for byte into the shader's `Globals`: every member's
         //! offset, every array's length and the total size must agree, as naga lays the WGSL out.
         let (fields, span) = wgsl_globals();
-        let rust: [(&str, usize, Option<usize>); 12] = [
+        let rust: [(&str, usize, Option<usize>); 18] = [
             (
                 "clip_from_world",
                 offset_of!(Globals, clip_from_world),
@@ -190,11 +321,29 @@ mod tests {
             ("rim_light", offset_of!(Globals, rim_light), None),
             ("sky", offset_of!(Globals, sky), None),
             ("ground", offset_of!(Globals, ground), None),
+            (
+                "light_from_world",
+                offset_of!(Globals, light_from_world),
+                None,
+            ),
+            ("shadow", offset_of!(Globals, shadow), None),
+            ("backdrop_top", offset_of!(Globals, backdrop_top), None),
+            (
+                "backdrop_bottom",
+                offset_of!(Globals, backdrop_bottom),
+                None,
+            ),
+            (
+                "world_from_clip",
+                offset_of!(Globals, world_from_clip),
+                None,
+            ),
+            ("table", offset_of!(Globals, table), None),
             // Each WGSL Material / Part is two vec4s: the Rust side stores them as pairs.
             (
                 "materials",
                 offset_of!(Globals, materials),
-                Some(Material::COUNT),
+                Some(MAX_MATERIALS),
             ),
             ("parts", offset_of!(Globals, parts), Some(MAX_PARTS)),
         ];

@@ -1,0 +1,110 @@
+//! The stage the robot stands on in some views: a table plane (it receives the key light's
+//! shadow and fades into the background; drawn by the shader's full-screen table pass, not as
+//! geometry) and a US quarter dollar beside the robot for scale (the paper's Fig. 1). Scenery
+//! only: nothing here is simulated.
+
+use glam::{Mat4, Vec2, Vec3};
+
+use crate::geometry::{PartGeometry, Shape, Vertex};
+
+/// The part slot of the coin (the robot uses slots 0–17).
+pub(super) const COIN_PART: u32 = 23;
+/// The table's plane: z of the base's bottom face, mm.
+pub(super) const TABLE_Z_MM: f32 = 0.0;
+/// The table's material slot (after the robot's eight, [`crate::geometry::Material::COUNT`]).
+pub(super) const TABLE_MATERIAL: u32 = 8;
+/// The coin's material slot.
+pub(super) const COIN_MATERIAL: u32 = 9;
+
+/// US quarter dollar diameter, mm (US Mint coin specifications: 0.955 in = 24.26 mm).
+pub const QUARTER_DIAMETER_MM: f32 = 24.26;
+/// US quarter dollar thickness, mm (US Mint: 0.069 in = 1.75 mm).
+pub const QUARTER_THICKNESS_MM: f32 = 1.75;
+/// Reeds on a quarter's edge (US Mint: 119).
+const QUARTER_REEDS: usize = 119;
+/// Depth of a reed, mm (chosen: visible in a close view, small beside the rim).
+const REED_DEPTH_MM: f32 = 0.06;
+/// Width of the raised rim on each face, mm, and how far the field lies below it (chosen).
+const RIM_WIDTH_MM: f32 = 0.9;
+const FIELD_DEPTH_MM: f32 = 0.12;
+
+/// Where the coin lies: its centre on the table, mm from the spin axis, and at which azimuth.
+#[must_use]
+pub fn coin_center(g: &PartGeometry) -> Vec3 {
+    // Beside the wing tips with a few millimetres to spare, towards the `scale` camera.
+    let r = g.wings.tip_radius as f32 + 0.5 * QUARTER_DIAMETER_MM + 4.0;
+    let a = (-100f32).to_radians();
+    Vec3::new(
+        r * a.cos(),
+        r * a.sin(),
+        TABLE_Z_MM - 0.5 * QUARTER_THICKNESS_MM,
+    )
+}
+
+/// Builds the stage's vertices: the coin.
+pub(super) fn build(g: &PartGeometry) -> Vec<Vertex> {
+    let mut out = Vec::new();
+    let coin = quarter().transformed(Mat4::from_translation(coin_center(g)));
+    push(&mut out, &coin, COIN_PART, COIN_MATERIAL);
+    out
+}
+
+/// A quarter dollar lying flat, centred at the origin: reeded edge, raised rims, a recessed
+/// field and a low relief (a plain raised disc standing in for the portrait).
+fn quarter() -> Shape {
+    let r = 0.5 * QUARTER_DIAMETER_MM;
+    let h = 0.5 * QUARTER_THICKNESS_MM;
+    let k = 4 * QUARTER_REEDS;
+    let circle = |radius: f32| -> Vec<Vec2> {
+        (0..k)
+            .map(|i| Vec2::from_angle(std::f32::consts::TAU * i as f32 / k as f32) * radius)
+            .collect()
+    };
+    // Reeds: every fourth pair of points sits a reed's depth in.
+    let reeded: Vec<Vec2> = (0..k)
+        .map(|i| {
+            let depth = if i % 4 >= 2 { REED_DEPTH_MM } else { 0.0 };
+            Vec2::from_angle(std::f32::consts::TAU * (i as f32 + 0.5) / k as f32) * (r - depth)
+        })
+        .collect();
+    let mut shape = Shape::extrude_annulus(&circle(r - RIM_WIDTH_MM), &reeded, -h, h);
+    let field = h - FIELD_DEPTH_MM;
+    append(
+        &mut shape,
+        Shape::prism(&circle(r - RIM_WIDTH_MM + 0.01), -field, field, 1),
+    );
+    // The relief: a raised disc off-centre on the upper face (−z is up).
+    let relief: Vec<Vec2> = (0..64)
+        .map(|i| {
+            Vec2::new(-1.2, 0.6) + Vec2::from_angle(std::f32::consts::TAU * i as f32 / 64.0) * 6.5
+        })
+        .collect();
+    append(
+        &mut shape,
+        Shape::prism(&relief, -field - 0.09, -field + 0.01, 1),
+    );
+    shape
+}
+
+fn append(a: &mut Shape, b: Shape) {
+    let base = a.positions.len() as u32;
+    a.positions.extend(b.positions);
+    a.triangles
+        .extend(b.triangles.iter().map(|t| t.map(|i| i + base)));
+}
+
+/// Adds a shape's triangles with crease normals.
+fn push(out: &mut Vec<Vertex>, shape: &Shape, part: u32, material: u32) {
+    let normals = shape.corner_normals(40.0);
+    for (t, ns) in shape.triangles.iter().zip(normals) {
+        for (k, &v) in t.iter().enumerate() {
+            out.push(Vertex {
+                position: shape.positions[v as usize].to_array(),
+                normal: ns[k].to_array(),
+                part,
+                material,
+                deform: [0.0; 4],
+            });
+        }
+    }
+}
