@@ -15,7 +15,7 @@ const LAYERS: &[&[&str]] = &[
     &["robot"],
     &["study", "paper"],
     &["render", "plot"],
-    &["video"],
+    &["video", "export"],
 ];
 
 fn layer_of(module: &str) -> Option<usize> {

@@ -3,6 +3,7 @@
 mod cli;
 mod contact;
 mod demo;
+mod export;
 mod fuzz;
 mod laws;
 mod layers;

@@ -7,6 +7,7 @@
 mod args;
 mod compare;
 mod demo;
+mod export;
 mod keys;
 mod plot;
 mod render;
@@ -63,6 +64,9 @@ pub enum Command {
     /// Render a simulation as a video or image sequence: slow motion, stroboscopic, or the ratchet
     /// debug view (3D close-up beside live plots).
     Video(video::VideoArgs),
+    /// Export the animated robot as binary glTF 2.0 (one node per moving body, rotations sampled
+    /// from the trace) for Blender, three.js or any glTF viewer.
+    Export(export::ExportArgs),
     /// List every robot-file key with its unit, value, range and source (and the paper's symbols
     /// for it); `spinwing keys stiffness` lists the matching ones.
     Keys(keys::KeysArgs),
@@ -93,6 +97,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Snapshots(a) => drop(render::run_snapshots(&a)?),
         Command::Video(a) => video::run(&a)?,
         Command::Keys(a) => keys::run(&a)?,
+        Command::Export(a) => export::run(&a)?,
     };
     Ok(ExitCode::SUCCESS)
 }
@@ -121,6 +126,7 @@ fn is_input(e: &(dyn std::error::Error + 'static)) -> bool {
         spinwing::plot::PlotError,
         spinwing::render::RenderError,
         spinwing::video::VideoError,
+        spinwing::export::ExportError,
         spinwing::study::sweep::SweepError,
         spinwing::study::calibrate::CalibrateError,
     );

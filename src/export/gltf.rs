@@ -1,0 +1,376 @@
+//! Binary glTF 2.0 (`.glb`) of the robot and its motion, written through `gltf-json`.
+//!
+//! One node per moving body, named: `base` (static), `titanium spring`, `coil rotor + ring`,
+//! `shaft` (with its Kapton beams), `steel spring` and `wings`, each a mesh of the part geometry's
+//! parts with one primitive per material (the renderer's colours, metallic and roughness,
+//! double-sided). Every node but the base has a rotation animation sampled at the trace's samples
+//! in the window, spherically interpolated between them.
+//!
+//! Springs: their meshes are rigid and their nodes turn by the mean of the angles of the two
+//! bodies they join (the twist at mid-length): a spring's ends are off their bodies by half its
+//! twist (at most 24° for the steel spring at its 48° limit, a few degrees for the titanium one),
+//! which keeps the file plain glTF any viewer plays; the renderer's per-vertex twist is not
+//! exported. The contact ratchet's beams ride on the shaft at rest (their deflections are not
+//! exported).
+//!
+//! Frames: spinwing's world (mm, +z down the spin axis) becomes glTF's (metres, +y up):
+//! (x, y, z) → (x, −z, y) · 0.001, so a turn by θ about +z is one by θ about −y.
+
+use std::collections::BTreeMap;
+
+use gltf_json as json;
+use json::validation::Checked::Valid;
+use json::validation::USize64;
+
+use crate::geometry::{Body, Material, Part, PartGeometry, RobotMesh};
+use crate::trace::{Sample, Trace};
+
+/// The animated nodes: name, the parts they carry, and the angle (rad) they turn by in a sample.
+pub const NODES: [(&str, &[Part]); 6] = [
+    (
+        "base",
+        &[
+            Part::SupportBase,
+            Part::MagnetHolder,
+            Part::Magnet,
+            Part::LowerRod,
+        ],
+    ),
+    ("titanium spring", &[Part::TitaniumSpring]),
+    (
+        "coil rotor + ring",
+        &[Part::Coil, Part::DeadCoil, Part::Arms, Part::Ring],
+    ),
+    (
+        "shaft",
+        &[
+            Part::LowerTube,
+            Part::Shaft,
+            Part::KaptonBeams,
+            Part::UpperTube,
+        ],
+    ),
+    ("steel spring", &[Part::SteelSpring, Part::SteelGlue]),
+    ("wings", &[Part::UpperRod, Part::WingHub, Part::Wings]),
+];
+
+/// The angle (rad, about +z) a node of parts `parts` turns by in sample `s`: its body's, or for
+/// a spring the mean of its two bodies'.
+#[must_use]
+pub fn node_angle(parts: &[Part], s: &Sample) -> f64 {
+    let body = |b: Body| match b {
+        Body::Base => 0.0,
+        Body::CoilRotor => s.theta_coil,
+        Body::Shaft => s.theta_shaft,
+        Body::Wings => s.theta_wing,
+    };
+    let (b0, b1) = parts[0].bodies();
+    0.5 * (body(b0) + body(b1))
+}
+
+/// The unit quaternion (glTF's x, y, z, w) of a turn by `angle` about spinwing's +z, glTF's −y.
+/// Computed from the unwrapped angle in f64, so consecutive keys stay close (no sign flips).
+#[must_use]
+pub fn rotation(angle: f64) -> [f32; 4] {
+    let h = 0.5 * angle;
+    [0.0, -h.sin() as f32, 0.0, h.cos() as f32]
+}
+
+/// Where a point of spinwing's world (mm) lies in glTF's (m).
+fn to_gltf(p: [f32; 3]) -> [f32; 3] {
+    [p[0] * 1e-3, -p[2] * 1e-3, p[1] * 1e-3]
+}
+
+/// A direction of spinwing's world in glTF's.
+fn dir_to_gltf(n: [f32; 3]) -> [f32; 3] {
+    [n[0], -n[2], n[1]]
+}
+
+/// The time window exported and how it is played.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GltfWindow {
+    /// Start, ms of simulated time (the animation's time 0).
+    pub from_ms: f64,
+    /// End, ms.
+    pub to_ms: f64,
+    /// Slow-motion factor: an animation second is 1/slowmo s of simulated time (100: a 4 ms coil
+    /// cycle plays in 0.4 s).
+    pub slowmo: f64,
+}
+
+/// What can go wrong exporting.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExportError {
+    /// The window holds fewer than two trace samples.
+    #[error("the window {from_ms} to {to_ms} ms holds {samples} trace samples (need 2)")]
+    EmptyWindow {
+        /// Start, ms.
+        from_ms: f64,
+        /// End, ms.
+        to_ms: f64,
+        /// Samples inside.
+        samples: usize,
+    },
+    /// The JSON chunk could not be serialised.
+    #[error("serialising the glTF JSON: {0}")]
+    Json(#[from] serde_json::Error),
+}
+
+impl crate::InputError for ExportError {
+    fn is_input_error(&self) -> bool {
+        matches!(self, Self::EmptyWindow { .. })
+    }
+}
+
+/// Accumulates the binary chunk and its accessors.
+struct Bin<'a> {
+    root: &'a mut json::Root,
+    bytes: Vec<u8>,
+}
+
+impl Bin<'_> {
+    /// Appends `values` (f32, `width` per element) as a buffer view and an accessor.
+    fn accessor(
+        &mut self,
+        values: &[f32],
+        type_: json::accessor::Type,
+        width: usize,
+        bounds: bool,
+        vertex: bool,
+    ) -> json::Index<json::Accessor> {
+        let offset = self.bytes.len();
+        for v in values {
+            self.bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        let view = self.root.push(json::buffer::View {
+            buffer: json::Index::new(0),
+            byte_length: USize64::from(values.len() * 4),
+            byte_offset: Some(USize64::from(offset)),
+            byte_stride: None,
+            name: None,
+            target: vertex.then_some(Valid(json::buffer::Target::ArrayBuffer)),
+            extensions: Default::default(),
+            extras: Default::default(),
+        });
+        let (min, max) = if bounds {
+            let mut lo = vec![f32::INFINITY; width];
+            let mut hi = vec![f32::NEG_INFINITY; width];
+            for c in values.chunks_exact(width) {
+                for k in 0..width {
+                    lo[k] = lo[k].min(c[k]);
+                    hi[k] = hi[k].max(c[k]);
+                }
+            }
+            (Some(json::Value::from(lo)), Some(json::Value::from(hi)))
+        } else {
+            (None, None)
+        };
+        self.root.push(json::Accessor {
+            buffer_view: Some(view),
+            byte_offset: Some(USize64(0)),
+            count: USize64::from(values.len() / width),
+            component_type: Valid(json::accessor::GenericComponentType(
+                json::accessor::ComponentType::F32,
+            )),
+            extensions: Default::default(),
+            extras: Default::default(),
+            type_: Valid(type_),
+            min,
+            max,
+            name: None,
+            normalized: false,
+            sparse: None,
+        })
+    }
+}
+
+/// Writes the robot of geometry `g` moving as `trace` says over `window` as a binary glTF.
+pub fn write_glb(
+    g: &PartGeometry,
+    trace: &Trace,
+    window: &GltfWindow,
+) -> Result<Vec<u8>, ExportError> {
+    let samples: Vec<&Sample> = trace
+        .samples
+        .iter()
+        .filter(|s| s.t >= window.from_ms && s.t <= window.to_ms)
+        .collect();
+    if samples.len() < 2 {
+        return Err(ExportError::EmptyWindow {
+            from_ms: window.from_ms,
+            to_ms: window.to_ms,
+            samples: samples.len(),
+        });
+    }
+    let mesh = RobotMesh::build(g);
+    let mut root = json::Root {
+        asset: json::Asset {
+            generator: Some(format!("spinwing {}", env!("CARGO_PKG_VERSION"))),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let materials: Vec<json::Index<json::Material>> = Material::ALL
+        .iter()
+        .map(|&m| {
+            let (color, metallic, roughness) = crate::render::material_pbr(m);
+            root.push(json::Material {
+                name: Some(m.name().to_string()),
+                double_sided: true,
+                pbr_metallic_roughness: json::material::PbrMetallicRoughness {
+                    base_color_factor: json::material::PbrBaseColorFactor([
+                        color[0], color[1], color[2], 1.0,
+                    ]),
+                    metallic_factor: json::material::StrengthFactor(metallic),
+                    roughness_factor: json::material::StrengthFactor(roughness),
+                    ..Default::default()
+                },
+                ..Default::default()
+            })
+        })
+        .collect();
+    let mut bin = Bin {
+        root: &mut root,
+        bytes: Vec::new(),
+    };
+    let mut nodes = Vec::new();
+    for (name, parts) in NODES {
+        let mut primitives = Vec::new();
+        for &m in &Material::ALL {
+            let (mut pos, mut nrm) = (Vec::new(), Vec::new());
+            for &part in parts {
+                for v in mesh.part_vertices(part) {
+                    if v.material == m as u32 {
+                        pos.extend(to_gltf(v.position));
+                        nrm.extend(dir_to_gltf(v.normal));
+                    }
+                }
+            }
+            if pos.is_empty() {
+                continue;
+            }
+            let p = bin.accessor(&pos, json::accessor::Type::Vec3, 3, true, true);
+            let n = bin.accessor(&nrm, json::accessor::Type::Vec3, 3, false, true);
+            let mut attributes = BTreeMap::new();
+            attributes.insert(Valid(json::mesh::Semantic::Positions), p);
+            attributes.insert(Valid(json::mesh::Semantic::Normals), n);
+            primitives.push(json::mesh::Primitive {
+                attributes,
+                extensions: Default::default(),
+                extras: Default::default(),
+                indices: None,
+                material: Some(materials[m as usize]),
+                mode: Valid(json::mesh::Mode::Triangles),
+                targets: None,
+            });
+        }
+        let mesh = bin.root.push(json::Mesh {
+            extensions: Default::default(),
+            extras: Default::default(),
+            name: Some(name.to_string()),
+            primitives,
+            weights: None,
+        });
+        let first = node_angle(parts, samples[0]);
+        nodes.push(bin.root.push(json::Node {
+            mesh: Some(mesh),
+            name: Some(name.to_string()),
+            rotation: Some(json::scene::UnitQuaternion(rotation(first))),
+            ..Default::default()
+        }));
+    }
+    // The animation: one time input shared by every moving node.
+    let times: Vec<f32> = samples
+        .iter()
+        .map(|s| ((s.t - window.from_ms) * 1e-3 * window.slowmo) as f32)
+        .collect();
+    let input = bin.accessor(&times, json::accessor::Type::Scalar, 1, true, false);
+    let mut channels = Vec::new();
+    let mut samplers = Vec::new();
+    for (k, (_, parts)) in NODES.iter().enumerate() {
+        if parts[0].bodies() == (Body::Base, Body::Base) {
+            continue;
+        }
+        let rotations: Vec<f32> = samples
+            .iter()
+            .flat_map(|s| rotation(node_angle(parts, s)))
+            .collect();
+        let output = bin.accessor(&rotations, json::accessor::Type::Vec4, 4, false, false);
+        channels.push(json::animation::Channel {
+            sampler: json::Index::new(samplers.len() as u32),
+            target: json::animation::Target {
+                extensions: Default::default(),
+                extras: Default::default(),
+                node: nodes[k],
+                path: Valid(json::animation::Property::Rotation),
+            },
+            extensions: Default::default(),
+            extras: Default::default(),
+        });
+        samplers.push(json::animation::Sampler {
+            extensions: Default::default(),
+            extras: Default::default(),
+            input,
+            interpolation: Valid(json::animation::Interpolation::Linear),
+            output,
+        });
+    }
+    let bytes = std::mem::take(&mut bin.bytes);
+    root.push(json::Animation {
+        extensions: Default::default(),
+        extras: Default::default(),
+        channels,
+        name: Some(format!(
+            "{:.3}–{:.3} s at {}× slow motion",
+            window.from_ms * 1e-3,
+            window.to_ms * 1e-3,
+            window.slowmo
+        )),
+        samplers,
+    });
+    let robot = root.push(json::Node {
+        children: Some(nodes),
+        name: Some("spinwing robot".to_string()),
+        ..Default::default()
+    });
+    let scene = root.push(json::Scene {
+        extensions: Default::default(),
+        extras: Default::default(),
+        name: Some("spinwing".to_string()),
+        nodes: vec![robot],
+    });
+    root.scene = Some(scene);
+    root.push(json::Buffer {
+        byte_length: USize64::from(bytes.len()),
+        name: None,
+        uri: None,
+        extensions: Default::default(),
+        extras: Default::default(),
+    });
+    let text = serde_json::to_vec(&root)?;
+    Ok(glb(text, bytes))
+}
+
+/// Frames a JSON chunk and a binary chunk as a GLB container (glTF 2.0 §4.4: a 12-byte
+/// header, then each chunk's length and type, padded to 4 bytes: JSON with spaces, BIN with 0).
+fn glb(mut text: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
+    while !text.len().is_multiple_of(4) {
+        text.push(b' ');
+    }
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    let total = 12 + 8 + text.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(text.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&text);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}

@@ -1,0 +1,6 @@
+//! The animated robot for other 3D tools: binary glTF 2.0 ([`gltf::write_glb`]), one node per
+//! moving body, the renderer's materials, rotations sampled from a trace.
+
+pub mod gltf;
+
+pub use self::gltf::{write_glb, ExportError, GltfWindow, NODES};

@@ -1,0 +1,195 @@
+//! glTF export: an exported file passes the Khronos glTF validator with zero errors, and the
+//! wings node's rotation keyframes are the trace's wing angle at the keyframe times.
+//!
+//! The validator is npm's `gltf-validator` in `$SPINWING_GLTF_VALIDATOR` (default
+//! `/opt/gltf-validator`, where `.ci/run` installs it with `npm install --prefix`); without it
+//! the test fails with the install command rather than skipping.
+
+use std::path::Path;
+
+use spinwing::export::{write_glb, GltfWindow};
+use spinwing::robot::Robot;
+use spinwing::trace::{ModelKind, Trace};
+
+fn exported(window: &GltfWindow) -> (Vec<u8>, Trace) {
+    let robot = Robot::load("calibrated", &["simulation.duration_s=1.92".to_string()])
+        .expect("the calibrated robot loads");
+    let trace = robot
+        .simulate(ModelKind::Reduced, &mut |_| {})
+        .expect("simulates");
+    let glb = write_glb(&robot.geometry, &trace, window).expect("exports");
+    (glb, trace)
+}
+
+const WINDOW: GltfWindow = GltfWindow {
+    from_ms: 1900.0,
+    to_ms: 1908.0,
+    slowmo: 100.0,
+};
+
+/// The JSON and BIN chunks of a GLB file.
+fn chunks(glb: &[u8]) -> (serde_json::Value, &[u8]) {
+    assert_eq!(&glb[0..4], b"glTF");
+    let u32_at = |i: usize| u32::from_le_bytes(glb[i..i + 4].try_into().unwrap()) as usize;
+    assert_eq!(u32_at(4), 2, "glTF version");
+    assert_eq!(u32_at(8), glb.len(), "GLB length");
+    let json_len = u32_at(12);
+    assert_eq!(&glb[16..20], b"JSON");
+    let json: serde_json::Value =
+        serde_json::from_slice(&glb[20..20 + json_len]).expect("the JSON chunk parses");
+    let bin_at = 20 + json_len;
+    let bin_len = u32_at(bin_at);
+    assert_eq!(&glb[bin_at + 4..bin_at + 8], b"BIN\0");
+    (json, &glb[bin_at + 8..bin_at + 8 + bin_len])
+}
+
+/// The f32 values of accessor `i`.
+fn floats(json: &serde_json::Value, bin: &[u8], i: usize) -> Vec<f32> {
+    let a = &json["accessors"][i];
+    let v = &json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+    let start = v["byteOffset"].as_u64().unwrap_or(0) as usize
+        + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let len = v["byteLength"].as_u64().unwrap() as usize;
+    bin[start..start + len]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
+}
+
+#[test]
+fn export_wing_keyframes_follow_the_trace() {
+    //! The wings node's keyframe k, at animation time τ_k, must turn the wings by θ_wing at
+    //! t = T0 + τ_k / slowmo (read back from the file, compared with the trace directly): the
+    //! rotation is about glTF's −y (spinwing's +z), angle 2·atan2(−q_y, q_w), modulo 2π; f32
+    //! storage keeps it within 1e-5 rad.
+    let (glb, trace) = exported(&WINDOW);
+    let (json, bin) = chunks(&glb);
+    let nodes = json["nodes"].as_array().expect("nodes");
+    let wings = nodes
+        .iter()
+        .position(|n| n["name"] == "wings")
+        .expect("a node named wings");
+    let anim = &json["animations"][0];
+    let channel = anim["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["target"]["node"] == wings && c["target"]["path"] == "rotation")
+        .expect("a rotation channel on the wings");
+    let sampler = &anim["samplers"][channel["sampler"].as_u64().unwrap() as usize];
+    let times = floats(&json, bin, sampler["input"].as_u64().unwrap() as usize);
+    let quats = floats(&json, bin, sampler["output"].as_u64().unwrap() as usize);
+    assert_eq!(quats.len(), 4 * times.len());
+    assert!(
+        times.len() >= 80,
+        "8 ms at 0.1 ms a sample: {}",
+        times.len()
+    );
+    let mut swept = 0.0;
+    let mut last: Option<f64> = None;
+    for (k, &tau) in times.iter().enumerate() {
+        let q = &quats[4 * k..4 * k + 4];
+        assert!(
+            q[0].abs() < 1e-7 && q[2].abs() < 1e-7,
+            "a turn about the spin axis only"
+        );
+        let angle = 2.0 * f64::from(-q[1]).atan2(f64::from(q[3]));
+        let t = WINDOW.from_ms + f64::from(tau) * 1000.0 / WINDOW.slowmo;
+        let want = trace.at(t).theta_wing;
+        let d = (angle - want).rem_euclid(std::f64::consts::TAU);
+        let d = d.min(std::f64::consts::TAU - d);
+        assert!(
+            d < 1e-5,
+            "keyframe {k} at t = {t} ms: {angle} vs θ_wing {want} (off {d})"
+        );
+        if let Some(l) = last {
+            swept += want - l;
+        }
+        last = Some(want);
+    }
+    // The window is 8 ms at ~47 rev/s: the wings turn ~0.38 rev, so the check spans real motion.
+    assert!(swept > 2.0, "the wings turned {swept} rad over the window");
+    let end = f64::from(*times.last().unwrap());
+    assert!(
+        (end - 0.8).abs() < 1e-3,
+        "8 ms at 100× slow motion lasts 0.8 s: {end}"
+    );
+}
+
+#[test]
+fn export_passes_the_khronos_gltf_validator() {
+    let (glb, _) = exported(&WINDOW);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("robot.glb");
+    std::fs::write(&file, &glb).expect("writes");
+    let prefix = std::env::var("SPINWING_GLTF_VALIDATOR")
+        .unwrap_or_else(|_| "/opt/gltf-validator".to_string());
+    assert!(
+        Path::new(&prefix)
+            .join("node_modules/gltf-validator")
+            .exists(),
+        "the Khronos glTF validator is missing: npm install --prefix {prefix} gltf-validator \
+         (or set SPINWING_GLTF_VALIDATOR to its prefix); .ci/run installs it"
+    );
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_validate.js");
+    let o = std::process::Command::new("node")
+        .arg(&script)
+        .arg(&file)
+        .arg(&prefix)
+        .output()
+        .expect("node runs (Node.js is needed for the glTF validator)");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let issues: serde_json::Value = serde_json::from_slice(&o.stdout).expect("a JSON report");
+    let errors = issues["numErrors"].as_u64().expect("numErrors");
+    assert_eq!(
+        errors,
+        0,
+        "the validator found errors: {}",
+        serde_json::to_string_pretty(&issues["messages"]).unwrap_or_default()
+    );
+    // Something was validated: six named nodes, six meshes, five animated.
+    let (json, _) = chunks(&glb);
+    assert_eq!(json["meshes"].as_array().map(Vec::len), Some(6));
+    assert_eq!(
+        json["animations"][0]["channels"].as_array().map(Vec::len),
+        Some(5)
+    );
+}
+
+#[test]
+fn export_cli_writes_a_glb_and_refuses_bad_input() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_spinwing"))
+            .args(args)
+            .output()
+            .expect("runs")
+    };
+    let out = dir.path().join("robot.glb");
+    let out_s = out.to_str().unwrap();
+    let o = run(&["export", "--from", "0.1", "--to", "0.104", "--out", out_s]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let glb = std::fs::read(&out).expect("a file");
+    assert_eq!(&glb[0..4], b"glTF");
+    for (args, needle) in [
+        (
+            vec!["export", "--from", "0.05", "--to", "0.1", "--out", "x.gltf"],
+            "--out",
+        ),
+        (
+            vec!["export", "--from", "0.2", "--to", "0.1", "--out", "x.glb"],
+            "--from",
+        ),
+        (
+            vec![
+                "export", "--slowmo", "0", "--from", "0.05", "--to", "0.1", "--out", "x.glb",
+            ],
+            "--slowmo",
+        ),
+    ] {
+        let o = run(&args);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+}
