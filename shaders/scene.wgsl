@@ -36,6 +36,8 @@ struct Globals {
     backdrop_bottom: vec4<f32>, // and at its bottom, w image width (px)
     world_from_clip: mat4x4<f32>,
     table: vec4<f32>,       // x the table's z (mm), y its material
+    beam_pose: vec4<f32>,   // x the beams' pivot, a share of their length from the root (1 − γ)
+    beam_deflection: array<vec4<f32>, 25>, // each beam's deflection about its pivot (rad), 4 a vec4
     materials: array<Material, 10>,
     parts: array<Part, 24>,
 }
@@ -75,35 +77,10 @@ fn rotate_z(p: vec2<f32>, a: f32) -> vec2<f32> {
     return vec2<f32>(c * p.x - s * p.y, s * p.x + c * p.y);
 }
 
-// The ring's inner radius at ring-frame angle phi: hill → valley across the steep face, then a
-// gentle slope back up to the next hill (mirrors RatchetProfile::radius_at).
-fn ring_radius(phi: f32) -> f32 {
-    let u = fract(phi * g.ratchet.z / TAU);
-    let steep = g.ratchet.w;
-    if u < steep {
-        return mix(g.ratchet.x, g.ratchet.y, u / steep);
-    }
-    return mix(g.ratchet.y, g.ratchet.x, (u - steep) / (1.0 - steep));
-}
-
-// How far (rad) a Kapton beam rooted at `root_angle` on the shaft must swing about its root so
-// its tip stays inside the ring's teeth: solves |R + rot(γ)·d| = r_target for γ ≥ 0.
-fn beam_swing(root_angle: f32) -> f32 {
-    let r_shaft = g.beam.x;
-    let len = g.beam.y;
-    let root = r_shaft * vec2<f32>(cos(root_angle), sin(root_angle));
-    let d = len * vec2<f32>(cos(root_angle + g.beam.z), sin(root_angle + g.beam.z));
-    let tip = root + d;
-    let tip_angle = atan2(tip.y, tip.x);
-    // The tip's angle seen from the ring: shaft frame → world → ring frame.
-    let phi_ring = tip_angle + g.angles.z - g.angles.y;
-    let r_target = ring_radius(phi_ring) - g.beam.w;
-    if length(tip) <= r_target {
-        return 0.0;
-    }
-    let k = (r_target * r_target - r_shaft * r_shaft - len * len) / (2.0 * r_shaft * len);
-    let psi0 = g.beam.z;
-    return max(acos(clamp(k, -1.0, 1.0)) - psi0, 0.0);
+// Beam `i`'s deflection about its pivot, rad.
+fn beam_deflection(i: u32) -> f32 {
+    let k = min(i, 99u);
+    return g.beam_deflection[k / 4u][k % 4u];
 }
 
 struct Posed {
@@ -117,15 +94,20 @@ fn pose(v: VertexIn) -> Posed {
     let part = g.parts[min(v.part, 23u)];
     var p = v.position;
     var n = v.normal;
-    if v.deform.y > 0.5 {
-        // A ratchet beam: bend progressively from root (s = 0) to tip (s = 1).
+    if v.deform.y > 0.5 && v.deform.w > g.beam_pose.x {
+        // A ratchet beam as a pseudo-rigid body: the link past its pivot turns by the beam's
+        // deflection (the simulated one, or one that keeps its tip clear of the teeth).
         let root_angle = v.deform.z;
         let root = g.beam.x * vec2<f32>(cos(root_angle), sin(root_angle));
-        let swing = beam_swing(root_angle) * v.deform.w;
-        p = vec3<f32>(root + rotate_z(p.xy - root, swing), p.z);
+        let dir = vec2<f32>(cos(root_angle + g.beam.z), sin(root_angle + g.beam.z));
+        let pivot = root + dir * (g.beam.y * g.beam_pose.x);
+        let swing = beam_deflection(u32(round(v.deform.x)));
+        p = vec3<f32>(pivot + rotate_z(p.xy - pivot, swing), p.z);
         n = vec3<f32>(rotate_z(n.xy, swing), n.z);
     }
-    let a = mix(body_angle(part.info.x), body_angle(part.info.y), v.deform.x);
+    // A beam's x is its index, not a blend (its part rides on one body).
+    let blend = select(v.deform.x, 0.0, v.deform.y > 0.5);
+    let a = mix(body_angle(part.info.x), body_angle(part.info.y), blend);
     p = vec3<f32>(rotate_z(p.xy, a), p.z + part.info.z);
     n = vec3<f32>(rotate_z(n.xy, a), n.z);
     return Posed(p, n, part.info.w > 0.5);

@@ -57,6 +57,7 @@ fn frame(r: &Renderer, preset: CameraPreset, engaged: bool, overlay: Overlay) ->
         view: preset.view(r.geometry()),
         overlay,
         subframes: Vec::new(),
+        beam_deflections: Vec::new(),
     }
 }
 
@@ -299,6 +300,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             view: view(&narrow),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            beam_deflections: Vec::new(),
         })
         .expect("renders");
     let mut wide = renderer(128, 60);
@@ -308,6 +310,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             view: view(&wide),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            beam_deflections: Vec::new(),
         })
         .expect("renders");
     let crop = image::imageops::crop_imm(&b, 14, 0, 100, 60).to_image();
@@ -352,6 +355,7 @@ fn render_stream_delivers_every_frame_in_order() {
             view: v.clone(),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            beam_deflections: Vec::new(),
         })
         .collect();
     let singles: Vec<RgbaImage> = frames
@@ -455,6 +459,7 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
             view: view.clone(),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            beam_deflections: Vec::new(),
         })
         .expect("renders")
     };
@@ -782,4 +787,166 @@ fn render_strobe_video_with_an_exposure_still_works() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let frames = std::fs::read_dir(&out).expect("frames").count();
     assert_eq!(frames, 4, "one frame per 4 ms coil cycle over 16 ms");
+}
+
+/// Kapton-coloured pixels of the ratchet close-up (with the ring hidden) whose point on the
+/// beams' mid-plane lies more than `margin_mm` inside the ring's teeth.
+fn beam_pixels_in_teeth(r: &Renderer, frame: &Frame, img: &RgbaImage, margin_mm: f64) -> usize {
+    let g = r.geometry();
+    let (w, h) = img.dimensions();
+    let world_from_clip = frame
+        .view
+        .camera
+        .clip_from_world(w as f32 / h as f32)
+        .inverse();
+    let z = -(g.beams.center as f32);
+    let ring_outer = g.ring.outer_radius;
+    let mut n = 0;
+    for (x, y, p) in img.enumerate_pixels() {
+        let [red, green, blue, _] = p.0.map(f32::from);
+        // Amber Kapton: red well above green, blue far below it (copper's blue is not).
+        if !(red > 80.0 && red > 1.15 * green && blue < 0.5 * green) {
+            continue;
+        }
+        let ndc = glam::Vec2::new(
+            (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+            1.0 - (y as f32 + 0.5) / h as f32 * 2.0,
+        );
+        let a = world_from_clip.project_point3(ndc.extend(0.0));
+        let b = world_from_clip.project_point3(ndc.extend(1.0));
+        let s = (z - a.z) / (b.z - a.z);
+        let q = a + (b - a) * s;
+        let world = glam::DVec2::new(f64::from(q.x), f64::from(q.y));
+        if world.length() > ring_outer {
+            continue;
+        }
+        let ring = glam::DVec2::from_angle(-frame.sample.theta_coil).rotate(world);
+        if g.ring.profile.signed_distance(ring) < -margin_mm {
+            n += 1;
+        }
+    }
+    n
+}
+
+#[test]
+fn render_no_beam_is_drawn_through_a_tooth() {
+    //! Over a coil cycle of the ideal clutch (beams bent just clear of the teeth at each
+    //! ring–shaft angle), no pixel of a Kapton beam lies inside the ring's teeth, seen with the
+    //! ring hidden on the beams' mid-plane; 0.05 mm of margin covers the beams' sides seen in
+    //! perspective (0.35 mm tall at ~1.7 mm from the axis, 11 mm from the camera). Control: the
+    //! same check sees the beams in the teeth when they are held straight with the ring half a
+    //! tooth round.
+    let trace = steady_trace();
+    let mut r = renderer(512, 384);
+    let mut view = CameraPreset::Ratchet.view(r.geometry());
+    view.hidden.push(spinwing::geometry::Part::Ring);
+    for k in 0..16 {
+        let t = 1896.0 + 0.25 * f64::from(k);
+        let frame = Frame::from_trace(&trace, t, view.clone(), Overlay::default());
+        let img = r.render(&frame).expect("renders");
+        let bad = beam_pixels_in_teeth(&r, &frame, &img, 0.05);
+        assert_eq!(bad, 0, "t = {t} ms: {bad} beam pixels inside the teeth");
+    }
+    let pitch = r.geometry().ring.profile.pitch();
+    let mut s = trace.at(1896.0);
+    s.theta_coil = s.theta_shaft + 0.5 * pitch;
+    let straight = Frame {
+        beam_deflections: vec![0.0; r.geometry().beams.count as usize],
+        ..Frame::instant(s, view.clone(), Overlay::default())
+    };
+    let img = r.render(&straight).expect("renders");
+    let bad = beam_pixels_in_teeth(&r, &straight, &img, 0.05);
+    assert!(
+        bad > 50,
+        "straight beams half a tooth round: only {bad} pixels in the teeth"
+    );
+}
+
+/// 0.1 s of the calibrated robot with the contact ratchet from rest (rigid model).
+fn contact_trace() -> &'static spinwing::trace::Trace {
+    static TRACE: std::sync::OnceLock<spinwing::trace::Trace> = std::sync::OnceLock::new();
+    TRACE.get_or_init(|| {
+        Robot::load(
+            "calibrated",
+            &[
+                "ratchet.kind=contact".to_string(),
+                "simulation.duration_s=0.1".to_string(),
+            ],
+        )
+        .expect("the calibrated robot loads")
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .expect("simulates")
+    })
+}
+
+/// The time (ms) of the last coil cycle of `trace` at which its beams carry the most force.
+fn mid_catch(trace: &spinwing::trace::Trace) -> f64 {
+    let end = trace.end_time();
+    let load = |t: f64| -> f32 {
+        trace
+            .beams_at(t)
+            .expect("a contact trace")
+            .iter()
+            .map(|b| b.normal_force)
+            .sum()
+    };
+    (0..80)
+        .map(|k| end - 4.0 + 0.05 * f64::from(k))
+        .max_by(|a, b| load(*a).total_cmp(&load(*b)))
+        .expect("times")
+}
+
+#[test]
+fn render_contact_beams_drawn_from_their_poses_stay_out_of_the_teeth() {
+    //! The contact ratchet's beams drawn at their simulated deflections: over the last coil
+    //! cycle of a 0.1 s run none is drawn inside the teeth (the solver keeps tip overlap below
+    //! 0.03 mm and the drawn beam ends at the tip ball's centre), and a loaded frame differs
+    //! from the same frame drawn with the beams straight (the poses are used).
+    let trace = contact_trace();
+    let mut r = renderer(512, 384);
+    let mut view = CameraPreset::Ratchet.view(r.geometry());
+    view.hidden.push(spinwing::geometry::Part::Ring);
+    let end = trace.end_time();
+    for k in 0..8 {
+        let t = end - 4.0 + 0.5 * f64::from(k);
+        let frame = Frame::from_trace(trace, t, view.clone(), Overlay::default());
+        assert_eq!(
+            frame.beam_deflections.len(),
+            r.geometry().beams.count as usize
+        );
+        let img = r.render(&frame).expect("renders");
+        let bad = beam_pixels_in_teeth(&r, &frame, &img, 0.05);
+        assert_eq!(bad, 0, "t = {t} ms: {bad} beam pixels inside the teeth");
+    }
+    let t = mid_catch(trace);
+    let posed = Frame::from_trace(trace, t, view.clone(), Overlay::default());
+    let straight = Frame {
+        beam_deflections: vec![0.0; posed.beam_deflections.len()],
+        ..posed.clone()
+    };
+    let (a, b) = (
+        r.render(&posed).expect("renders"),
+        r.render(&straight).expect("renders"),
+    );
+    assert!(a != b, "the simulated deflections change nothing");
+}
+
+#[test]
+fn render_golden_contact_close_up_mid_catch_matches() {
+    // The ratchet close-up of the contact ratchet at the most loaded instant of its last coil
+    // cycle, the beams at their simulated deflections, engagement tint on.
+    let trace = contact_trace();
+    let mut r = renderer(384, 216);
+    let t = mid_catch(trace);
+    let frame = Frame::from_trace(
+        trace,
+        t,
+        CameraPreset::Ratchet.view(r.geometry()),
+        Overlay {
+            engagement: true,
+            ..Overlay::default()
+        },
+    );
+    let img = r.render(&frame).expect("renders");
+    check_golden("ratchet-contact-mid-catch", &img);
 }

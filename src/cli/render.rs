@@ -123,10 +123,8 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let camera = CameraPreset::from(a.camera);
     let shutter = renderer.shutter();
     let frame = Frame {
-        sample: trace.at(t),
-        view: camera.view(renderer.geometry()),
-        overlay,
         subframes: shutter.samples(&trace, t, exposure_ms),
+        ..Frame::from_trace(&trace, t, camera.view(renderer.geometry()), overlay)
     };
     let img = renderer.render(&frame).context("rendering")?;
     ensure_parent(&a.out)?;
@@ -225,10 +223,8 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let t_side = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 0.0);
     let timeline = |t: f64| Some(Timeline::from_trace(&trace, t0 - 0.5 * p, t0 + 1.5 * p, t));
     let still = |camera: CameraPreset, t: f64, overlay: Overlay| Frame {
-        sample: trace.at(t),
-        view: camera.view(&layout),
-        overlay,
         subframes: shutter.samples(&trace, t, exposure_ms),
+        ..Frame::from_trace(&trace, t, camera.view(&layout), overlay)
     };
     let caption = |s: &str| Overlay {
         caption: Some(s.to_string()),

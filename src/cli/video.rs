@@ -208,7 +208,6 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let show_overlay = a.overlay || a.debug;
     let shutter = renderer.shutter();
     let frames = times.iter().map(|&t| {
-        let sample = trace.at(t);
         let overlay = if show_overlay {
             Overlay {
                 timeline: (!a.debug).then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)),
@@ -218,10 +217,8 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
             Overlay::default()
         };
         Frame {
-            sample,
-            view: view.clone(),
-            overlay,
             subframes: shutter.samples(&trace, t, exposure_ms),
+            ..Frame::from_trace(&trace, t, view.clone(), overlay)
         }
     });
     renderer

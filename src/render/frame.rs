@@ -69,6 +69,9 @@ pub struct Frame {
     /// [`crate::render::Shutter::samples`] picks them from a trace). Empty: an instant,
     /// `sample` alone.
     pub subframes: Vec<Sample>,
+    /// Each Kapton beam's deflection about its pivot, rad (a contact-ratchet trace's
+    /// `Trace::beams_at`). Empty: each beam bends just enough to keep its tip clear of the teeth.
+    pub beam_deflections: Vec<f32>,
 }
 
 impl Frame {
@@ -80,6 +83,25 @@ impl Frame {
             view,
             overlay,
             subframes: Vec::new(),
+            beam_deflections: Vec::new(),
+        }
+    }
+
+    /// The frame of `trace` at `t_ms`: its sample and, for a contact-ratchet trace, the beams'
+    /// simulated deflections; an instant.
+    #[must_use]
+    pub fn from_trace(
+        trace: &crate::trace::Trace,
+        t_ms: f64,
+        view: View,
+        overlay: Overlay,
+    ) -> Self {
+        Self {
+            beam_deflections: trace
+                .beams_at(t_ms)
+                .map(|b| b.iter().map(|x| x.deflection).collect())
+                .unwrap_or_default(),
+            ..Self::instant(trace.at(t_ms), view, overlay)
         }
     }
 }

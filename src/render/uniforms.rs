@@ -32,6 +32,8 @@ pub(super) struct Globals {
     backdrop_bottom: [f32; 4],
     world_from_clip: [[f32; 4]; 4],
     table: [f32; 4],
+    beam_pose: [f32; 4],
+    beam_deflection: [[f32; 4]; MAX_BEAMS / 4],
     materials: [[f32; 4]; 2 * MAX_MATERIALS],
     parts: [[f32; 4]; 2 * MAX_PARTS],
 }
@@ -39,6 +41,9 @@ pub(super) struct Globals {
 /// Size of the shader's part table (≥ [`Part::COUNT`]).
 pub(super) const MAX_PARTS: usize = 24;
 const _: () = assert!(Part::COUNT <= stage::COIN_PART as usize);
+/// The most ratchet beams the shader poses (the robot file allows up to 100).
+pub(super) const MAX_BEAMS: usize = 100;
+
 /// Size of the shader's material table: the robot's and the stage's.
 pub(super) const MAX_MATERIALS: usize = Material::COUNT + 2;
 
@@ -172,9 +177,33 @@ impl Renderer {
             backdrop_bottom: Background::BOTTOM_LINEAR.extend(t.width as f32).to_array(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
             table: [stage::TABLE_Z_MM, stage::TABLE_MATERIAL as f32, 0.0, 0.0],
+            beam_pose: [(1.0 - k.prbm_gamma) as f32, k.count as f32, 0.0, 0.0],
+            beam_deflection: self.beam_deflections(frame),
             materials: material_table(),
             parts,
         }
+    }
+
+    /// Each Kapton beam's deflection about its pivot (rad), four to a row: the frame's own (a
+    /// contact-ratchet trace's simulated poses) or, without them, the smallest bend that keeps
+    /// its tip clear of the ring's teeth at the sample's ring–shaft angle
+    /// ([`crate::geometry::PartGeometry::clear_deflection`]), so no beam is drawn through a tooth.
+    fn beam_deflections(&self, frame: &Frame) -> [[f32; 4]; MAX_BEAMS / 4] {
+        let mut out = [[0.0; 4]; MAX_BEAMS / 4];
+        let s = &frame.sample;
+        let ring_minus_shaft = s.theta_coil - s.theta_shaft;
+        let n = (self.geometry.beams.count as usize).min(MAX_BEAMS);
+        for i in 0..n {
+            let d = match frame.beam_deflections.get(i) {
+                Some(&d) => d,
+                None => self
+                    .geometry
+                    .clear_deflection(i as u32, ring_minus_shaft)
+                    .unwrap_or(0.0) as f32,
+            };
+            out[i / 4][i % 4] = d;
+        }
+        out
     }
 
     /// The key light's clip-from-world: an orthographic box along the light that holds every
@@ -306,7 +335,7 @@ mod tests {
         //! The uniform block is copied byte for byte into the shader's `Globals`: every member's
         //! offset, every array's length and the total size must agree, as naga lays the WGSL out.
         let (fields, span) = wgsl_globals();
-        let rust: [(&str, usize, Option<usize>); 18] = [
+        let rust: [(&str, usize, Option<usize>); 20] = [
             (
                 "clip_from_world",
                 offset_of!(Globals, clip_from_world),
@@ -339,6 +368,12 @@ mod tests {
                 None,
             ),
             ("table", offset_of!(Globals, table), None),
+            ("beam_pose", offset_of!(Globals, beam_pose), None),
+            (
+                "beam_deflection",
+                offset_of!(Globals, beam_deflection),
+                Some(MAX_BEAMS / 4),
+            ),
             // Each WGSL Material / Part is two vec4s: the Rust side stores them as pairs.
             (
                 "materials",

@@ -28,10 +28,11 @@ pub struct Vertex {
     pub part: u32,
     /// [`Material`] index.
     pub material: u32,
-    /// Deformation: `[s, kapton, root_angle, 0]`. `s` ∈ [0, 1] blends the angle of the part's
-    /// start body (0) to its end body (1) — a twisted spring; `kapton` = 1 marks a ratchet beam
-    /// that bends so its tip rides on the ring's teeth, `s` then running root → tip and
-    /// `root_angle` (rad) being where the beam's root sits on the shaft.
+    /// Deformation: `[s, kapton, root_angle, u]`. `s` ∈ [0, 1] blends the angle of the part's
+    /// start body (0) to its end body (1) — a twisted spring; `kapton` = 1 marks a ratchet beam,
+    /// which bends about its pseudo-rigid-body pivot by its deflection in the frame: then `s` is
+    /// the beam's index (its part rides on one body, so the blend is moot), `root_angle` (rad)
+    /// where its root sits on the shaft and `u` ∈ [0, 1] how far along it the vertex lies.
     pub deform: [f32; 4],
 }
 

@@ -65,7 +65,7 @@ pub(super) fn beams(b: &mut Builder, g: &PartGeometry) {
         );
         b.add(&beam.transformed(m), Material::Kapton, |p| {
             let s = ((p.truncate() - root).dot(dir) / len).clamp(0.0, 1.0);
-            [0.0, 1.0, a, s]
+            [i as f32, 1.0, a, s]
         });
     }
     b.end();
