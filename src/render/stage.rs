@@ -1,14 +1,23 @@
 //! The stage the robot stands on in some views: a table plane (it receives the key light's
 //! shadow and fades into the background; drawn by the shader's full-screen table pass, not as
-//! geometry) and a US quarter dollar beside the robot for scale (the paper's Fig. 1). Scenery
-//! only: nothing here is simulated.
+//! geometry) and a US quarter dollar beside the robot for scale (the paper's Fig. 1); and the
+//! index marks on the ring and the shaft that show their relative turn. Drawn only: nothing here
+//! is simulated or collides.
 
 use glam::{Mat4, Vec2, Vec3};
 
-use crate::geometry::{PartGeometry, Shape, Vertex};
+use crate::geometry::{Material, PartGeometry, Shape, Vertex};
 
 /// The part slot of the coin (the robot uses slots 0–17).
 pub(super) const COIN_PART: u32 = 23;
+/// The part slot of the ring's index mark (rides on the coil rotor with the ring).
+pub(super) const RING_MARK_PART: u32 = 20;
+/// The part slot of the shaft's index mark (rides on the shaft).
+pub(super) const SHAFT_MARK_PART: u32 = 21;
+/// Width of an index mark, mm, and how far it stands off the face it marks (chosen: visible
+/// in the close-ups, a hair in the whole-robot views).
+const MARK_WIDTH_MM: f32 = 0.22;
+const MARK_RAISE_MM: f32 = 0.02;
 /// The table's plane: z of the base's bottom face, mm.
 pub(super) const TABLE_Z_MM: f32 = 0.0;
 /// The table's material slot (after the robot's eight, [`crate::geometry::Material::COUNT`]).
@@ -41,9 +50,50 @@ pub fn coin_center(g: &PartGeometry) -> Vec3 {
     )
 }
 
-/// Builds the stage's vertices: the coin.
+/// Builds the stage's vertices: the coin, and the index marks that make the ring's and the
+/// shaft's turns visible (a pale radial bar across both faces of the ring at one of its hills; a
+/// black one on both faces of the shaft along beam 0): 20 identical teeth alone hide a 39° swing.
 pub(super) fn build(g: &PartGeometry) -> Vec<Vertex> {
     let mut out = Vec::new();
+    let r = &g.ring;
+    let mark = |r0: f32, r1: f32, a: f32, h_low: f32, h_high: f32| -> Shape {
+        let bar = |h: f32, outward: f32| {
+            Shape::bar(
+                [r0, r1],
+                [-0.5 * MARK_WIDTH_MM, 0.5 * MARK_WIDTH_MM],
+                [
+                    PartGeometry::z(f64::from(h)) as f32 - outward * MARK_RAISE_MM,
+                    PartGeometry::z(f64::from(h)) as f32 - outward * 0.5 * MARK_RAISE_MM,
+                ],
+                1,
+            )
+        };
+        let mut s = bar(h_high, 1.0);
+        append(&mut s, bar(h_low, -1.0));
+        s.transformed(Mat4::from_rotation_z(a))
+    };
+    let ring_mark = mark(
+        r.profile.r_valley as f32 + 0.05,
+        r.outer_radius as f32 - 0.02,
+        r.profile.phase as f32,
+        r.span.low as f32,
+        r.span.high as f32,
+    );
+    push(&mut out, &ring_mark, RING_MARK_PART, Material::Glue as u32);
+    let s = &g.shaft;
+    let shaft_mark = mark(
+        0.25 * s.radius as f32,
+        0.9 * s.radius as f32,
+        g.beams.root_angle(0) as f32,
+        s.span.low as f32,
+        s.span.high as f32,
+    );
+    push(
+        &mut out,
+        &shaft_mark,
+        SHAFT_MARK_PART,
+        Material::CarbonFibre as u32,
+    );
     let coin = quarter().transformed(Mat4::from_translation(coin_center(g)));
     push(&mut out, &coin, COIN_PART, COIN_MATERIAL);
     out

@@ -40,7 +40,7 @@ pub(super) struct Globals {
 
 /// Size of the shader's part table (≥ [`Part::COUNT`]).
 pub(super) const MAX_PARTS: usize = 24;
-const _: () = assert!(Part::COUNT <= stage::COIN_PART as usize);
+const _: () = assert!(Part::COUNT <= stage::RING_MARK_PART as usize);
 /// The most ratchet beams the shader poses (the robot file allows up to 100).
 pub(super) const MAX_BEAMS: usize = 100;
 
@@ -147,6 +147,13 @@ impl Renderer {
         let base = body_index(Body::Base);
         parts[2 * stage::COIN_PART as usize + 1] =
             [base, base, 0.0, f32::from(u8::from(view.coin))];
+        // The index marks go where (and when) the part they mark goes.
+        for (slot, marked) in [
+            (stage::RING_MARK_PART, Part::Ring),
+            (stage::SHAFT_MARK_PART, Part::Shaft),
+        ] {
+            parts[2 * slot as usize + 1] = parts[2 * marked as usize + 1];
+        }
         let key = (-0.55 * right + 0.75 * up + 0.6 * back).normalize();
         let clip_from_world = cam.clip_from_world(aspect);
         let (light_from_world, texel) = self.light_from_world(view, key);
