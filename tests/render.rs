@@ -1,5 +1,8 @@
 //! Rendering: shaders validate on the CPU; a few views match golden images within a perceptual
-//! tolerance; overlays and readback do what they claim; a missing backend is a clear error.
+//! tolerance (shadowed hero, the quarter-dollar scale view, a 1/1000 s motion-blurred still);
+//! a blurred wing covers the sector the trace says it swept; `--exposure-us 0` is the instant
+//! render byte for byte; overlays and readback do what they claim; a missing backend is a clear
+//! error.
 //!
 //! Tests that render need an adapter (Mesa's lavapipe or llvmpipe on CI: `apt-get install -y
 //! libvulkan1 mesa-vulkan-drivers`); without one they fail loudly rather than skip.
@@ -54,6 +57,7 @@ fn frame(r: &Renderer, preset: CameraPreset, engaged: bool, overlay: Overlay) ->
         sample: sample(engaged),
         view: preset.view(r.geometry()),
         overlay,
+        subframes: Vec::new(),
     }
 }
 
@@ -199,6 +203,7 @@ fn render_golden_views_match() {
             },
         ),
         ("exploded", CameraPreset::Exploded, Overlay::default()),
+        ("scale", CameraPreset::Scale, Overlay::default()),
         (
             "steel-spring",
             CameraPreset::SteelSpring,
@@ -295,6 +300,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             sample: sample(true),
             view: view(&narrow),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .expect("renders");
     let mut wide = renderer(128, 60);
@@ -304,6 +310,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             sample: sample(true),
             view: view(&wide),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .expect("renders");
     let crop = image::imageops::crop_imm(&b, 14, 0, 100, 60).to_image();
@@ -348,6 +355,7 @@ fn render_stream_delivers_every_frame_in_order() {
             sample: sample(true),
             view: v.clone(),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .collect();
     let singles: Vec<RgbaImage> = frames
@@ -451,6 +459,7 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
             sample: s,
             view: view.clone(),
             overlay: Overlay::default(),
+            subframes: Vec::new(),
         })
         .expect("renders")
     };
@@ -515,169 +524,428 @@ fn render_geometry_keys_are_range_checked() {
     }
 }
 
-/// Beam pixels lying over the ring's teeth deeper than a tip ball's radius (plus the edge's
-/// blur), in a straight-down view of the beams alone with the ring turned `ring_deg` from the
-/// shaft; and how many beam pixels there are.
-fn beam_pixels_in_teeth(
-    r: &mut Renderer,
-    ring_deg: f64,
-    beams: Option<Vec<spinwing::trace::BeamSample>>,
-) -> (usize, usize) {
-    use glam::{DVec2, Vec3};
-    use spinwing::geometry::{Part, PartGeometry};
-    use spinwing::render::{project_to_pixel, Camera};
-    let g = r.geometry().clone();
-    let z = PartGeometry::z(g.beams.center) as f32;
-    let target = Vec3::new(0.0, 0.0, z);
-    let camera = Camera {
-        eye: target + Vec3::new(0.0, 0.0, -9.0),
-        target,
-        up: Vec3::Y,
-        fov_y_deg: 30.0,
+/// The calibrated robot's reduced-model trace over 1.92 s (at steady state from 1.5 s).
+fn steady_trace() -> spinwing::trace::Trace {
+    Robot::load("calibrated", &["simulation.duration_s=1.92".to_string()])
+        .expect("the calibrated robot loads")
+        .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
+        .expect("simulates")
+}
+
+#[test]
+fn render_golden_motion_blurred_still_matches() {
+    // A 1/1000 s exposure at steady state: the wings a blurred sector, the coils smeared along
+    // their swing, the shaft and base sharp.
+    let trace = steady_trace();
+    let mut r = renderer(384, 216);
+    let t = 1900.0;
+    let frame = Frame {
+        subframes: r.shutter().samples(&trace, t, 1.0),
+        ..Frame::instant(
+            trace.at(t),
+            CameraPreset::Hero.view(r.geometry()),
+            Overlay::default(),
+        )
     };
-    let view = View {
-        camera,
-        hidden: Part::ALL
-            .into_iter()
-            .filter(|p| *p != Part::KaptonBeams)
-            .collect(),
-        explode: false,
-        labels: false,
-        spin_arrow: false,
-    };
-    let sample = Sample {
-        theta_coil: ring_deg.to_radians(),
-        ..Sample::default()
-    };
-    let (w, h) = (480_u32, 480_u32);
-    let img = r
-        .render(&Frame {
-            sample,
-            beams,
-            view: view.clone(),
-            overlay: Overlay::default(),
+    assert!(
+        (12..=24).contains(&frame.subframes.len()),
+        "{} sub-frames for 1/1000 s at 47 rev/s (about one per degree of the wings' 17°)",
+        frame.subframes.len()
+    );
+    let img = r.render(&frame).expect("renders");
+    check_golden("hero-blurred-1ms", &img);
+}
+
+/// The angular runs (degrees, each a (start, length)) of a circle of world radius `radius_mm` at
+/// world height z = `z_mm` around the spin axis where `img` differs from `reference` by more than
+/// `threshold` levels in some channel.
+fn covered_runs(
+    view: &View,
+    img: &RgbaImage,
+    reference: &RgbaImage,
+    radius_mm: f32,
+    z_mm: f32,
+    threshold: u8,
+) -> Vec<(f32, f32)> {
+    let (w, h) = img.dimensions();
+    let m = view.camera.clip_from_world(w as f32 / h as f32);
+    let steps = 1440;
+    let covered: Vec<bool> = (0..steps)
+        .map(|k| {
+            let a = (k as f32 * 360.0 / steps as f32).to_radians();
+            let p = glam::Vec3::new(radius_mm * a.cos(), radius_mm * a.sin(), z_mm);
+            let (x, y) = spinwing::render::project_to_pixel(&m, p, w as f32, h as f32)
+                .expect("in front of the camera");
+            let (x, y) = (x as u32, y as u32);
+            assert!(x < w && y < h, "the circle leaves the image");
+            let (a, b) = (img.get_pixel(x, y).0, reference.get_pixel(x, y).0);
+            (0..3).any(|c| a[c].abs_diff(b[c]) > threshold)
         })
-        .expect("renders");
-    // Kapton's amber against the blue-grey background.
-    let is_beam = |x: f32, y: f32| {
-        let (x, y) = (x.round() as i64, y.round() as i64);
-        (0..i64::from(w)).contains(&x)
-            && (0..i64::from(h)).contains(&y)
-            && img.get_pixel(x as u32, y as u32).0[0] as i32
-                - img.get_pixel(x as u32, y as u32).0[2] as i32
-                > 60
-    };
-    let beam_pixels = img
-        .pixels()
-        .filter(|p| i32::from(p.0[0]) - i32::from(p.0[2]) > 60)
-        .count();
-    let clip = camera.clip_from_world(w as f32 / h as f32);
-    let mm_per_px = 2.0 * 9.0 * (15f64).to_radians().tan() / f64::from(h);
-    let margin = g.beams.tip_radius + 3.0 * mm_per_px;
-    let ring_turn = DVec2::from_angle(-ring_deg.to_radians());
-    let r_out = g.ring.outer_radius;
-    let mut inside = 0;
-    let n = 400;
-    for i in 0..n {
-        for j in 0..n {
-            let p = DVec2::new(
-                -r_out + 2.0 * r_out * f64::from(i) / f64::from(n - 1),
-                -r_out + 2.0 * r_out * f64::from(j) / f64::from(n - 1),
-            );
-            if p.length() > r_out || g.ring.profile.signed_distance(ring_turn.rotate(p)) > -margin {
-                continue;
+        .collect();
+    // Runs of covered samples, joined across 0°.
+    let start = covered
+        .iter()
+        .position(|&c| !c)
+        .expect("somewhere uncovered");
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k < steps {
+        let i = (start + k) % steps;
+        if covered[i] {
+            let mut n = 0;
+            while n < steps && covered[(start + k + n) % steps] {
+                n += 1;
             }
-            let world = PartGeometry::point(p.length(), p.y.atan2(p.x), g.beams.center).as_vec3();
-            if let Some((x, y)) = project_to_pixel(&clip, world, w as f32, h as f32) {
-                if is_beam(x, y) {
-                    inside += 1;
-                }
-            }
+            runs.push((
+                i as f32 * 360.0 / steps as f32,
+                n as f32 * 360.0 / steps as f32,
+            ));
+            k += n;
+        } else {
+            k += 1;
         }
     }
-    (inside, beam_pixels)
+    runs
 }
 
-/// No beam is drawn through a tooth, by the pixels: the beams alone, seen along the axis, cover
-/// no point that lies deeper in the teeth than a tip ball's radius — with the ring at rest, part
-/// way up a slope and at the next catch, and with a contact run's simulated poses. The same check
-/// finds beams left straight at rest with the ring half a pitch on (so it can fail).
 #[test]
-fn render_no_beam_is_drawn_through_a_tooth() {
-    let mut r = renderer(480, 480);
-    let pitch = 360.0 / f64::from(r.geometry().ring.profile.teeth);
-    for share in [0.0, 0.2, 0.45, 0.7, 0.95, -0.3] {
-        let (inside, beams) = beam_pixels_in_teeth(&mut r, share * pitch, None);
-        assert!(
-            beams > 200,
-            "only {beams} beam pixels at {share} of a pitch"
+fn render_blurred_wing_covers_the_swept_sector() {
+    //! Seen along the spin axis, a wing through an exposure e covers the sector it sweeps,
+    //! 2π·f_wing·e, beyond its own width: measured on a circle at 85 % of the wing's length, the
+    //! covered arc through 1/1000 s minus the arc of the instant must equal the trace's sweep
+    //! within 3° (the box shutter's first and last sub-frames are (N−1)/N of the sweep apart,
+    //! 1° short of it at N = 17, and the run's ends are found to the 0.25° of the sampling).
+    let trace = steady_trace();
+    let mut r = renderer(512, 384);
+    let t = 1900.0;
+    let e = 1.0;
+    // The bottom view from twice as far, so the whole wing circle is in frame.
+    let mut view = CameraPreset::Bottom.view(r.geometry());
+    view.camera.eye = view.camera.target + 2.0 * (view.camera.eye - view.camera.target);
+    view.spin_arrow = false;
+    let no_wings = View {
+        hidden: vec![spinwing::geometry::Part::Wings],
+        ..view.clone()
+    };
+    let s = trace.at(t);
+    let instant = r
+        .render(&Frame::instant(s, view.clone(), Overlay::default()))
+        .expect("renders");
+    let blurred = r
+        .render(&Frame {
+            subframes: r.shutter().samples(&trace, t, e),
+            ..Frame::instant(s, view.clone(), Overlay::default())
+        })
+        .expect("renders");
+    let reference = r
+        .render(&Frame::instant(s, no_wings, Overlay::default()))
+        .expect("renders");
+    let g = r.geometry();
+    let radius = 0.85 * g.wings.tip_radius as f32;
+    let z = -(g.wings.center as f32);
+    let runs = |img: &RgbaImage| covered_runs(&view, img, &reference, radius, z, 1);
+    let (sharp, blur) = (runs(&instant), runs(&blurred));
+    assert_eq!(sharp.len(), 2, "two wings in the instant: {sharp:?}");
+    assert_eq!(blur.len(), 2, "two blurred wings: {blur:?}");
+    // f_wing from the wings' speed at t (rad/ms): the sweep 2π·f_wing·e.
+    let expected = (s.omega_wing * e).to_degrees() as f32;
+    assert!(
+        (14.0..20.0).contains(&expected),
+        "47 rev/s sweeps ~17° in 1 ms, got {expected}"
+    );
+    for (b, a) in blur.iter().zip(&sharp) {
+        let swept = b.1 - a.1;
+        eprintln!(
+            "blurred arc {:.2}° − instant {:.2}° = {swept:.2}° vs {expected:.2}°",
+            b.1, a.1
         );
-        assert_eq!(
-            inside, 0,
-            "{inside} beam pixels inside the teeth at {share} of a pitch"
+        assert!(
+            (swept - expected).abs() < 3.0,
+            "blurred arc {:.2}° − instant {:.2}° = {swept:.2}°, trace sweep {expected:.2}°",
+            b.1,
+            a.1
         );
     }
-    let n = r.geometry().beams.count as usize;
-    let (inside, _) = beam_pixels_in_teeth(&mut r, 0.5 * pitch, Some(vec![Default::default(); n]));
-    assert!(
-        inside > 20,
-        "straight beams half a pitch on show only {inside} pixels in the teeth"
+}
+
+fn spinwing_cli(args: &[&str], out: &Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_spinwing"))
+        .args(args)
+        .arg(out)
+        .output()
+        .expect("runs")
+}
+
+#[test]
+fn render_exposure_zero_is_the_instant_byte_for_byte() {
+    // `--exposure-us 0` must be today's instant render (shadows included), and every render,
+    // blurred or not, the same bytes run to run.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let base = [
+        "render", "--at", "0.2", "--width", "192", "--height", "128", "--camera", "hero",
+    ];
+    let run = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let args: Vec<&str> = base
+            .iter()
+            .chain(extra)
+            .chain(&["--out"])
+            .copied()
+            .collect();
+        let o = spinwing_cli(&args, &out);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read(&out).expect("a PNG")
+    };
+    let plain = run(&[], "plain.png");
+    let zero = run(&["--exposure-us", "0"], "zero.png");
+    assert!(plain == zero, "--exposure-us 0 differs from no flag");
+    let blur_a = run(&["--exposure-us", "1000"], "blur-a.png");
+    let blur_b = run(&["--exposure-us", "1000"], "blur-b.png");
+    assert!(blur_a == blur_b, "a blurred still differs run to run");
+    assert!(blur_a != plain, "1000 µs drew the instant");
+}
+
+#[test]
+fn render_bad_exposure_is_a_clear_error() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    for (args, needle) in [
+        (
+            vec!["render", "--at", "0.1", "--exposure-us", "-5", "--out"],
+            "--exposure-us -5",
+        ),
+        (
+            vec!["render", "--at", "0.1", "--exposure-us", "NaN", "--out"],
+            "--exposure-us",
+        ),
+        (
+            vec![
+                "video",
+                "--debug",
+                "--from",
+                "0.1",
+                "--to",
+                "0.101",
+                "--exposure-us",
+                "20",
+                "--out",
+            ],
+            "debug view stays sharp",
+        ),
+        (
+            vec![
+                "video",
+                "--slowmo",
+                "1",
+                "--fps",
+                "30",
+                "--from",
+                "0.1",
+                "--to",
+                "0.2",
+                "--exposure-us",
+                "40000",
+                "--out",
+            ],
+            "between two frames",
+        ),
+    ] {
+        let out = dir.path().join("x.png");
+        let o = spinwing_cli(&args, &out);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+        assert!(!out.exists(), "no partial output");
+    }
+}
+
+#[test]
+fn render_strobe_video_with_an_exposure_still_works() {
+    // Stroboscopic frames (one per coil cycle) through a 500 µs shutter.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let out = dir.path().join("strobe");
+    let o = spinwing_cli(
+        &[
+            "video",
+            "--strobe",
+            "90",
+            "--from",
+            "1.0",
+            "--to",
+            "1.016",
+            "--exposure-us",
+            "500",
+            "--format",
+            "png",
+            "--width",
+            "64",
+            "--height",
+            "64",
+            "--out",
+        ],
+        &out,
     );
-    // A contact run's own poses, mid-catch.
-    let (trace, k) = contact_mid_catch();
-    let c = trace.contact.as_ref().unwrap();
-    let s = &trace.samples[*k];
-    let beams = c.beams_of(*k).to_vec();
-    // Draw that pose with the shaft at 0 (the check above turns only the ring).
-    let rel = (s.theta_coil - s.theta_shaft).to_degrees();
-    let (inside, count) = beam_pixels_in_teeth(&mut r, rel, Some(beams));
-    assert!(count > 200);
-    assert_eq!(
-        inside, 0,
-        "{inside} pixels of simulated beams inside the teeth"
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frames = std::fs::read_dir(&out).expect("frames").count();
+    assert_eq!(frames, 4, "one frame per 4 ms coil cycle over 16 ms");
+}
+
+/// Kapton-coloured pixels of the ratchet close-up (with the ring hidden) whose point on the
+/// beams' mid-plane lies more than `margin_mm` inside the ring's teeth.
+fn beam_pixels_in_teeth(r: &Renderer, frame: &Frame, img: &RgbaImage, margin_mm: f64) -> usize {
+    let g = r.geometry();
+    let (w, h) = img.dimensions();
+    let world_from_clip = frame
+        .view
+        .camera
+        .clip_from_world(w as f32 / h as f32)
+        .inverse();
+    let z = -(g.beams.center as f32);
+    let ring_outer = g.ring.outer_radius;
+    let mut n = 0;
+    for (x, y, p) in img.enumerate_pixels() {
+        let [red, green, blue, _] = p.0.map(f32::from);
+        // Amber Kapton: red well above green, blue far below it (copper's blue is not).
+        if !(red > 80.0 && red > 1.15 * green && blue < 0.5 * green) {
+            continue;
+        }
+        let ndc = glam::Vec2::new(
+            (x as f32 + 0.5) / w as f32 * 2.0 - 1.0,
+            1.0 - (y as f32 + 0.5) / h as f32 * 2.0,
+        );
+        let a = world_from_clip.project_point3(ndc.extend(0.0));
+        let b = world_from_clip.project_point3(ndc.extend(1.0));
+        let s = (z - a.z) / (b.z - a.z);
+        let q = a + (b - a) * s;
+        let world = glam::DVec2::new(f64::from(q.x), f64::from(q.y));
+        if world.length() > ring_outer {
+            continue;
+        }
+        let ring = glam::DVec2::from_angle(-frame.sample.theta_coil).rotate(world);
+        if g.ring.profile.signed_distance(ring) < -margin_mm {
+            n += 1;
+        }
+    }
+    n
+}
+
+#[test]
+fn render_no_beam_is_drawn_through_a_tooth() {
+    //! Over a coil cycle of the ideal clutch (beams bent just clear of the teeth at each
+    //! ring–shaft angle), no pixel of a Kapton beam lies inside the ring's teeth, seen with the
+    //! ring hidden on the beams' mid-plane; 0.05 mm of margin covers the beams' sides seen in
+    //! perspective (0.35 mm tall at ~1.7 mm from the axis, 11 mm from the camera). Control: the
+    //! same check sees the beams in the teeth when they are held straight with the ring half a
+    //! tooth round.
+    let trace = steady_trace();
+    let mut r = renderer(512, 384);
+    let mut view = CameraPreset::Ratchet.view(r.geometry());
+    view.hidden.push(spinwing::geometry::Part::Ring);
+    for k in 0..16 {
+        let t = 1896.0 + 0.25 * f64::from(k);
+        let frame = Frame::of_trace(&trace, t, view.clone(), Overlay::default());
+        let img = r.render(&frame).expect("renders");
+        let bad = beam_pixels_in_teeth(&r, &frame, &img, 0.05);
+        assert_eq!(bad, 0, "t = {t} ms: {bad} beam pixels inside the teeth");
+    }
+    let pitch = r.geometry().ring.profile.pitch();
+    let mut s = trace.at(1896.0);
+    s.theta_coil = s.theta_shaft + 0.5 * pitch;
+    let straight = Frame {
+        beams: Some(vec![Default::default(); r.geometry().beams.count as usize]),
+        ..Frame::instant(s, view.clone(), Overlay::default())
+    };
+    let img = r.render(&straight).expect("renders");
+    let bad = beam_pixels_in_teeth(&r, &straight, &img, 0.05);
+    assert!(
+        bad > 50,
+        "straight beams half a tooth round: only {bad} pixels in the teeth"
     );
 }
 
-/// 0.1 s of the contact ratchet from rest, and its last sample with the most beams loaded
-/// (mid-catch, the drive stroke of the last coil cycle).
-fn contact_mid_catch() -> &'static (spinwing::trace::Trace, usize) {
-    static RUN: std::sync::OnceLock<(spinwing::trace::Trace, usize)> = std::sync::OnceLock::new();
-    RUN.get_or_init(|| {
-        let robot = Robot::load(
+/// 0.1 s of the calibrated robot with the contact ratchet from rest (rigid model).
+fn contact_trace() -> &'static spinwing::trace::Trace {
+    static TRACE: std::sync::OnceLock<spinwing::trace::Trace> = std::sync::OnceLock::new();
+    TRACE.get_or_init(|| {
+        Robot::load(
             "calibrated",
             &[
-                "ratchet.kind=contact".into(),
-                "simulation.duration_s=0.1".into(),
+                "ratchet.kind=contact".to_string(),
+                "simulation.duration_s=0.1".to_string(),
             ],
         )
-        .unwrap();
-        let trace = robot
-            .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
-            .unwrap();
-        let c = trace.contact.as_ref().unwrap();
-        let last_cycle = trace.samples.last().unwrap().t - trace.coil_period_ms();
-        let k = (0..trace.samples.len())
-            .filter(|&k| trace.samples[k].t >= last_cycle)
-            .max_by(|&a, &b| {
-                c.samples[a]
-                    .loaded_beams
-                    .total_cmp(&c.samples[b].loaded_beams)
-            })
-            .unwrap();
-        assert!(
-            c.samples[k].loaded_beams >= 1.0,
-            "no beam is loaded in the last cycle"
-        );
-        (trace, k)
+        .expect("the calibrated robot loads")
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .expect("simulates")
     })
 }
 
-/// The contact ratchet's close-up mid-catch, beams in their simulated poses, against its golden.
+/// The time (ms) of the last coil cycle of `trace` at which its beams carry the most force.
+fn mid_catch(trace: &spinwing::trace::Trace) -> f64 {
+    let end = trace.end_time();
+    let load = |t: f64| -> f32 {
+        trace
+            .beams_at(t)
+            .expect("a contact trace")
+            .iter()
+            .map(|b| b.normal_force)
+            .sum()
+    };
+    (0..80)
+        .map(|k| end - 4.0 + 0.05 * f64::from(k))
+        .max_by(|a, b| load(*a).total_cmp(&load(*b)))
+        .expect("times")
+}
+
 #[test]
-fn render_golden_contact_mid_catch() {
-    let (trace, k) = contact_mid_catch();
-    let r = renderer(640, 360);
-    let t = trace.samples[*k].t;
+fn render_contact_beams_drawn_from_their_poses_stay_out_of_the_teeth() {
+    //! The contact ratchet's beams drawn at their simulated deflections: over the last coil
+    //! cycle of a 0.1 s run none is drawn inside the teeth (the solver keeps tip overlap below
+    //! 0.03 mm and the drawn beam ends at the tip ball's centre), and a loaded frame differs
+    //! from the same frame drawn with the beams straight (the poses are used).
+    let trace = contact_trace();
+    let mut r = renderer(512, 384);
+    let mut view = CameraPreset::Ratchet.view(r.geometry());
+    view.hidden.push(spinwing::geometry::Part::Ring);
+    let end = trace.end_time();
+    for k in 0..8 {
+        let t = end - 4.0 + 0.5 * f64::from(k);
+        let frame = Frame::of_trace(trace, t, view.clone(), Overlay::default());
+        assert_eq!(
+            frame.beams.as_ref().map(Vec::len),
+            Some(r.geometry().beams.count as usize)
+        );
+        let img = r.render(&frame).expect("renders");
+        let bad = beam_pixels_in_teeth(&r, &frame, &img, 0.05);
+        assert_eq!(bad, 0, "t = {t} ms: {bad} beam pixels inside the teeth");
+    }
+    let t = mid_catch(trace);
+    let posed = Frame::of_trace(trace, t, view.clone(), Overlay::default());
+    // Straight beams, still in contact (the arrows stay): only the poses differ.
+    let straight = Frame {
+        beams: posed.beams.as_ref().map(|b| {
+            b.iter()
+                .map(|x| spinwing::trace::BeamSample {
+                    deflection: 0.0,
+                    ..*x
+                })
+                .collect()
+        }),
+        ..posed.clone()
+    };
+    let (a, b) = (
+        r.render(&posed).expect("renders"),
+        r.render(&straight).expect("renders"),
+    );
+    assert!(a != b, "the simulated deflections change nothing");
+}
+
+#[test]
+fn render_golden_contact_close_up_mid_catch_matches() {
+    // The ratchet close-up of the contact ratchet at the most loaded instant of its last coil
+    // cycle, the beams at their simulated deflections, engagement tint on.
+    let trace = contact_trace();
+    let mut r = renderer(384, 216);
+    let t = mid_catch(trace);
     let frame = Frame::of_trace(
         trace,
         t,
@@ -687,24 +955,19 @@ fn render_golden_contact_mid_catch() {
             ..Overlay::default()
         },
     );
-    assert!(
-        frame.beams.is_some(),
-        "a contact trace gives the frame its beams"
-    );
-    let mut r = r;
     let img = r.render(&frame).expect("renders");
-    check_golden("contact-mid-catch", &img);
+    check_golden("ratchet-contact-mid-catch", &img);
 }
 
 /// With the ratchet overlay, tips in contact get a dot and a force arrow (and the key says how
 /// many): the same frame with its tips marked out of contact differs only by them.
 #[test]
 fn render_tip_force_arrows_mark_the_tips_in_contact() {
-    let (trace, k) = contact_mid_catch();
+    let trace = contact_trace();
     let mut r = renderer(640, 360);
     let frame = Frame::of_trace(
         trace,
-        trace.samples[*k].t,
+        mid_catch(trace),
         CameraPreset::Ratchet.view(r.geometry()),
         Overlay {
             engagement: true,
@@ -714,7 +977,7 @@ fn render_tip_force_arrows_mark_the_tips_in_contact() {
     let touching = frame
         .beams
         .as_ref()
-        .unwrap()
+        .expect("a contact trace gives the frame its beams")
         .iter()
         .filter(|b| b.contact > 0.5)
         .count();

@@ -80,6 +80,7 @@ pub fn video(
         strobe_deg: strobe,
         debug,
         overlay,
+        exposure_ms: 0.0,
         format: format_of(format)?,
         options: RenderOptions {
             width,

@@ -50,10 +50,9 @@ pub struct VideoArgs {
 }
 
 impl VideoArgs {
-    /// The video these flags ask for, as the library describes it.
-    #[must_use]
-    pub fn job(&self) -> VideoJob {
-        VideoJob {
+    /// The video these flags ask for, as the library describes it (`--exposure-us` checked).
+    pub fn job(&self) -> anyhow::Result<VideoJob> {
+        Ok(VideoJob {
             model: self.model.into(),
             camera: self.camera.into(),
             from_s: self.from,
@@ -63,17 +62,18 @@ impl VideoArgs {
             strobe_deg: self.strobe,
             debug: self.debug,
             overlay: self.overlay,
+            exposure_ms: self.image.exposure_ms()?,
             format: self.format.into(),
             options: self.image.render_options(),
             out: self.out.clone(),
-        }
+        })
     }
 }
 
 /// Renders a video; returns what was written.
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     check_size(a.image.width, a.image.height)?;
-    let job = a.job();
+    let job = a.job()?;
     let probe = a.robot.load(None, &[])?;
     let times = job.frame_times(&probe)?;
     ensure_parent(&a.out)?;

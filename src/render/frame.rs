@@ -72,17 +72,33 @@ pub struct Frame {
     pub view: View,
     /// Debug overlays.
     pub overlay: Overlay,
+    /// The poses seen while the shutter is open (a motion-blurred frame averages their renders;
+    /// [`crate::render::Shutter::samples`] picks them from a trace). Empty: an instant,
+    /// `sample` alone.
+    pub subframes: Vec<Sample>,
 }
 
 impl Frame {
-    /// The frame of `trace` at `t` ms: its sample and, with the contact ratchet, its beams.
+    /// An instant (no exposure) of `sample` seen through `view` with `overlay`, its beams posed
+    /// by the renderer's rule (`beams: None`).
+    #[must_use]
+    pub fn instant(sample: Sample, view: View, overlay: Overlay) -> Self {
+        Self {
+            sample,
+            beams: None,
+            view,
+            overlay,
+            subframes: Vec::new(),
+        }
+    }
+
+    /// The frame of `trace` at `t` ms: its sample and, with the contact ratchet, its beams; an
+    /// instant.
     #[must_use]
     pub fn of_trace(trace: &Trace, t: f64, view: View, overlay: Overlay) -> Self {
         Self {
-            sample: trace.at(t),
             beams: trace.beams_at(t),
-            view,
-            overlay,
+            ..Self::instant(trace.at(t), view, overlay)
         }
     }
 }

@@ -1,43 +1,50 @@
 //! The off-screen wgpu renderer: one pipeline and one vertex buffer built once, per-frame uniform
-//! updates, 4× MSAA with depth, and double-buffered readback into `image::RgbaImage`.
+//! updates, 4× MSAA with depth, and double-buffered readback into `image::RgbaImage` (built in
+//! `setup.rs`).
 
 use std::sync::mpsc;
 
 use image::RgbaImage;
 
-use super::adapter::pick_adapter;
 use super::background::Background;
 use super::camera::View;
 use super::error::RenderError;
-use super::frame::{Frame, Overlay, RenderOptions};
+use super::frame::{Frame, Overlay};
 use super::readback::{Pending, Readback, Targets};
-use super::shaders;
-use super::uniforms::Globals;
+use super::uniforms::PartBounds;
 use crate::geometry::{PartGeometry, RobotMesh};
-use crate::robot::Robot;
 use crate::trace::Sample;
 
 /// MSAA samples per pixel where the adapter allows (lavapipe allows 1 or 4, DESIGN.md §7).
-const SAMPLES: u32 = 4;
+pub(super) const SAMPLES: u32 = 4;
 pub(super) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 pub(super) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Side of the key light's shadow map, texels (chosen: 0.05 mm a texel over the hero view's
+/// caster sphere, about a pixel of the 1280×720 hero view).
+pub(super) const SHADOW_MAP_SIZE: u32 = 1024;
 
 /// The off-screen renderer of one robot at one image size.
 pub struct Renderer {
     pub(super) device: wgpu::Device,
-    queue: wgpu::Queue,
-    info: wgpu::AdapterInfo,
-    samples: u32,
-    scene_pipeline: wgpu::RenderPipeline,
-    globals: wgpu::Buffer,
-    scene_bind: wgpu::BindGroup,
+    pub(super) queue: wgpu::Queue,
+    pub(super) info: wgpu::AdapterInfo,
+    pub(super) samples: u32,
+    pub(super) scene_pipeline: wgpu::RenderPipeline,
+    pub(super) shadow_pipeline: wgpu::RenderPipeline,
+    pub(super) table_pipeline: wgpu::RenderPipeline,
+    pub(super) table_bind: wgpu::BindGroup,
+    pub(super) globals: wgpu::Buffer,
+    pub(super) scene_bind: wgpu::BindGroup,
+    pub(super) shadow_bind: wgpu::BindGroup,
+    pub(super) shadow_view: wgpu::TextureView,
     pub(super) background: Background,
-    vertices: wgpu::Buffer,
-    vertex_count: u32,
+    pub(super) vertices: wgpu::Buffer,
+    pub(super) vertex_count: u32,
     pub(super) targets: Targets,
     pub(super) mesh: RobotMesh,
     pub(super) geometry: std::sync::Arc<PartGeometry>,
     pub(super) max_steel_deg: f32,
+    pub(super) part_bounds: Vec<PartBounds>,
     pub(super) errors: DeviceErrors,
 }
 
@@ -68,161 +75,6 @@ impl std::fmt::Debug for Renderer {
     }
 }
 impl Renderer {
-    /// Creates the device, uploads the robot's meshes and builds the pipelines, once.
-    pub fn new(robot: &Robot, opts: &RenderOptions) -> Result<Self, RenderError> {
-        let adapter = pick_adapter(opts.backend)?;
-        let info = adapter.get_info();
-        let limits = adapter.limits();
-        let max = limits.max_texture_dimension_2d.min(8192);
-        if opts.width == 0 || opts.height == 0 || opts.width > max || opts.height > max {
-            return Err(RenderError::BadSize {
-                width: opts.width,
-                height: opts.height,
-                max,
-            });
-        }
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("spinwing"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits,
-            ..Default::default()
-        }))
-        .map_err(|e| RenderError::Device(e.to_string()))?;
-        // wgpu's default handler panics on a device error (e.g. out of memory for a huge image);
-        // record the first one instead and report it as a RenderError.
-        let errors: DeviceErrors = Default::default();
-        let sink = errors.clone();
-        device.on_uncaptured_error(std::sync::Arc::new(move |e: wgpu::Error| {
-            let mut first = sink
-                .lock()
-                .unwrap_or_else(std::sync::PoisonError::into_inner);
-            if first.is_none() {
-                *first = Some(e.to_string());
-            }
-        }));
-        let flags = adapter.get_texture_format_features(COLOR_FORMAT).flags;
-        let depth_flags = adapter.get_texture_format_features(DEPTH_FORMAT).flags;
-        let samples = if flags.sample_count_supported(SAMPLES)
-            && depth_flags.sample_count_supported(SAMPLES)
-        {
-            SAMPLES
-        } else {
-            1
-        };
-
-        let mesh = RobotMesh::build(&robot.geometry);
-        use wgpu::util::DeviceExt;
-        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("robot vertices"),
-            contents: bytemuck::cast_slice(&mesh.vertices),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("globals"),
-            size: std::mem::size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let layout_entry = |visibility| wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("scene"),
-            entries: &[layout_entry(wgpu::ShaderStages::VERTEX_FRAGMENT)],
-        });
-        let scene_bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("scene"),
-            layout: &scene_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
-        let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("scene.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(shaders::SCENE.into()),
-        });
-        let multisample = wgpu::MultisampleState {
-            count: samples,
-            mask: !0,
-            alpha_to_coverage_enabled: false,
-        };
-        let color_target = [Some(wgpu::ColorTargetState {
-            format: COLOR_FORMAT,
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-        let attributes = wgpu::vertex_attr_array![
-            0 => Float32x3, 1 => Float32x3, 2 => Uint32, 3 => Uint32, 4 => Float32x4
-        ];
-        let scene_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene"),
-            bind_group_layouts: &[Some(&scene_layout)],
-            immediate_size: 0,
-        });
-        let scene_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("scene"),
-            layout: Some(&scene_pl),
-            vertex: wgpu::VertexState {
-                module: &scene_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<crate::geometry::Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample,
-            fragment: Some(wgpu::FragmentState {
-                module: &scene_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &color_target,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let targets = Self::make_targets(&device, opts.width, opts.height, samples);
-        check_errors(&errors)?;
-        Ok(Self {
-            device,
-            queue,
-            info,
-            samples,
-            scene_pipeline,
-            globals,
-            scene_bind,
-            background: Background::new(opts.height),
-            vertex_count: mesh.vertices.len() as u32,
-            vertices,
-            targets,
-            mesh,
-            geometry: robot.geometry.clone(),
-            max_steel_deg: robot.file.steel_spring.max_rotation_deg as f32,
-            errors,
-        })
-    }
-
     /// The adapter in use, e.g. "llvmpipe (LLVM 19.1.7, 256 bits) (Vulkan)".
     #[must_use]
     pub fn adapter_name(&self) -> String {
@@ -255,7 +107,7 @@ impl Renderer {
 
     /// Writes the frame's uniforms, records the passes and the copy into readback slot `slot`,
     /// submits, and asks for the slot to be mapped.
-    fn submit(&self, index: usize, slot: usize, frame: Frame) -> Pending {
+    pub(super) fn submit(&self, index: usize, slot: usize, frame: Frame) -> Pending {
         let g = self.globals_for(&frame);
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
@@ -265,6 +117,27 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
+        {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.shadow_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.shadow_pipeline);
+            pass.set_bind_group(0, &self.shadow_bind, &[]);
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.draw(0..self.vertex_count, 0..1);
+        }
         {
             let (view, resolve_target) = if self.samples > 1 {
                 (&t.msaa_view, Some(&t.resolve_view))
@@ -303,9 +176,31 @@ impl Renderer {
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.draw(0..self.vertex_count, 0..1);
         }
+        let table = frame.view.table;
+        if table {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("table"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &t.composed_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.table_pipeline);
+            pass.set_bind_group(0, &self.table_bind, &[]);
+            pass.draw(0..3, 0..1);
+        }
         enc.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: &t.resolve,
+                texture: if table { &t.composed } else { &t.resolve },
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
@@ -342,8 +237,7 @@ impl Renderer {
 
     /// Renders one frame and reads it back.
     pub fn render(&mut self, frame: &Frame) -> Result<RgbaImage, RenderError> {
-        let p = self.submit(0, 0, frame.clone());
-        let r = self.read_back(p)?;
+        let r = self.render_readback(0, frame.clone())?;
         self.post_process(r)
     }
 
@@ -395,6 +289,20 @@ impl Renderer {
         };
         let mut pending: Option<Pending> = None;
         for (i, frame) in frames.into_iter().enumerate() {
+            if !frame.subframes.is_empty() {
+                // A motion-blurred frame renders its sub-frames through both readback slots:
+                // finish the frame in flight first.
+                if let Some(p) = pending.take() {
+                    raw_tx.send(self.read_back(p)?).map_err(|_| stopped())?;
+                }
+                raw_tx
+                    .send(self.accumulate(i, frame)?)
+                    .map_err(|_| stopped())?;
+                while let Ok(done) = img_rx.try_recv() {
+                    deliver(done)?;
+                }
+                continue;
+            }
             let next = self.submit(i, i % 2, frame);
             if let Some(p) = pending.take() {
                 raw_tx.send(self.read_back(p)?).map_err(|_| stopped())?;
@@ -435,12 +343,7 @@ impl Renderer {
             if let Some(t) = overlay.timeline.as_mut() {
                 t.cursor = sample.t;
             }
-            Frame {
-                sample,
-                beams: None,
-                view: view.clone(),
-                overlay,
-            }
+            Frame::instant(sample, view.clone(), overlay)
         });
         self.render_stream(frames, sink)
     }

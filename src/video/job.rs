@@ -67,6 +67,10 @@ pub struct VideoJob {
     pub debug: bool,
     /// Debug overlays on the 3D view.
     pub overlay: bool,
+    /// Camera exposure, ms of simulated time centred on each frame's instant (0: an instant;
+    /// otherwise sub-frames are averaged, [`crate::render::Shutter`]). At most the time between
+    /// two frames, and 0 for the debug view.
+    pub exposure_ms: f64,
     /// Output format.
     pub format: Format,
     /// Whole frame size and graphics API (the debug view gives the 3D view the left half).
@@ -88,9 +92,13 @@ const POSE_INTERVAL_MS: f64 = 0.02;
 const LEAD_INTERVAL_MS: f64 = 10.0;
 
 /// The sample clock for a video of frames `times` (evenly spaced): coarse up to the window,
-/// inside it a whole fraction of the frame spacing, so every frame falls on a sample.
-fn video_clock(times: &[f64], file_interval_ms: f64) -> SampleClock {
-    let (first, last) = (times[0], times[times.len() - 1]);
+/// inside it a whole fraction of the frame spacing, so every frame falls on a sample; the fine
+/// window reaches half an exposure either side, where sub-frames fall.
+fn video_clock(times: &[f64], file_interval_ms: f64, exposure_ms: f64) -> SampleClock {
+    let (first, last) = (
+        times[0] - 0.5 * exposure_ms,
+        times[times.len() - 1] + 0.5 * exposure_ms,
+    );
     let spacing = if times.len() > 1 {
         times[1] - times[0]
     } else {
@@ -115,7 +123,7 @@ impl VideoJob {
     /// last frame's sample is interior. Load the robot for [`VideoJob::render`] with it.
     #[must_use]
     pub fn duration_s(&self) -> f64 {
-        self.to_s + 0.0005
+        self.to_s + 0.0005 + 0.5e-3 * self.exposure_ms
     }
 
     /// Computes the frames' instants (ms) for `robot` (its drive sets a strobe's period),
@@ -140,7 +148,43 @@ impl VideoJob {
                 self.fps
             )));
         }
+        self.check_exposure(&times)?;
         Ok(times)
+    }
+
+    /// Checks the exposure against the video: a shutter cannot stay open longer than the time
+    /// between two frames (in simulated time), and the debug view shows instants.
+    fn check_exposure(&self, times: &[f64]) -> Result<(), VideoJobError> {
+        let e = self.exposure_ms;
+        if e == 0.0 {
+            return Ok(());
+        }
+        if self.debug {
+            return Err(VideoJobError::Timing(
+                "--exposure-us with --debug: the debug view stays sharp (its plots and tints are \
+                 of one instant); drop one of them"
+                    .into(),
+            ));
+        }
+        if !(e.is_finite() && e > 0.0) {
+            return Err(VideoJobError::Timing(format!(
+                "--exposure-us {}: expected a duration ≥ 0",
+                crate::params::fmt_value(e * 1000.0)
+            )));
+        }
+        if let [a, b, ..] = times {
+            let spacing = b - a;
+            if e > spacing + 1e-9 {
+                return Err(VideoJobError::Timing(format!(
+                    "--exposure-us {}: longer than the {} µs of simulated time between two frames \
+                     (a shutter closes before the next frame; at --slowmo 1 and --fps 30, 1/60 s \
+                     is 16667)",
+                    crate::params::fmt_value(e * 1000.0),
+                    crate::params::fmt_value(spacing * 1000.0)
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// Simulates `robot` (loaded with [`VideoJob::duration_s`]) sampled for the frames `times`
@@ -156,7 +200,11 @@ impl VideoJob {
     ) -> Result<Written, VideoJobError> {
         let (from_ms, to_ms) = (self.from_s * 1000.0, self.to_s * 1000.0);
         robot.check(self.model)?;
-        let clock = video_clock(times, robot.file.simulation.sample_interval_ms());
+        let clock = video_clock(
+            times,
+            robot.file.simulation.sample_interval_ms(),
+            self.exposure_ms,
+        );
         let trace = robot.simulate_sampled(self.model, clock, simulating)?;
         let (width, height) = (self.options.width, self.options.height);
         let view_w = if self.debug { width / 2 } else { width };
@@ -179,6 +227,7 @@ impl VideoJob {
         let sink = VideoSink::create(&self.out, self.format, width, height, self.fps)?;
         let mut stream = StreamSink::spawn(sink, 3);
         let show_overlay = self.overlay || self.debug;
+        let shutter = renderer.shutter();
         let frames = times.iter().map(|&t| {
             let overlay = if show_overlay {
                 Overlay {
@@ -189,7 +238,10 @@ impl VideoJob {
             } else {
                 Overlay::default()
             };
-            Frame::of_trace(&trace, t, view.clone(), overlay)
+            Frame {
+                subframes: shutter.samples(&trace, t, self.exposure_ms),
+                ..Frame::of_trace(&trace, t, view.clone(), overlay)
+            }
         });
         let mut stopped = false;
         renderer

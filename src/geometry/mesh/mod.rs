@@ -28,10 +28,11 @@ pub struct Vertex {
     pub part: u32,
     /// [`Material`] index.
     pub material: u32,
-    /// Deformation: `[s, kapton, root_angle, 0]`. `s` ∈ [0, 1] blends the angle of the part's
-    /// start body (0) to its end body (1) — a twisted spring; `kapton` = 1 marks a ratchet beam
-    /// that bends so its tip rides on the ring's teeth, `s` then running root → tip and
-    /// `root_angle` (rad) being where the beam's root sits on the shaft.
+    /// Deformation: `[s, kapton, root_angle, u]`. `s` ∈ [0, 1] blends the angle of the part's
+    /// start body (0) to its end body (1) — a twisted spring; `kapton` = 1 marks a ratchet beam,
+    /// which bends about its pseudo-rigid-body pivot by its deflection in the frame: then `s` is
+    /// the beam's index (its part rides on one body, so the blend is moot), `root_angle` (rad)
+    /// where its root sits on the shaft and `u` ∈ [0, 1] how far along it the vertex lies.
     pub deform: [f32; 4],
 }
 
@@ -236,49 +237,6 @@ mod tests {
         assert_eq!(s.part_ranges.len(), Part::COUNT);
         for (p, r) in Part::ALL.iter().zip(&s.part_ranges) {
             assert!(r.end > r.start, "{p:?} is empty");
-        }
-    }
-
-    /// The ring and the shaft carry index marks of a contrasting material, proud of both faces
-    /// of their part, the ring's at 90° inside its solid band and the shaft's from the axis out.
-    #[test]
-    fn ring_and_shaft_carry_index_marks_proud_of_their_faces() {
-        let (g, s) = mesh();
-        for (part, mark, span, body) in [
-            (
-                Part::Ring,
-                Material::Glue,
-                g.ring.span,
-                Material::CarbonFibre,
-            ),
-            (
-                Part::Shaft,
-                Material::CarbonFibre,
-                g.shaft.span,
-                Material::Aluminium,
-            ),
-        ] {
-            let v = s.part_vertices(part);
-            let marks: Vec<&Vertex> = v.iter().filter(|x| x.material == mark as u32).collect();
-            assert!(!marks.is_empty(), "{part:?} has no index mark");
-            assert!(v.iter().any(|x| x.material == body as u32));
-            let zs = marks.iter().map(|x| x.position[2]);
-            let (lo, hi) = zs.fold((f32::MAX, f32::MIN), |(l, h), z| (l.min(z), h.max(z)));
-            let (z_top, z_bottom) = (z(mm(span.high)), z(mm(span.low)));
-            assert!(
-                lo < z_top && hi > z_bottom,
-                "{part:?}'s mark is not proud of both faces"
-            );
-            let c = marks.iter().fold(Vec2::ZERO, |a, x| {
-                a + Vec2::new(x.position[0], x.position[1])
-            }) / marks.len() as f32;
-            if part == Part::Ring {
-                let r = c.length();
-                assert!(r > mm(g.ring.profile.r_valley) && r < mm(g.ring.outer_radius));
-                assert!((c.y.atan2(c.x) - std::f32::consts::FRAC_PI_2).abs() < 0.01);
-            } else {
-                assert!(c.length() < mm(g.shaft.radius) && c.x > 0.0 && c.y.abs() < 1e-3);
-            }
         }
     }
 

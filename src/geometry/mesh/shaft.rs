@@ -36,19 +36,6 @@ pub(super) fn shaft(b: &mut Builder, g: &PartGeometry) {
         &axial_cylinder(mm(s.radius), mm(s.span.low), mm(s.span.high), 64),
         Material::Aluminium,
     );
-    // An index mark from the axis to the rim at shaft angle 0, proud of both end faces: with
-    // the ring's, it shows the ring's swing relative to the shaft (slip and backswing).
-    let w = super::rotor::INDEX_HALF_WIDTH_MM;
-    let proud = super::rotor::INDEX_PROUD_MM;
-    b.rigid(
-        &Shape::bar(
-            [0.0, mm(s.radius) - super::rotor::INDEX_INSET_MM],
-            [-w, w],
-            [z(mm(s.span.high)) - proud, z(mm(s.span.low)) + proud],
-            1,
-        ),
-        Material::CarbonFibre,
-    );
     b.end();
 }
 
@@ -78,7 +65,7 @@ pub(super) fn beams(b: &mut Builder, g: &PartGeometry) {
         );
         b.add(&beam.transformed(m), Material::Kapton, |p| {
             let s = ((p.truncate() - root).dot(dir) / len).clamp(0.0, 1.0);
-            [0.0, 1.0, a, s]
+            [i as f32, 1.0, a, s]
         });
     }
     b.end();
