@@ -116,12 +116,11 @@ fn export_wing_keyframes_follow_the_trace() {
     );
 }
 
-#[test]
-fn export_passes_the_khronos_gltf_validator() {
-    let (glb, _) = exported(&WINDOW);
+/// The Khronos validator's error count for `glb` (its messages on failure).
+fn validator_errors(glb: &[u8]) -> u64 {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("robot.glb");
-    std::fs::write(&file, &glb).expect("writes");
+    std::fs::write(&file, glb).expect("writes");
     let prefix = std::env::var("SPINWING_GLTF_VALIDATOR")
         .unwrap_or_else(|_| "/opt/gltf-validator".to_string());
     assert!(
@@ -141,19 +140,94 @@ fn export_passes_the_khronos_gltf_validator() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let issues: serde_json::Value = serde_json::from_slice(&o.stdout).expect("a JSON report");
     let errors = issues["numErrors"].as_u64().expect("numErrors");
-    assert_eq!(
-        errors,
-        0,
-        "the validator found errors: {}",
-        serde_json::to_string_pretty(&issues["messages"]).unwrap_or_default()
-    );
-    // Something was validated: six named nodes, six meshes, five animated.
+    if errors > 0 {
+        eprintln!(
+            "the validator found errors: {}",
+            serde_json::to_string_pretty(&issues["messages"]).unwrap_or_default()
+        );
+    }
+    errors
+}
+
+#[test]
+fn export_passes_the_khronos_gltf_validator() {
+    let (glb, _) = exported(&WINDOW);
+    assert_eq!(validator_errors(&glb), 0, "the validator found errors");
+    // Something was validated: six body nodes and ten beam links, each with its mesh, all but
+    // the base animated.
     let (json, _) = chunks(&glb);
-    assert_eq!(json["meshes"].as_array().map(Vec::len), Some(6));
+    assert_eq!(json["meshes"].as_array().map(Vec::len), Some(16));
     assert_eq!(
         json["animations"][0]["channels"].as_array().map(Vec::len),
-        Some(5)
+        Some(15)
     );
+}
+
+#[test]
+fn export_contact_beams_are_links_on_the_shaft_turning_as_simulated() {
+    //! With the contact ratchet each beam's link is a child node of the shaft at its pivot,
+    //! whose rotation keys are the beam's simulated deflection; the file still validates.
+    let robot = Robot::load(
+        "calibrated",
+        &[
+            "ratchet.kind=contact".to_string(),
+            "simulation.duration_s=0.1".to_string(),
+        ],
+    )
+    .expect("loads");
+    let trace = robot
+        .simulate(ModelKind::Rigid, &mut |_| {})
+        .expect("simulates");
+    let window = GltfWindow {
+        from_ms: 94.0,
+        to_ms: 98.0,
+        slowmo: 100.0,
+    };
+    let glb = write_glb(&robot.geometry, &trace, &window).expect("exports");
+    assert_eq!(validator_errors(&glb), 0, "the validator found errors");
+    let (json, bin) = chunks(&glb);
+    let nodes = json["nodes"].as_array().expect("nodes");
+    let shaft = nodes.iter().position(|n| n["name"] == "shaft").unwrap();
+    let anim = &json["animations"][0];
+    let mut moved = 0.0_f64;
+    for i in 0..robot.geometry.beams.count as usize {
+        let name = format!("beam {i}");
+        let b = nodes
+            .iter()
+            .position(|n| n["name"] == name.as_str())
+            .expect(&name);
+        assert!(
+            nodes[shaft]["children"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|c| c.as_u64() == Some(b as u64)),
+            "{name} is not a child of the shaft"
+        );
+        let channel = anim["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["target"]["node"] == b)
+            .expect("a channel for the beam");
+        let sampler = &anim["samplers"][channel["sampler"].as_u64().unwrap() as usize];
+        let times = floats(&json, bin, sampler["input"].as_u64().unwrap() as usize);
+        let quats = floats(&json, bin, sampler["output"].as_u64().unwrap() as usize);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (k, &tau) in times.iter().enumerate() {
+            let q = &quats[4 * k..4 * k + 4];
+            let angle = 2.0 * f64::from(-q[1]).atan2(f64::from(q[3]));
+            let t = window.from_ms + f64::from(tau) * 1000.0 / window.slowmo;
+            let want = f64::from(trace.beams_at(t).unwrap()[i].deflection);
+            assert!(
+                (angle - want).abs() < 1e-5,
+                "{name} at {t} ms: {angle} vs {want}"
+            );
+            (lo, hi) = (lo.min(want), hi.max(want));
+        }
+        moved = moved.max(hi - lo);
+    }
+    assert!(moved > 0.01, "no beam moved over the window ({moved} rad)");
 }
 
 #[test]

@@ -10,8 +10,10 @@
 //! bodies they join (the twist at mid-length): a spring's ends are off their bodies by half its
 //! twist (at most 24° for the steel spring at its 48° limit, a few degrees for the titanium one),
 //! which keeps the file plain glTF any viewer plays; the renderer's per-vertex twist is not
-//! exported. The contact ratchet's beams ride on the shaft at rest (their deflections are not
-//! exported).
+//! exported. Each Kapton beam's pseudo-rigid-body link (past its pivot at (1 − γ) of its length)
+//! is a child node of the shaft, `beam 0`…, at its pivot, turning by the beam's deflection: the
+//! simulated one with the contact ratchet, otherwise the renderer's rule for the joint-limit
+//! ratchets (pressed just clear of the teeth, [`PartGeometry::clear_deflection`]).
 //!
 //! Frames: spinwing's world (mm, +z down the spin axis) becomes glTF's (metres, +y up):
 //! (x, y, z) → (x, −z, y) · 0.001, so a turn by θ about +z is one by θ about −y.
@@ -234,17 +236,61 @@ pub fn write_glb(
         root: &mut root,
         bytes: Vec::new(),
     };
+    // The beams' triangles past their pivots move with their links; the rest stay on the shaft.
+    let k = &g.beams;
+    let n_beams = k.count as usize;
+    let pivot_share = (1.0 - k.prbm_gamma) as f32;
+    let beam_of = |v: &crate::geometry::Vertex| {
+        let a = f64::from(v.deform[2]);
+        ((a / std::f64::consts::TAU * f64::from(k.count)).round() as usize) % n_beams.max(1)
+    };
+    let mut shaft_beams = Vec::new();
+    let mut links: Vec<Vec<crate::geometry::Vertex>> = vec![Vec::new(); n_beams];
+    for tri in mesh.part_vertices(Part::KaptonBeams).chunks_exact(3) {
+        let s = tri.iter().map(|v| v.deform[3]).sum::<f32>() / 3.0;
+        if s > pivot_share {
+            let i = beam_of(&tri[0]);
+            let p = k.pivot(i as u32).as_vec2();
+            links[i].extend(tri.iter().map(|v| crate::geometry::Vertex {
+                position: [v.position[0] - p.x, v.position[1] - p.y, v.position[2]],
+                ..*v
+            }));
+        } else {
+            shaft_beams.extend_from_slice(tri);
+        }
+    }
+    let node_vertices = |parts: &[Part]| -> Vec<crate::geometry::Vertex> {
+        parts
+            .iter()
+            .flat_map(|&part| {
+                if part == Part::KaptonBeams {
+                    shaft_beams.clone()
+                } else {
+                    mesh.part_vertices(part).to_vec()
+                }
+            })
+            .collect()
+    };
     let mut nodes = Vec::new();
-    for (name, parts) in NODES {
+    let mut meshes = Vec::new();
+    let named: Vec<(String, Vec<crate::geometry::Vertex>)> = NODES
+        .iter()
+        .map(|(name, parts)| ((*name).to_string(), node_vertices(parts)))
+        .chain(
+            links
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (format!("beam {i}"), v.clone())),
+        )
+        .collect();
+    for (name, vertices) in &named {
         let mut primitives = Vec::new();
         for &m in &Material::ALL {
             let (mut pos, mut nrm) = (Vec::new(), Vec::new());
-            for &part in parts {
-                for v in mesh.part_vertices(part) {
-                    if v.material == m as u32 {
-                        pos.extend(to_gltf(v.position));
-                        nrm.extend(dir_to_gltf(v.normal));
-                    }
+            for v in vertices {
+                if v.material == m as u32 {
+                    pos.extend(to_gltf(v.position));
+                    nrm.extend(dir_to_gltf(v.normal));
                 }
             }
             if pos.is_empty() {
@@ -265,20 +311,51 @@ pub fn write_glb(
                 targets: None,
             });
         }
-        let mesh = bin.root.push(json::Mesh {
+        meshes.push(bin.root.push(json::Mesh {
             extensions: Default::default(),
             extras: Default::default(),
-            name: Some(name.to_string()),
+            name: Some(name.clone()),
             primitives,
             weights: None,
-        });
-        let first = node_angle(parts, samples[0]);
-        nodes.push(bin.root.push(json::Node {
-            mesh: Some(mesh),
-            name: Some(name.to_string()),
-            rotation: Some(json::scene::UnitQuaternion(rotation(first))),
-            ..Default::default()
         }));
+    }
+    // Each beam's deflection in each sample of the window.
+    let deflections: Vec<Vec<f64>> = samples
+        .iter()
+        .map(|s| match trace.beams_at(s.t) {
+            Some(b) if b.len() == n_beams => b.iter().map(|x| f64::from(x.deflection)).collect(),
+            _ => (0..n_beams)
+                .map(|i| {
+                    g.clear_deflection(i as u32, s.theta_coil - s.theta_shaft)
+                        .unwrap_or(0.0)
+                })
+                .collect(),
+        })
+        .collect();
+    let beam_nodes: Vec<json::Index<json::Node>> = (0..n_beams)
+        .map(|i| {
+            let p = k.pivot(i as u32);
+            bin.root.push(json::Node {
+                mesh: Some(meshes[NODES.len() + i]),
+                name: Some(format!("beam {i}")),
+                translation: Some(to_gltf([p.x as f32, p.y as f32, 0.0])),
+                rotation: Some(json::scene::UnitQuaternion(rotation(deflections[0][i]))),
+                ..Default::default()
+            })
+        })
+        .collect();
+    for (j, (name, parts)) in NODES.iter().enumerate() {
+        let first = node_angle(parts, samples[0]);
+        nodes.push(
+            bin.root.push(json::Node {
+                mesh: Some(meshes[j]),
+                name: Some((*name).to_string()),
+                rotation: Some(json::scene::UnitQuaternion(rotation(first))),
+                children: (parts.contains(&Part::KaptonBeams) && !beam_nodes.is_empty())
+                    .then(|| beam_nodes.clone()),
+                ..Default::default()
+            }),
+        );
     }
     // The animation: one time input shared by every moving node.
     let times: Vec<f32> = samples
@@ -288,21 +365,30 @@ pub fn write_glb(
     let input = bin.accessor(&times, json::accessor::Type::Scalar, 1, true, false);
     let mut channels = Vec::new();
     let mut samplers = Vec::new();
-    for (k, (_, parts)) in NODES.iter().enumerate() {
-        if parts[0].bodies() == (Body::Base, Body::Base) {
-            continue;
-        }
-        let rotations: Vec<f32> = samples
-            .iter()
-            .flat_map(|s| rotation(node_angle(parts, s)))
-            .collect();
+    let animated = NODES
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, parts))| parts[0].bodies() != (Body::Base, Body::Base))
+        .map(|(j, (_, parts))| {
+            let keys: Vec<f32> = samples
+                .iter()
+                .flat_map(|s| rotation(node_angle(parts, s)))
+                .collect();
+            (nodes[j], keys)
+        })
+        .chain(beam_nodes.iter().enumerate().map(|(i, &node)| {
+            let keys: Vec<f32> = deflections.iter().flat_map(|d| rotation(d[i])).collect();
+            (node, keys)
+        }))
+        .collect::<Vec<_>>();
+    for (node, rotations) in animated {
         let output = bin.accessor(&rotations, json::accessor::Type::Vec4, 4, false, false);
         channels.push(json::animation::Channel {
             sampler: json::Index::new(samplers.len() as u32),
             target: json::animation::Target {
                 extensions: Default::default(),
                 extras: Default::default(),
-                node: nodes[k],
+                node,
                 path: Valid(json::animation::Property::Rotation),
             },
             extensions: Default::default(),
