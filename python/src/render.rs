@@ -5,7 +5,7 @@ use crate::trace::PyTrace;
 use crate::{errors, interrupt};
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
+use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer};
 use std::path::PathBuf;
 
 /// A camera preset by its CLI name.
@@ -118,11 +118,7 @@ pub fn render<'py>(
         let mut renderer = Renderer::new(&robot_used, &options)?;
         let t = at * 1000.0;
         let overlay = if overlay {
-            let p = trace.coil_period_ms();
-            Overlay {
-                timeline: Some(Timeline::from_trace(&trace, t - 3.0 * p, t + p, t)),
-                ..Overlay::all()
-            }
+            Overlay::still(&trace, t)
         } else {
             Overlay::default()
         };

@@ -115,11 +115,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let t = a.at * 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let overlay = if a.overlay {
-        let p = trace.coil_period_ms();
-        Overlay {
-            timeline: Some(Timeline::from_trace(&trace, t - 3.0 * p, t + p, t)),
-            ..Overlay::all()
-        }
+        Overlay::still(&trace, t)
     } else {
         Overlay::default()
     };

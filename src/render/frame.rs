@@ -43,6 +43,17 @@ pub struct Overlay {
 }
 
 impl Overlay {
+    /// The debug overlays of a still at `t` ms of `trace` (`render --overlay`): every overlay
+    /// and a timeline of the three coil cycles before it and the one after.
+    #[must_use]
+    pub fn still(trace: &Trace, t: f64) -> Self {
+        let p = trace.coil_period_ms();
+        Self {
+            timeline: Some(Timeline::from_trace(trace, t - 3.0 * p, t + p, t)),
+            ..Self::all()
+        }
+    }
+
     /// Every overlay on (no timeline, no caption).
     #[must_use]
     pub fn all() -> Self {
