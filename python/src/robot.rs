@@ -192,18 +192,14 @@ impl PyRobot {
             Some(x) => to_py(py, x),
             None => {
                 let keys = spinwing::params::leaf_keys(&v);
-                let near =
-                    spinwing::params::suggest::nearest(resolved, keys.iter().map(String::as_str));
+                let near = spinwing::params::suggest::did_you_mean(
+                    resolved,
+                    keys.iter().map(String::as_str),
+                );
                 let hint = if near.is_empty() {
                     " (robot.keys() lists every key)".to_string()
                 } else {
-                    format!(
-                        " (did you mean {}?)",
-                        near.iter()
-                            .map(|k| format!("`{k}`"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    )
+                    near
                 };
                 Err(PyKeyError::new_err(format!(
                     "`{key}` is not a robot-file key{hint}"
