@@ -62,6 +62,9 @@ pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
     let robot = a.robot.load(Some(a.to + 0.0005), &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
+    if let Some(note) = robot.contact_window_note(model, a.from) {
+        eprintln!("{note}");
+    }
     let trace = simulate(&robot, model)?;
     let window = GltfWindow {
         from_ms: a.from * 1000.0,
@@ -75,7 +78,7 @@ pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
         "wrote {} ({} kB: {} nodes, {:.3}–{:.3} s at {}× slow motion, {} model)",
         a.out.display(),
         bytes.len() / 1024,
-        spinwing::export::NODES.len(),
+        spinwing::export::NODES.len() + robot.geometry.beams.count as usize,
         a.from,
         a.to,
         a.slowmo,
