@@ -111,6 +111,7 @@ impl Laws {
     /// from `theta_coil`, `omega_coil`, `v_s`, `omega_wing` and `theta_con`. Both models build
     /// their samples with this, so a channel cannot mean one thing in one model and another in
     /// the other.
+    #[inline(always)]
     #[must_use]
     pub fn with_law_channels(&self, s: crate::trace::Sample) -> crate::trace::Sample {
         let e = self.actuator.electrical(s.theta_coil, s.omega_coil, s.v_s);
