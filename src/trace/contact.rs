@@ -26,7 +26,10 @@ impl BeamSample {
         f64::from(self.force[0]).hypot(f64::from(self.force[1]))
     }
 
-    fn lerp(a: &Self, b: &Self, u: f64) -> Self {
+    /// The beam at fraction `u` from `a` to `b`: continuous values blended, the contact flag
+    /// `a`'s.
+    #[must_use]
+    pub fn lerp(a: &Self, b: &Self, u: f64) -> Self {
         let l = |x: f32, y: f32| x + (y - x) * u as f32;
         Self {
             deflection: l(a.deflection, b.deflection),
@@ -116,6 +119,51 @@ impl ContactChannels {
             None => a.to_vec(),
         }
     }
+
+    /// The CSV columns these channels add after [`super::COLUMNS`], in order: the mechanism's
+    /// four, then three per beam.
+    #[must_use]
+    pub fn headers(&self) -> Vec<String> {
+        let mut h: Vec<String> = Self::MECHANISM.map(String::from).to_vec();
+        for i in 0..self.beams {
+            h.extend(Self::PER_BEAM.map(|what| format!("beam{i}_{what}")));
+        }
+        h
+    }
+
+    /// The value of extra column `j` ([`Self::headers`]'s order) at sample `k`, in the CSV's
+    /// unit (deflections in degrees).
+    #[must_use]
+    pub fn value(&self, k: usize, j: usize) -> f64 {
+        let m = &self.samples[k];
+        match j {
+            0 => m.loaded_beams,
+            1 => m.tunnelling,
+            2 => m.max_overlap,
+            3 => m.e_friction,
+            _ => {
+                let (beam, what) = ((j - 4) / 3, (j - 4) % 3);
+                let b = &self.beams_of(k)[beam];
+                match what {
+                    0 => f64::from(b.deflection) * crate::units::DEG_PER_RAD,
+                    1 => b.force_mn(),
+                    _ => f64::from(b.contact),
+                }
+            }
+        }
+    }
+
+    /// The mechanism's columns (then [`Self::PER_BEAM`] for each beam).
+    const MECHANISM: [&'static str; 4] = [
+        "loaded_beams",
+        "tunnelling_events",
+        "max_overlap_mm",
+        "e_ratchet_friction_uj",
+    ];
+
+    /// Each beam's columns, after `beam{i}_`: its deflection, the resultant on its tip, and
+    /// whether it touches.
+    const PER_BEAM: [&'static str; 3] = ["deflection_deg", "force_mn", "contact"];
 
     /// The first non-finite value, if any: (sample index, what).
     #[must_use]

@@ -2,6 +2,7 @@
 
 mod clock;
 mod contact;
+mod csv;
 mod float_text;
 mod metrics;
 mod provenance;
@@ -11,9 +12,7 @@ pub use self::clock::{FineWindow, SampleClock};
 pub use self::contact::{BeamSample, ContactChannels, ContactMetrics, ContactSample};
 pub use self::metrics::{Ledger, Metrics, SteadyState};
 pub use self::provenance::Provenance;
-pub use self::sample::{Column, Sample, COLUMNS};
-
-use std::io::Write;
+pub use self::sample::{unit_of, Column, Sample, COLUMNS};
 
 /// Which model produced a trace.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -67,7 +66,14 @@ impl Trace {
     /// The first sample with a NaN or infinite value, as (time ms, CSV column), if any.
     #[must_use]
     pub fn first_non_finite(&self) -> Option<(f64, &'static str)> {
-        let sample = self.samples.iter().find_map(|s| {
+        // Most traces are wholly finite: one quick pass over the channels, then the search by
+        // column (the same answer) only from the first sample the quick pass doubts.
+        let doubtful = self
+            .samples
+            .iter()
+            .position(|s| !s.is_bounded())
+            .unwrap_or(self.samples.len());
+        let sample = self.samples[doubtful..].iter().find_map(|s| {
             COLUMNS
                 .iter()
                 .find(|c| !(c.get)(s).is_finite())
@@ -121,82 +127,6 @@ impl Trace {
             t,
             ..Sample::lerp(a, b, u)
         }
-    }
-
-    /// Writes the trace as CSV (header of `name_unit` columns; values as the shortest text of
-    /// their f32 rounding, so files are compact and byte-identical for identical traces).
-    ///
-    /// A contact-ratchet trace has more columns after these: `loaded_beams`,
-    /// `tunnelling_events`, `max_overlap_mm`, `e_ratchet_friction_uj`, then per beam `i`
-    /// `beam{i}_deflection_deg`, `beam{i}_force_mn` (the resultant on its tip) and
-    /// `beam{i}_contact`.
-    ///
-    /// Rows are formatted into one reused block and handed to `w` 64 KiB at a time (a
-    /// `BufWriter` passes writes that large straight through), the numbers by
-    /// `float_text::write_f32`: the text of `{}` without `fmt`'s machinery.
-    pub fn write_csv(&self, mut w: impl Write) -> std::io::Result<()> {
-        const BLOCK: usize = 64 * 1024;
-        let mut header: Vec<String> = COLUMNS.iter().map(|c| c.header.to_string()).collect();
-        let contact = self
-            .contact
-            .as_ref()
-            .filter(|c| c.samples.len() == self.samples.len());
-        let mut extra_columns = 0;
-        if let Some(c) = contact {
-            header.extend(
-                [
-                    "loaded_beams",
-                    "tunnelling_events",
-                    "max_overlap_mm",
-                    "e_ratchet_friction_uj",
-                ]
-                .map(String::from),
-            );
-            for i in 0..c.beams {
-                header.push(format!("beam{i}_deflection_deg"));
-                header.push(format!("beam{i}_force_mn"));
-                header.push(format!("beam{i}_contact"));
-            }
-            extra_columns = 4 + 3 * c.beams;
-        }
-        writeln!(w, "{}", header.join(","))?;
-        let row_max = (COLUMNS.len() + extra_columns) * (float_text::MAX_LEN + 1);
-        let mut block = vec![0u8; BLOCK + row_max];
-        let mut len = 0;
-        let cell = |block: &mut [u8], len: &mut usize, first: bool, v: f32| {
-            if !first {
-                block[*len] = b',';
-                *len += 1;
-            }
-            let out = (&mut block[*len..*len + float_text::MAX_LEN])
-                .try_into()
-                .expect("MAX_LEN bytes");
-            *len += float_text::write_f32(out, v);
-        };
-        for (k, s) in self.samples.iter().enumerate() {
-            for (i, c) in COLUMNS.iter().enumerate() {
-                cell(&mut block, &mut len, i == 0, (c.get)(s) as f32);
-            }
-            if let Some(c) = contact {
-                let m = &c.samples[k];
-                for v in [m.loaded_beams, m.tunnelling, m.max_overlap, m.e_friction] {
-                    cell(&mut block, &mut len, false, v as f32);
-                }
-                for b in c.beams_of(k) {
-                    let deg = (f64::from(b.deflection) * crate::units::DEG_PER_RAD) as f32;
-                    cell(&mut block, &mut len, false, deg);
-                    cell(&mut block, &mut len, false, b.force_mn() as f32);
-                    cell(&mut block, &mut len, false, b.contact);
-                }
-            }
-            block[len] = b'\n';
-            len += 1;
-            if len >= BLOCK {
-                w.write_all(&block[..len])?;
-                len = 0;
-            }
-        }
-        w.write_all(&block[..len])
     }
 
     /// Computes the steady-state metrics over the last `steady_cycles` coil cycles.

@@ -65,6 +65,63 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// The largest magnitude [`Self::is_bounded`] lets through: far enough below `f64::MAX` that
+    /// no column's unit conversion (×180/π, rad/ms → rev/s, a difference of two angles in
+    /// degrees) can overflow it (tested).
+    pub const BOUND: f64 = 1e300;
+
+    /// Every channel, in field order (destructured, so a new field must be added here).
+    #[inline]
+    #[must_use]
+    pub fn channels(&self) -> [f64; 26] {
+        // Each field named once: bound by the destructuring, then listed in the array.
+        macro_rules! all {
+            ($($field:ident),* $(,)?) => {{
+                let Sample { $($field),* } = *self;
+                [$($field),*]
+            }};
+        }
+        all!(
+            t,
+            theta_coil,
+            omega_coil,
+            theta_con,
+            theta_shaft,
+            theta_wing,
+            omega_wing,
+            engaged,
+            v_s,
+            v_emf,
+            current,
+            p_mech,
+            p_heat,
+            p_net,
+            lift,
+            drag_torque,
+            ratchet_torque,
+            e_in,
+            e_heat,
+            e_aero,
+            e_loss,
+            e_kinetic,
+            e_spring,
+            t_engaged,
+            engagements,
+            e_ratchet,
+        )
+    }
+
+    /// Whether every channel is finite and below [`Self::BOUND`] in magnitude: then every CSV
+    /// column is finite too (a quick pass before the per-column search for the first that is not).
+    #[inline]
+    #[must_use]
+    pub fn is_bounded(&self) -> bool {
+        // `<` is false for NaN and ±∞. `fold` with `&` rather than `all`, so it vectorises.
+        self.channels()
+            .iter()
+            .fold(true, |ok, x| ok & (x.abs() < Self::BOUND))
+    }
+
     /// Blends two samples at fraction `u` ∈ [0, 1]: continuous channels linearly (angles are
     /// unwrapped, so this is exact for them to first order), the discrete ones (`engaged`, `v_s`,
     /// `engagements`) taken from `a` so a blend never mixes two ratchet states.
@@ -115,24 +172,32 @@ impl Column {
     /// `drag_torque_unm` → `µN·m`); `""` for a flag or a count (`engaged`, `engagements`).
     #[must_use]
     pub fn unit(&self) -> &'static str {
-        // Longest suffixes first: `_rad_per_ms` before `_ms`.
-        const SUFFIXES: [(&str, &str); 10] = [
-            ("_rad_per_ms", "rad/ms"),
-            ("_rev_s", "rev/s"),
-            ("_deg", "deg"),
-            ("_unm", "µN·m"),
-            ("_ms", "ms"),
-            ("_mw", "mW"),
-            ("_mn", "mN"),
-            ("_uj", "µJ"),
-            ("_ma", "mA"),
-            ("_v", "V"),
-        ];
-        SUFFIXES
-            .iter()
-            .find(|(suffix, _)| self.header.ends_with(suffix))
-            .map_or("", |(_, unit)| unit)
+        unit_of(self.header)
     }
+}
+
+/// The unit a CSV header's suffix spells (`theta_coil_deg` → `deg`, `max_overlap_mm` → `mm`);
+/// `""` for a flag or a count (`engaged`, `loaded_beams`, `beam0_contact`).
+#[must_use]
+pub fn unit_of(header: &str) -> &'static str {
+    // Longest suffixes first: `_rad_per_ms` before `_ms`.
+    const SUFFIXES: [(&str, &str); 11] = [
+        ("_rad_per_ms", "rad/ms"),
+        ("_rev_s", "rev/s"),
+        ("_deg", "deg"),
+        ("_unm", "µN·m"),
+        ("_ms", "ms"),
+        ("_mm", "mm"),
+        ("_mw", "mW"),
+        ("_mn", "mN"),
+        ("_uj", "µJ"),
+        ("_ma", "mA"),
+        ("_v", "V"),
+    ];
+    SUFFIXES
+        .iter()
+        .find(|(suffix, _)| header.ends_with(suffix))
+        .map_or("", |(_, unit)| unit)
 }
 
 use crate::units::DEG_PER_RAD as DEG;
@@ -251,7 +316,63 @@ pub const COLUMNS: &[Column] = &[
 
 #[cfg(test)]
 mod tests {
-    use super::COLUMNS;
+    use super::{Sample, COLUMNS};
+
+    /// A sample just inside [`Sample::BOUND`] in every channel, with the signs that make the
+    /// differenced column largest, gives finite values in every column: the quick check's bound
+    /// is safe for every column there is.
+    #[test]
+    fn bounded_samples_have_finite_columns() {
+        let b = Sample::BOUND * (1.0 - 1e-15);
+        for sign in [1.0, -1.0] {
+            let s = Sample {
+                theta_shaft: -sign * b,
+                ..bounded_everywhere(sign * b)
+            };
+            assert!(s.is_bounded());
+            for c in COLUMNS {
+                assert!((c.get)(&s).is_finite(), "{}", c.header);
+            }
+        }
+        let mut over = bounded_everywhere(1.0);
+        over.e_ratchet = Sample::BOUND;
+        assert!(!over.is_bounded());
+        over.e_ratchet = f64::NAN;
+        assert!(!over.is_bounded());
+    }
+
+    fn bounded_everywhere(v: f64) -> Sample {
+        let s = Sample {
+            t: v,
+            theta_coil: v,
+            omega_coil: v,
+            theta_con: v,
+            theta_shaft: v,
+            theta_wing: v,
+            omega_wing: v,
+            engaged: v,
+            v_s: v,
+            v_emf: v,
+            current: v,
+            p_mech: v,
+            p_heat: v,
+            p_net: v,
+            lift: v,
+            drag_torque: v,
+            ratchet_torque: v,
+            e_in: v,
+            e_heat: v,
+            e_aero: v,
+            e_loss: v,
+            e_kinetic: v,
+            e_spring: v,
+            t_engaged: v,
+            engagements: v,
+            e_ratchet: v,
+        };
+        assert!(s.channels().iter().all(|&x| x == v));
+        s
+    }
 
     /// Every column but the ratchet's flag and count carries a unit, and the units are the ones
     /// DESIGN.md §1 names for these quantities.
