@@ -721,6 +721,70 @@ fn merges_and_messages_tell_the_truth() {
         &run(&["render", "--at", "-1", "--out", s(&out)]),
         &["--at -1"],
     );
+    // A run a command derives from its flags (a still 1 ms past --at plus half its exposure,
+    // a video or export past --to) names those flags, not simulation.duration_s, which the
+    // user never set, and prints the length short; computed numbers print short too.
+    let png = dir.path().join("late.png");
+    for (args, needles) in [
+        (
+            vec![
+                "render",
+                "--at",
+                "599.99",
+                "--exposure-us",
+                "100000",
+                "--out",
+                s(&png),
+            ],
+            vec!["--at 599.99 and --exposure-us 100000", "600.041 s", "600 s"],
+        ),
+        (
+            vec![
+                "video",
+                "--from",
+                "599.9",
+                "--to",
+                "599.9999",
+                "--slowmo",
+                "1",
+                "--fps",
+                "30",
+                "--exposure-us",
+                "1000",
+                "--format",
+                "png",
+                "--out",
+                s(&out),
+            ],
+            vec!["--to 599.9999 and --exposure-us 1000", "600.0009 s"],
+        ),
+        (
+            vec!["compare", "--duration", "700", "--out", s(&out)],
+            vec!["--duration", "700"],
+        ),
+        (
+            vec![
+                "video",
+                "--from",
+                "1",
+                "--to",
+                "1.01",
+                "--exposure-us",
+                "333",
+                "--format",
+                "png",
+                "--out",
+                s(&out),
+            ],
+            vec!["--exposure-us 333", "166.7 µs"],
+        ),
+    ] {
+        let err = refused(&run(&args), &needles);
+        assert!(!err.contains("simulation.duration_s ="), "{err}");
+        assert!(!err.contains("0000000"), "{err}");
+        assert!(!err.contains("6666666"), "{err}");
+    }
+    assert!(!png.exists() && !out.exists());
     let empty = dir.path().join("empty.toml");
     std::fs::write(&empty, "").unwrap();
     let err = refused(

@@ -38,10 +38,38 @@ pub fn check_seconds(flag: &str, v: f64, lo: f64, open_lo: bool, hi: f64) -> any
     }
 }
 
+/// How long a command runs the model, s, and the flags that set it (named when the run would
+/// be out of range).
+#[derive(Debug, Clone)]
+pub struct RunLength {
+    /// Seconds of simulated time.
+    pub seconds: f64,
+    /// The flags it comes from, with their values: `--at 1.9 and --exposure-us 1000`.
+    pub from: String,
+}
+
+impl RunLength {
+    /// A run of `seconds` set by `from`.
+    pub fn new(seconds: f64, from: impl Into<String>) -> Self {
+        Self {
+            seconds,
+            from: from.into(),
+        }
+    }
+
+    /// A run set by `--duration`.
+    pub fn duration(seconds: f64) -> Self {
+        Self::new(
+            seconds,
+            format!("--duration {}", spinwing::params::fmt_value(seconds)),
+        )
+    }
+}
+
 impl RobotArgs {
-    /// Loads and checks the robot: `--set` first, then `simulation.duration_s` when a duration
-    /// (seconds) is given, then `extra` overrides.
-    pub fn load(&self, duration_s: Option<f64>, extra: &[String]) -> anyhow::Result<Robot> {
+    /// Loads and checks the robot: `--set` first, then `simulation.duration_s` when a run
+    /// length is given (its error naming the flags it comes from), then `extra` overrides.
+    pub fn load(&self, run: Option<RunLength>, extra: &[String]) -> anyhow::Result<Robot> {
         // The user's --set alone first, so that an override that finds no key names the flag it
         // came from (the file's own errors are reported by the full load below).
         if let Err(spinwing::params::ParamError::Override { text, message }) =
@@ -50,8 +78,9 @@ impl RobotArgs {
             anyhow::bail!(BadInput(format!("--set {text}: {message}")));
         }
         let mut all = self.set.clone();
-        if let Some(d) = duration_s {
-            all.push(format!("simulation.duration_s={d}"));
+        if let Some(run) = run {
+            spinwing::params::check_run_length(&run.from, run.seconds).map_err(BadInput)?;
+            all.push(format!("simulation.duration_s={}", run.seconds));
         }
         all.extend_from_slice(extra);
         Robot::load(&self.robot, &all).with_context(|| format!("loading robot `{}`", self.robot))
@@ -84,7 +113,8 @@ impl RunArgs {
                 spinwing::params::MAX_DURATION_S,
             )?;
         }
-        self.robot.load(self.duration, extra)
+        self.robot
+            .load(self.duration.map(RunLength::duration), extra)
     }
 
     /// The model, as the library names it.
@@ -221,10 +251,6 @@ pub struct ImageArgs {
     pub exposure_us: f64,
 }
 
-/// The longest `--exposure-us`, µs (chosen: 0.1 s, a long hand-held exposure; the sub-frame cap
-/// keeps its cost bounded).
-pub const MAX_EXPOSURE_US: f64 = 100_000.0;
-
 impl ImageArgs {
     /// The renderer's options for these flags.
     #[must_use]
@@ -238,14 +264,8 @@ impl ImageArgs {
 
     /// The checked `--exposure-us`, in ms (the trace's unit).
     pub fn exposure_ms(&self) -> anyhow::Result<f64> {
-        let e = self.exposure_us;
-        if !(e.is_finite() && (0.0..=MAX_EXPOSURE_US).contains(&e)) {
-            anyhow::bail!(BadInput(format!(
-                "--exposure-us {}: expected microseconds from 0 to {MAX_EXPOSURE_US}",
-                spinwing::params::fmt_value(e)
-            )));
-        }
-        Ok(e / 1000.0)
+        spinwing::render::exposure_ms_from_us("--exposure-us", self.exposure_us)
+            .map_err(|e| BadInput(e).into())
     }
 }
 
@@ -282,8 +302,16 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
 
 /// Runs `model` on `robot` with a progress bar.
 pub fn simulate(robot: &Robot, model: ModelKind) -> anyhow::Result<spinwing::trace::Trace> {
+    Ok(simulate_shown(robot, model)?)
+}
+
+/// [`simulate`] with the library's error, for callers that pass it on to the library.
+pub fn simulate_shown(
+    robot: &Robot,
+    model: ModelKind,
+) -> Result<spinwing::trace::Trace, spinwing::robot::SimError> {
     let pb = progress_bar(1000, &format!("{model}"));
-    let trace = robot.simulate(model, &mut |f| pb.set_position((f * 1000.0) as u64))?;
+    let trace = robot.simulate(model, &mut |f| pb.set_position((f * 1000.0) as u64));
     pb.finish_and_clear();
-    Ok(trace)
+    trace
 }

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use super::args::{simulate, BadInput, ModelArg, RobotArgs};
+use super::args::{simulate, BadInput, ModelArg, RobotArgs, RunLength};
 use spinwing::export::{write_glb, GltfWindow};
 use spinwing::output::{check_file, ensure_parent, write_bytes};
 
@@ -59,7 +59,13 @@ pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
         )));
     }
     check_file(&a.out)?;
-    let robot = a.robot.load(Some(a.to + 0.0005), &[])?;
+    let robot = a.robot.load(
+        Some(RunLength::new(
+            a.to + 0.0005,
+            format!("--to {}", spinwing::params::fmt_value(a.to)),
+        )),
+        &[],
+    )?;
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
     if let Some(note) = robot.contact_window_note(model, a.from) {

@@ -28,8 +28,8 @@ pub use self::load::{
     apply_override, check_overrides, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED,
 };
 pub use self::validate::{
-    fmt_sig, fmt_value, rules, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S, MAX_TABLE_POINTS,
-    MAX_TRACE_SAMPLES,
+    check_run_length, fmt_sig, fmt_value, rules, run_flags, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S,
+    MAX_TABLE_POINTS, MAX_TRACE_SAMPLES,
 };
 
 /// Why a robot file could not become a checked [`RobotFile`].

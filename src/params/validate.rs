@@ -21,6 +21,46 @@ pub const MAX_DRIVE_HALF_PERIODS: f64 = 1.0e7;
 /// The longest run, s (chosen: 600, ten minutes of simulated time).
 pub const MAX_DURATION_S: f64 = 600.0;
 
+/// Checks the length of a run that a command derives from its own arguments (a still at
+/// `--at` needs the model run 1 ms past it, an exposure half its length more): `from` names
+/// those arguments as the user gave them (`--at 599.99 and --exposure-us 100000`), so the error
+/// names them rather than `simulation.duration_s`, which the user never set.
+pub fn check_run_length(from: &str, seconds: f64) -> Result<(), String> {
+    if seconds.is_finite() && seconds > 0.0 && seconds <= MAX_DURATION_S {
+        return Ok(());
+    }
+    // To the µs: 600.0409999 reads 600.041, and is not rounded to the limit it exceeds.
+    let shown = if seconds.is_finite() && seconds.abs() < 1e9 {
+        fmt_value((seconds * 1e6).round() / 1e6)
+    } else {
+        fmt_value(seconds)
+    };
+    Err(if seconds > MAX_DURATION_S {
+        format!(
+            "{from}: needs a run of {shown} s, longer than the {MAX_DURATION_S} s a run may last \
+             (simulation.duration_s)"
+        )
+    } else {
+        format!("{from}: needs a run of {shown} s; a run lasts more than 0 s")
+    })
+}
+
+/// The arguments a picture's run length comes from, as [`check_run_length`] names them: the
+/// time (`--at 1.9`, `to 1.912`), then the exposure when there is one (`and --exposure-us
+/// 1000`), each named as the caller spells its options.
+#[must_use]
+pub fn run_flags(time_name: &str, time: f64, exposure_name: &str, exposure_us: f64) -> String {
+    if exposure_us > 0.0 {
+        format!(
+            "{time_name} {} and {exposure_name} {}",
+            fmt_value(time),
+            fmt_value(exposure_us)
+        )
+    } else {
+        format!("{time_name} {}", fmt_value(time))
+    }
+}
+
 /// Formats a value for a message: short, with an exponent when very large or small (never a
 /// 309-digit number).
 #[must_use]
