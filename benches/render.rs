@@ -91,7 +91,7 @@ fn bench(c: &mut Criterion) {
         .expect("simulates");
     let t = 1900.0;
     let frame = Frame {
-        subframes: r.shutter().samples(&trace, t, 1.0),
+        subframes: r.shutter().poses(&trace, t, 1.0),
         ..Frame::instant(trace.at(t), view.clone(), Overlay::default())
     };
     let blurred = |r: &mut Renderer| {

@@ -540,7 +540,7 @@ fn render_golden_motion_blurred_still_matches() {
     let mut r = renderer(384, 216);
     let t = 1900.0;
     let frame = Frame {
-        subframes: r.shutter().samples(&trace, t, 1.0),
+        subframes: r.shutter().poses(&trace, t, 1.0),
         ..Frame::instant(
             trace.at(t),
             CameraPreset::Hero.view(r.geometry()),
@@ -633,7 +633,7 @@ fn render_blurred_wing_covers_the_swept_sector() {
         .expect("renders");
     let blurred = r
         .render(&Frame {
-            subframes: r.shutter().samples(&trace, t, e),
+            subframes: r.shutter().poses(&trace, t, e),
             ..Frame::instant(s, view.clone(), Overlay::default())
         })
         .expect("renders");
@@ -1000,4 +1000,79 @@ fn render_tip_force_arrows_mark_the_tips_in_contact() {
     // The beams' poses are the same: the two renders differ by the 2-D marks alone, so the
     // change is confined to a small share of the image.
     assert!(differ < with.pixels().len() / 10, "{differ} pixels changed");
+}
+
+/// A motion-blurred frame of the contact ratchet poses its beams at each sub-frame's instant
+/// (they were the frame's centre instant's for every sub-frame): the shutter's poses carry the
+/// trace's beams, they move within the exposure, and the render differs from one that holds
+/// the centre's beams.
+#[test]
+fn blurred_contact_frames_move_their_beams() {
+    let robot = Robot::load(
+        "calibrated",
+        &[
+            "ratchet.kind=contact".into(),
+            "contact.start_s=0.03".into(),
+            "simulation.duration_s=0.04".into(),
+        ],
+    )
+    .expect("loads");
+    let trace = robot
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .expect("simulates");
+    let mut r = Renderer::new(
+        &robot,
+        &RenderOptions {
+            width: 320,
+            height: 180,
+            backend: Backend::Auto,
+        },
+    )
+    .expect("a renderer");
+    let (t, e) = (35.0, 8.0);
+    let poses = r.shutter().poses(&trace, t, e);
+    assert!(poses.len() >= 3, "{} sub-frames", poses.len());
+    let deflection = |p: &spinwing::render::Pose| {
+        p.beams
+            .as_ref()
+            .expect("a contact trace's poses carry beams")[0]
+            .deflection
+    };
+    for p in &poses {
+        assert!((p.sample.t - t).abs() <= 0.5 * e);
+        assert_eq!(p.beams, trace.beams_at(p.sample.t));
+    }
+    let (lo, hi) = poses
+        .iter()
+        .map(deflection)
+        .fold((f32::MAX, f32::MIN), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    assert!(
+        hi - lo > 0.1_f32.to_radians(),
+        "beam 0 moves {}°",
+        (hi - lo).to_degrees()
+    );
+    let frame = Frame {
+        subframes: poses.clone(),
+        ..Frame::of_trace(
+            &trace,
+            t,
+            CameraPreset::Ratchet.view(r.geometry()),
+            Overlay::default(),
+        )
+    };
+    let held = Frame {
+        subframes: poses
+            .into_iter()
+            .map(|p| spinwing::render::Pose { beams: None, ..p })
+            .collect(),
+        ..frame.clone()
+    };
+    let moving = r.render(&frame).expect("renders");
+    let still = r.render(&held).expect("renders");
+    let changed = moving
+        .pixels()
+        .zip(still.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(changed > 100, "{changed} pixels differ");
 }

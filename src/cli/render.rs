@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use image::RgbaImage;
 
-use super::args::{progress_bar, simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs};
+use super::args::{
+    progress_bar, simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs, RunLength,
+};
 use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet, OutputError};
 use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
 use spinwing::trace::{Sample, Trace};
@@ -104,7 +106,8 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     }
     // Simulate a little past T (and the exposure's second half) so the samples are interior.
     let duration_s = a.at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
-    let robot = a.robot.load(Some(duration_s), &[])?;
+    let from = spinwing::params::run_flags("--at", a.at, "--exposure-us", a.image.exposure_us);
+    let robot = a.robot.load(Some(RunLength::new(duration_s, from)), &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
     check_file(&a.out)?;
@@ -122,7 +125,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let camera = CameraPreset::from(a.camera);
     let shutter = renderer.shutter();
     let frame = Frame {
-        subframes: shutter.samples(&trace, t, exposure_ms),
+        subframes: shutter.poses(&trace, t, exposure_ms),
         ..Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay)
     };
     let img = renderer.render(&frame).context("rendering")?;
@@ -226,7 +229,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let t_side = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 0.0);
     let timeline = |t: f64| Some(Timeline::from_trace(&trace, t0 - 0.5 * p, t0 + 1.5 * p, t));
     let still = |camera: CameraPreset, t: f64, overlay: Overlay| Frame {
-        subframes: shutter.samples(&trace, t, exposure_ms),
+        subframes: shutter.poses(&trace, t, exposure_ms),
         ..Frame::of_trace(&trace, t, camera.view(&layout), overlay)
     };
     let caption = |s: &str| Overlay {
@@ -257,7 +260,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         (
             "hero-blurred.png".into(),
             Frame {
-                subframes: shutter.samples(&trace, t_hero, HERO_EXPOSURE_MS),
+                subframes: shutter.poses(&trace, t_hero, HERO_EXPOSURE_MS),
                 ..still(
                     CameraPreset::Hero,
                     t_hero,

@@ -1,7 +1,7 @@
 //! `spinwing video`: a simulation as an image sequence or video — slow motion or stroboscopic,
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
-use super::args::{progress_bar, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs};
+use super::args::{progress_bar, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs, RunLength};
 use super::render::check_size;
 use spinwing::output::ensure_parent;
 use spinwing::video::{VideoJob, Written};
@@ -77,7 +77,10 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     let probe = a.robot.load(None, &[])?;
     let times = job.frame_times(&probe)?;
     ensure_parent(&a.out)?;
-    let robot = a.robot.load(Some(job.duration_s()), &[])?;
+    let from = spinwing::params::run_flags("--to", job.to_s, "--exposure-us", a.image.exposure_us);
+    let robot = a
+        .robot
+        .load(Some(RunLength::new(job.duration_s(), from)), &[])?;
     robot.check(job.model)?;
     if let Some(note) = times
         .first()

@@ -11,7 +11,7 @@
 
 use super::background::srgb_byte;
 use super::error::RenderError;
-use super::frame::Frame;
+use super::frame::{Frame, Pose};
 use super::readback::Readback;
 use super::renderer::Renderer;
 use crate::geometry::Part;
@@ -23,6 +23,22 @@ pub const SUBFRAME_ARC_MM: f64 = 0.35;
 /// The most sub-frames one exposure takes (each costs a render: 64 ≈ 6 s at 1280×720 on 2 CPU
 /// cores; chosen).
 pub const MAX_SUBFRAMES: usize = 64;
+/// The longest exposure, µs (chosen: 0.1 s, a long hand-held exposure; [`MAX_SUBFRAMES`] keeps
+/// its cost bounded).
+pub const MAX_EXPOSURE_US: f64 = 100_000.0;
+
+/// Checks an exposure given in µs by the option `name` (`--exposure-us`, `exposure_us`) and
+/// returns it in ms, the trace's unit; the error names the option and the range.
+pub fn exposure_ms_from_us(name: &str, us: f64) -> Result<f64, String> {
+    if !(us.is_finite() && (0.0..=MAX_EXPOSURE_US).contains(&us)) {
+        return Err(format!(
+            "{name} {}: expected microseconds from 0 to {MAX_EXPOSURE_US}",
+            crate::params::fmt_value(us)
+        ));
+    }
+    Ok(us / 1000.0)
+}
+
 /// Points along the exposure at which the bodies' travel is measured (chosen: resolves a coil
 /// reversal inside a 1/60 s exposure, ~4 coil cycles).
 const TRAVEL_PROBES: usize = 256;
@@ -39,9 +55,10 @@ impl Shutter {
     /// Computes the sub-frame poses of an exposure of `exposure_ms` centred on `t_ms`, sampled
     /// from `trace`: `n` evenly spaced instants (mid-points of equal slices of the open shutter),
     /// `n` chosen by [`SUBFRAME_ARC_MM`] from how far the bodies travel. Empty for a zero (or
-    /// negative) exposure: an instant.
+    /// negative) exposure: an instant. A contact-ratchet trace's beams come with each pose, so
+    /// they blur as the shaft they ride on does.
     #[must_use]
-    pub fn samples(&self, trace: &Trace, t_ms: f64, exposure_ms: f64) -> Vec<Sample> {
+    pub fn poses(&self, trace: &Trace, t_ms: f64, exposure_ms: f64) -> Vec<Pose> {
         if exposure_ms.is_nan() || exposure_ms <= 0.0 {
             return Vec::new();
         }
@@ -60,13 +77,19 @@ impl Shutter {
         let arc = (0..4).map(|b| travel[b] * reach[b]).fold(0.0, f64::max);
         let n = ((arc / SUBFRAME_ARC_MM).ceil() as usize).clamp(1, MAX_SUBFRAMES);
         (0..n)
-            .map(|k| trace.at(t0 + exposure_ms * (k as f64 + 0.5) / n as f64))
+            .map(|k| {
+                let t = t0 + exposure_ms * (k as f64 + 0.5) / n as f64;
+                Pose {
+                    sample: trace.at(t),
+                    beams: trace.beams_at(t),
+                }
+            })
             .collect()
     }
 }
 
 impl Renderer {
-    /// The shutter of this robot's camera ([`Shutter::samples`] picks an exposure's poses).
+    /// The shutter of this robot's camera ([`Shutter::poses`] picks an exposure's poses).
     #[must_use]
     pub fn shutter(&self) -> Shutter {
         let mut reach = [0.0f64; 4];
@@ -97,9 +120,10 @@ impl Renderer {
             }
         };
         let mut pending = None;
-        for (k, s) in frame.subframes.iter().enumerate() {
+        for (k, pose) in frame.subframes.iter().enumerate() {
             let sub = Frame {
-                sample: *s,
+                sample: pose.sample,
+                beams: pose.beams.clone().or_else(|| frame.beams.clone()),
                 subframes: Vec::new(),
                 ..frame.clone()
             };

@@ -84,9 +84,19 @@ pub struct Frame {
     /// Debug overlays.
     pub overlay: Overlay,
     /// The poses seen while the shutter is open (a motion-blurred frame averages their renders;
-    /// [`crate::render::Shutter::samples`] picks them from a trace). Empty: an instant,
+    /// [`crate::render::Shutter::poses`] picks them from a trace). Empty: an instant,
     /// `sample` alone.
-    pub subframes: Vec<Sample>,
+    pub subframes: Vec<Pose>,
+}
+
+/// One pose a shutter sees: the sample, and the contact ratchet's beams at that instant
+/// (`None`: the frame's own `beams`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pose {
+    /// The state at that instant.
+    pub sample: Sample,
+    /// The beams at that instant.
+    pub beams: Option<Vec<BeamSample>>,
 }
 
 impl Frame {

@@ -34,8 +34,10 @@ pub use self::adapter::{Backend, APT_HINT};
 pub use self::camera::{explode_offset, project_to_pixel, Camera, CameraPreset, View};
 pub use self::canvas::Timeline;
 pub use self::error::RenderError;
-pub use self::exposure::{Shutter, MAX_SUBFRAMES, SUBFRAME_ARC_MM};
-pub use self::frame::{Frame, Overlay, RenderOptions, ENGAGED_TINT, FREE_TINT};
+pub use self::exposure::{
+    exposure_ms_from_us, Shutter, MAX_EXPOSURE_US, MAX_SUBFRAMES, SUBFRAME_ARC_MM,
+};
+pub use self::frame::{Frame, Overlay, Pose, RenderOptions, ENGAGED_TINT, FREE_TINT};
 pub use self::renderer::Renderer;
 pub use self::stage::{coin_center, QUARTER_DIAMETER_MM, QUARTER_THICKNESS_MM};
 pub use self::uniforms::material_pbr;

@@ -169,7 +169,7 @@ impl VideoJob {
         if !(e.is_finite() && e > 0.0) {
             return Err(VideoJobError::Timing(format!(
                 "--exposure-us {}: expected a duration ≥ 0",
-                crate::params::fmt_value(e * 1000.0)
+                crate::params::fmt_sig(e * 1000.0)
             )));
         }
         if let [a, b, ..] = times {
@@ -179,8 +179,8 @@ impl VideoJob {
                     "--exposure-us {}: longer than the {} µs of simulated time between two frames \
                      (a shutter closes before the next frame; at --slowmo 1 and --fps 30, 1/60 s \
                      is 16667)",
-                    crate::params::fmt_value(e * 1000.0),
-                    crate::params::fmt_value(spacing * 1000.0)
+                    crate::params::fmt_sig(e * 1000.0),
+                    crate::params::fmt_sig(spacing * 1000.0)
                 )));
             }
         }
@@ -239,7 +239,7 @@ impl VideoJob {
                 Overlay::default()
             };
             Frame {
-                subframes: shutter.samples(&trace, t, self.exposure_ms),
+                subframes: shutter.poses(&trace, t, self.exposure_ms),
                 ..Frame::of_trace(&trace, t, view.clone(), overlay)
             }
         });
