@@ -28,6 +28,7 @@ pub mod ratchet;
 mod run;
 mod scene;
 mod settings;
+mod state;
 
 pub use self::bodies::BodyInertias;
 pub use self::run::{simulate, RigidDiagnostics, RigidRun};
