@@ -1,5 +1,8 @@
 //! Every number in the paper's text beside what spinwing computes, with a verdict and notes
 //! wherever the paper is internally inconsistent (`spinwing paper`).
+//!
+//! Long file: the table is one list of rows, one per number in the paper's text in the paper's
+//! order, each beside the computation it is checked against; splitting it would scatter them.
 
 use crate::robot::Robot;
 use crate::trace::Metrics;
@@ -73,6 +76,21 @@ fn judge(paper: f64, ours: f64, rounding: f64) -> Verdict {
     } else {
         Verdict::Differs
     }
+}
+
+/// Runs the reduced model on the calibrated robot, the printed one and the calibrated one scaled
+/// to twice the mass (`scaled`, from [`crate::study::scale::scale_robot`]: the caller scales, as
+/// this layer sits beside `study`), with `simulate`, and builds the [`table`] from their
+/// metrics; returns it with the calibrated robot's metrics (whose provenance heads the table).
+pub fn run(
+    cal: &Robot,
+    printed: &Robot,
+    scaled: &Robot,
+    simulate: &dyn Fn(&Robot) -> Result<crate::trace::Trace, crate::robot::SimError>,
+) -> Result<(Vec<Row>, Metrics), crate::robot::SimError> {
+    let metrics = |r: &Robot| r.metrics(&simulate(r)?);
+    let (mc, mp, ms) = (metrics(cal)?, metrics(printed)?, metrics(scaled)?);
+    Ok((table(cal, &mc, &mp, &ms), mc))
 }
 
 /// Builds the table from the calibrated robot, its steady metrics, the printed robot's, and the

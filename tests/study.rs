@@ -231,6 +231,29 @@ fn bad_study_input_exits_2() {
             vec![
                 "calibrate",
                 "--fit",
+                "k_coil=900:1000",
+                "--target",
+                "f_wing_rev_s=47",
+                "--grid",
+                "0",
+            ],
+            "--grid 0: expected at least 2",
+        ),
+        (
+            vec![
+                "calibrate",
+                "--fit",
+                "k_coil=900:1000",
+                "--target",
+                "f_wing_rev_s=47",
+                "--tolerance=-1",
+            ],
+            "--tolerance -1: expected a relative tolerance > 0",
+        ),
+        (
+            vec![
+                "calibrate",
+                "--fit",
                 "coil.mass=1:2",
                 "--target",
                 "f_wing_rev_s=3",

@@ -1,6 +1,6 @@
 //! `spinwing plot` and `spinwing paper`: the paper's figures and its numbers beside ours.
 
-use super::args::{simulate, RobotArgs, RunArgs};
+use super::args::{simulate, simulate_shown, RobotArgs, RunArgs};
 use spinwing::output::{check_dir, FileSet};
 use spinwing::trace::ModelKind;
 use std::path::PathBuf;
@@ -54,11 +54,10 @@ pub fn run_paper(a: &PaperArgs) -> anyhow::Result<Vec<PathBuf>> {
     let cal = load("calibrated")?;
     let printed = load("printed")?;
     check_dir(&a.out)?;
-    let mc = cal.metrics(&simulate(&cal, ModelKind::Reduced)?)?;
-    let mp = printed.metrics(&simulate(&printed, ModelKind::Reduced)?)?;
     let scaled = spinwing::study::scale::scale_robot(&cal, 2.0, 0.0)?;
-    let ms = scaled.metrics(&simulate(&scaled, ModelKind::Reduced)?)?;
-    let rows = spinwing::paper::table(&cal, &mc, &mp, &ms);
+    let (rows, mc) = spinwing::paper::run(&cal, &printed, &scaled, &|r| {
+        simulate_shown(r, ModelKind::Reduced)
+    })?;
     let header = format!(
         "# The paper's numbers beside spinwing's\n\n{} (`spinwing paper`). Verdicts: match = \
          spinwing's model or law within the paper's rounding or 2 %; close = within 10 %; \

@@ -3,7 +3,7 @@
 //! Long file: the study commands' flags and their mapping onto the library (sweep, sweep-merge,
 //! calibrate, scale, ratchet), each a short function sharing the argument checks above them.
 
-use super::args::{progress_bar, RobotArgs, RunArgs};
+use super::args::{progress_bar, RobotArgs, RunArgs, RunLength};
 use super::simulate::metrics_table;
 use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet};
 use spinwing::study::calibrate::{calibrate, FitParam, Target};
@@ -243,12 +243,14 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         .iter()
         .map(|t| Target::parse(t))
         .collect::<Result<_, _>>()?;
+    spinwing::study::calibrate::check_settings("--grid", a.grid, "--tolerance", a.tolerance)
+        .map_err(super::BadInput)?;
     let base = a.run.load(&[])?;
     let model = a.run.model();
     base.check(model)?;
     check_file(&a.out)?;
     let pb = progress_bar(0, "calibrate");
-    pb.set_length(a.grid.pow(params.len() as u32) as u64 + 40);
+    pb.set_length((a.grid as u64).saturating_pow(params.len() as u32).min(400) + 40);
     let fit = calibrate(
         &base,
         &params,
@@ -280,23 +282,16 @@ pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
         };
     }
     let _ = writeln!(report, "targets:");
-    let mut missed = Vec::new();
     for (m, t, got) in &fit.residuals {
-        let off = if *t != 0.0 { (got - t) / t.abs() } else { *got };
+        let off = spinwing::study::calibrate::relative_miss(*t, *got);
         let _ = writeln!(
             report,
             "  {m}: target {}, model {got:.5} ({:+.3} %)",
             fmt(*t),
             100.0 * off
         );
-        if off.is_nan() || off.abs() > a.tolerance {
-            missed.push(format!(
-                "{m} = {got:.5} against {} ({:+.3} %)",
-                fmt(*t),
-                100.0 * off
-            ));
-        }
     }
+    let missed = fit.missed(a.tolerance);
     let _ = writeln!(report, "the fitted robot:");
     report.push_str(&metrics_table(&fit.metrics));
     if !missed.is_empty() {
@@ -456,7 +451,7 @@ pub fn run_ratchet(a: &RatchetArgs) -> anyhow::Result<()> {
             spinwing::params::MAX_DURATION_S,
         )?;
     }
-    let base = a.robot.load(a.duration, &[])?;
+    let base = a.robot.load(a.duration.map(RunLength::duration), &[])?;
     check_dir(&a.out)?;
     let cases = ratchet::cases();
     let pb = progress_bar(cases.len() as u64, "ratchet cases");

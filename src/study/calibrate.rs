@@ -146,6 +146,56 @@ pub struct FitResult {
     pub metrics: crate::trace::Metrics,
 }
 
+impl FitResult {
+    /// The targets not reached within `tolerance` (relative; absolute for a zero target), each
+    /// as `metric = achieved against target (±x %)`: empty when the fit may be written.
+    #[must_use]
+    pub fn missed(&self, tolerance: f64) -> Vec<String> {
+        let fmt = crate::params::fmt_value;
+        self.residuals
+            .iter()
+            .filter_map(|(m, t, got)| {
+                let off = relative_miss(*t, *got);
+                (off.is_nan() || off.abs() > tolerance)
+                    .then(|| format!("{m} = {got:.5} against {} ({:+.3} %)", fmt(*t), 100.0 * off))
+            })
+            .collect()
+    }
+}
+
+/// How far `got` is from `target`, relative to it (absolute when the target is 0).
+#[must_use]
+pub fn relative_miss(target: f64, got: f64) -> f64 {
+    if target != 0.0 {
+        (got - target) / target.abs()
+    } else {
+        got
+    }
+}
+
+/// Checks a calibration's scan and acceptance settings, the error naming the option as the
+/// caller spells it (`--grid` / `grid`, `--tolerance` / `tolerance`).
+pub fn check_settings(
+    grid_name: &str,
+    grid: usize,
+    tolerance_name: &str,
+    tolerance: f64,
+) -> Result<(), String> {
+    if grid < 2 {
+        return Err(format!(
+            "{grid_name} {grid}: expected at least 2 points per parameter (the scan is capped at \
+             about 400 runs in all)"
+        ));
+    }
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(format!(
+            "{tolerance_name} {}: expected a relative tolerance > 0",
+            crate::params::fmt_value(tolerance)
+        ));
+    }
+    Ok(())
+}
+
 struct Problem<'a> {
     base: &'a Robot,
     params: &'a [FitParam],

@@ -1,7 +1,9 @@
 //! Design studies: parameter sweeps ([`sweep`]), least-squares calibration to measurements
-//! ([`calibrate`]) and geometric scaling of the robot ([`scale`]).
+//! ([`calibrate`]), geometric scaling of the robot ([`scale`]) and the two models side by side
+//! ([`compare`]).
 
 pub mod calibrate;
+pub mod compare;
 pub mod ratchet;
 pub mod scale;
 pub mod select;
