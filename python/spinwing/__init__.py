@@ -48,6 +48,9 @@ _runtime_dir()
 from ._spinwing import (  # noqa: E402 (after the environment is set for Mesa)
     SPINWING_VERSION,
     Robot,
+    calibrate_fit as _calibrate_fit,
+    compare_models as compare,
+    paper,
     Trace,
     __version__,
     render,
@@ -59,6 +62,9 @@ from ._spinwing import (  # noqa: E402 (after the environment is set for Mesa)
 __all__ = [
     "Robot",
     "Trace",
+    "calibrate",
+    "compare",
+    "paper",
     "render",
     "save_png",
     "sweep",
@@ -110,3 +116,37 @@ def sweep(
         else:
             out[name] = _column(cells)
     return out
+
+
+def calibrate(
+    robot: Robot,
+    fit: Mapping[str, Sequence[float]],
+    target: Mapping[str, float],
+    model: str = "reduced",
+    grid: int = 21,
+    tolerance: float = 1e-3,
+) -> Dict[str, Any]:
+    """Fits robot-file keys so the model's metrics reach measured values, as
+    ``spinwing calibrate --fit KEY=LO:HI --target METRIC=VALUE`` does.
+
+    ``fit`` maps each key (or the paper's symbol for it) to its ``(lo, hi)`` bounds; ``target``
+    maps metrics of ``metrics.json`` to their measured values. Returns a dict: ``robot`` (the
+    fitted ``Robot``), ``params`` (key → ``(value, standard error or None)``), ``targets``
+    (metric → ``(target, achieved)``), ``cost``, ``evaluations`` (model runs) and ``metrics``
+    (the fitted robot's ``metrics.json``). ``ValueError`` when a target is not reached within
+    ``tolerance`` (relative): the CLI then writes nothing.
+    """
+    bounds = []
+    for key, b in fit.items():
+        try:
+            lo, hi = b
+            bounds.append((key, (float(lo), float(hi))))
+        except (TypeError, ValueError):
+            raise ValueError(f"fit {key}: expected (lo, hi) bounds, got {b!r}") from None
+    targets = []
+    for metric, value in target.items():
+        try:
+            targets.append((metric, float(value)))
+        except (TypeError, ValueError):
+            raise ValueError(f"target {metric}: expected a number, got {value!r}") from None
+    return _calibrate_fit(robot, bounds, targets, model, grid, tolerance)

@@ -65,7 +65,8 @@ class Trace:
         """Sample times, seconds."""
     @property
     def channels(self) -> Dict[str, str]:
-        """Every channel's name (``trace.csv``'s columns, in order) → unit."""
+        """Every channel's name (``trace.csv``'s columns, in order, a contact-ratchet trace's
+        per-beam ones too) → unit."""
     @property
     def model(self) -> Model: ...
     @property
@@ -93,9 +94,29 @@ def render(
     model: Model = "reduced",
     backend: BackendName = "auto",
     out: Optional[StrPath] = None,
+    exposure_us: float = 0.0,
 ) -> npt.NDArray[np.uint8]:
     """One still at ``at`` seconds as an ``(height, width, 4)`` RGBA array (``spinwing render``);
-    ``out`` also writes the CLI's PNG. ``RuntimeError`` when there is no graphics adapter."""
+    ``out`` also writes the CLI's PNG; ``exposure_us`` blurs it over the shutter's open time
+    (``--exposure-us``). ``RuntimeError`` when there is no graphics adapter."""
+
+def calibrate_fit(
+    robot: Robot,
+    fit: Sequence[Tuple[str, Tuple[float, float]]],
+    target: Sequence[Tuple[str, float]],
+    model: Model = "reduced",
+    grid: int = 21,
+    tolerance: float = 1e-3,
+) -> Dict[str, Any]:
+    """``spinwing.calibrate``'s native half (``spinwing calibrate``)."""
+
+def compare_models(robot: Robot, duration: Optional[float] = None) -> Dict[str, Any]:
+    """Both models on one robot (``spinwing compare``; ``spinwing.compare``): ``rows`` (one dict
+    per metric of compare.csv), ``reduced`` and ``rigid`` (``Trace``s) and ``markdown``."""
+
+def paper(set: Optional[Mapping[str, Value]] = None) -> List[Dict[str, str]]:
+    """Every number in the paper's text beside spinwing's (``spinwing paper``): exactly
+    ``paper.json``, one dict per row (quantity, section, paper, spinwing, verdict, note)."""
 
 def save_png(image: npt.NDArray[np.uint8], path: StrPath) -> Path:
     """Writes an ``(height, width, 4)`` uint8 array as a PNG with spinwing's encoder."""
@@ -116,8 +137,10 @@ def video(
     width: int = 1280,
     height: int = 720,
     backend: BackendName = "auto",
+    exposure_us: float = 0.0,
 ) -> Path:
-    """A simulation as a video or image sequence (``spinwing video``); returns the path written."""
+    """A simulation as a video or image sequence (``spinwing video``; ``exposure_us`` as
+    ``--exposure-us``); returns the path written."""
 
 def sweep_table(
     robot: Robot,

@@ -7,8 +7,11 @@
 //! (`interrupt.rs`); library errors become `ValueError` / `RuntimeError` / `OSError` (`errors.rs`).
 
 mod bench;
+mod calibrate;
+mod compare;
 mod errors;
 mod interrupt;
+mod paper;
 mod render;
 mod robot;
 mod sweep;
@@ -24,6 +27,9 @@ fn _spinwing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SPINWING_VERSION", spinwing::trace::Provenance::version())?;
     m.add_class::<robot::PyRobot>()?;
     m.add_class::<trace::PyTrace>()?;
+    m.add_function(wrap_pyfunction!(calibrate::calibrate_fit, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::compare_models, m)?)?;
+    m.add_function(wrap_pyfunction!(paper::paper, m)?)?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(render::save_png, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_table, m)?)?;

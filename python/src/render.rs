@@ -1,6 +1,6 @@
 //! `spinwing.render` (one still, as `spinwing render`) and `spinwing.save_png`.
 
-use crate::robot::{duration_override, model_of, PyRobot};
+use crate::robot::{model_of, run_override, PyRobot};
 use crate::trace::PyTrace;
 use crate::{errors, interrupt};
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
@@ -67,10 +67,12 @@ fn check_png_path(out: &std::path::Path) -> PyResult<()> {
 /// (and the PNG ``out`` writes) equals ``spinwing render --at AT …``'s bytes; with a trace, that
 /// trace's sample at ``at`` is drawn (the timeline of ``overlay`` shows the trace around it).
 /// Raises ``RuntimeError`` when there is no graphics adapter (the message names the packages to
-/// install), ``ValueError`` for a bad camera, size, time or backend.
+/// install), ``ValueError`` for a bad camera, size, time, exposure or backend. ``exposure_us``
+/// (µs of simulated time centred on ``at``, as ``--exposure-us``) averages the poses the
+/// shutter sees into a motion blur: 1000 shows the wings as a blurred sector.
 #[pyfunction]
 #[pyo3(signature = (robot, trace = None, at = 1.9, camera = "hero", width = 1280, height = 720,
-    overlay = false, model = "reduced", backend = "auto", out = None))]
+    overlay = false, model = "reduced", backend = "auto", out = None, exposure_us = 0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn render<'py>(
     py: Python<'py>,
@@ -84,6 +86,7 @@ pub fn render<'py>(
     model: &str,
     backend: &str,
     out: Option<PathBuf>,
+    exposure_us: f64,
 ) -> PyResult<Bound<'py, PyArray3<u8>>> {
     // The CLI's run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
     let max_at = spinwing::params::MAX_DURATION_S - 0.002;
@@ -94,6 +97,8 @@ pub fn render<'py>(
         )));
     }
     check_size(width, height)?;
+    let exposure_ms =
+        spinwing::render::exposure_ms_from_us("exposure_us", exposure_us).map_err(errors::bad)?;
     let camera = camera_of(camera)?;
     let options = RenderOptions {
         width,
@@ -105,11 +110,38 @@ pub fn render<'py>(
     }
     let owned;
     let (robot_used, trace) = match trace {
-        Some(t) => (robot.robot.clone(), t.trace.clone()),
+        Some(t) => {
+            // A pose past the trace's end would be its last one, silently: refuse it.
+            let (start, end) = (
+                t.trace.samples.first().map_or(0.0, |s| s.t),
+                t.trace.end_time(),
+            );
+            let (open, close) = (
+                at * 1000.0 - 0.5 * exposure_ms,
+                at * 1000.0 + 0.5 * exposure_ms,
+            );
+            if open < start - 1e-9 || close > end + 1e-9 {
+                let fmt = spinwing::params::fmt_value;
+                let what = if exposure_ms > 0.0 {
+                    format!("at {} with exposure_us {}", fmt(at), fmt(exposure_us))
+                } else {
+                    format!("at {}", fmt(at))
+                };
+                return Err(errors::bad(format!(
+                    "{what}: the trace covers {} to {} s only; simulate longer, or leave out \
+                     `trace` to run the model up to `at`",
+                    fmt(start / 1000.0),
+                    fmt(end / 1000.0)
+                )));
+            }
+            (robot.robot.clone(), t.trace.clone())
+        }
         None => {
             let model = model_of(model)?;
-            let with_duration =
-                robot.with_extra(&[duration_override("at", at.max(0.001) + 0.001, true)?])?;
+            // As the CLI: 1 ms past `at` and the exposure's second half.
+            let duration_s = at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
+            let from = spinwing::params::run_flags("at", at, "exposure_us", exposure_us);
+            let with_duration = robot.with_extra(&[run_override(&from, duration_s)?])?;
             owned = PyTrace::run(py, with_duration.clone(), model)?;
             (with_duration, owned.trace.clone())
         }
@@ -122,7 +154,10 @@ pub fn render<'py>(
         } else {
             Overlay::default()
         };
-        let frame = Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay);
+        let frame = Frame {
+            subframes: renderer.shutter().poses(&trace, t, exposure_ms),
+            ..Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay)
+        };
         renderer.render(&frame)
     })?
     .map_err(|e| errors::render(&e))?;

@@ -84,6 +84,19 @@ impl PyRobot {
         })
     }
 
+    /// This robot run for `duration` seconds (the `duration` argument of sweep and compare,
+    /// checked and named as the CLI's `--duration`), or as its file says.
+    pub fn with_duration(&self, duration: Option<f64>) -> PyResult<Arc<Robot>> {
+        match duration {
+            Some(d) => self.with_extra(&[duration_override(
+                "duration (simulation.duration_s)",
+                d,
+                true,
+            )?]),
+            None => Ok(self.robot.clone()),
+        }
+    }
+
     /// This robot with `extra` overrides after its own (`--set …` then `--duration`), built
     /// from the source the way the CLI builds it.
     pub fn with_extra(&self, extra: &[String]) -> PyResult<Arc<Robot>> {
@@ -121,6 +134,13 @@ pub fn duration_override(name: &str, d: f64, lo_open: bool) -> PyResult<String> 
         )));
     }
     Ok(format!("simulation.duration_s={d}"))
+}
+
+/// The `simulation.duration_s` override for a run of `seconds` that a call derives from its
+/// arguments, `from` naming them (`at 1.9 and exposure_us 1000`): checked, the error naming them.
+pub fn run_override(from: &str, seconds: f64) -> PyResult<String> {
+    spinwing::params::check_run_length(from, seconds).map_err(errors::bad)?;
+    Ok(format!("simulation.duration_s={seconds}"))
 }
 
 /// A TOML value as a Python object.

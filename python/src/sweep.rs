@@ -1,7 +1,7 @@
 //! `spinwing.sweep`'s native half: the CLI's sweep (`spinwing sweep --vary …`) over the grid of
 //! the given values, in parallel, returning its table (the Python half makes numpy arrays).
 
-use crate::robot::{duration_override, model_of, PyRobot};
+use crate::robot::{model_of, PyRobot};
 use crate::{errors, interrupt};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
@@ -74,14 +74,7 @@ pub fn sweep_table(
     }
     sweep::check_grid(&varies).map_err(|e| errors::sweep(&e))?;
     let model = model_of(model)?;
-    let base = match duration {
-        Some(d) => robot.with_extra(&[duration_override(
-            "duration (simulation.duration_s)",
-            d,
-            true,
-        )?])?,
-        None => robot.robot.clone(),
-    };
+    let base = robot.with_duration(duration)?;
     base.check(model).map_err(|e| errors::sim(&e))?;
     if let Some(p) = &csv {
         spinwing::output::check_file(p).map_err(|e| errors::output(&e))?;

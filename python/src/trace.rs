@@ -6,7 +6,7 @@ use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use spinwing::robot::Robot;
-use spinwing::trace::{Metrics, ModelKind, Trace, COLUMNS};
+use spinwing::trace::{unit_of, Metrics, ModelKind, Trace};
 use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 
@@ -62,8 +62,9 @@ impl PyTrace {
     }
 
     fn channel<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let Some(c) = COLUMNS.iter().find(|c| c.header == name) else {
-            let near = spinwing::params::suggest::nearest(name, COLUMNS.iter().map(|c| c.header));
+        let Some(values) = self.trace.column(name) else {
+            let names = self.trace.column_names();
+            let near = spinwing::params::suggest::nearest(name, names.iter().map(String::as_str));
             let hint = if near.is_empty() {
                 " (trace.channels lists them)".to_string()
             } else {
@@ -73,8 +74,7 @@ impl PyTrace {
                 "`{name}` is not a trace channel{hint}"
             )));
         };
-        let v: Vec<f64> = self.trace.samples.iter().map(|s| (c.get)(s)).collect();
-        Ok(PyArray1::from_vec(py, v))
+        Ok(PyArray1::from_vec(py, values))
     }
 }
 
@@ -86,7 +86,7 @@ impl PyTrace {
     }
 
     fn __contains__(&self, name: &str) -> bool {
-        COLUMNS.iter().any(|c| c.header == name)
+        self.trace.column_names().iter().any(|c| c == name)
     }
 
     fn __len__(&self) -> usize {
@@ -100,13 +100,14 @@ impl PyTrace {
         PyArray1::from_vec(py, t)
     }
 
-    /// Every channel's name (the ``trace.csv`` columns, in order) and unit (``""`` for the
-    /// ratchet's flag and count).
+    /// Every channel's name (the ``trace.csv`` columns, in order: a contact-ratchet trace's
+    /// mechanism and per-beam columns too) and unit (``""`` for a flag or a count).
     #[getter]
     fn channels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for c in COLUMNS {
-            d.set_item(c.header, c.unit())?;
+        for name in self.trace.column_names() {
+            let unit = unit_of(&name);
+            d.set_item(name, unit)?;
         }
         Ok(d)
     }

@@ -1,7 +1,7 @@
 //! `spinwing.video`: a simulation as a video or image sequence, as `spinwing video` makes it.
 
 use crate::render::{backend_of, camera_of, check_size};
-use crate::robot::{duration_override, model_of, PyRobot};
+use crate::robot::{model_of, run_override, PyRobot};
 use crate::{errors, interrupt};
 use pyo3::prelude::*;
 use spinwing::render::RenderOptions;
@@ -45,11 +45,14 @@ fn video_error(e: &VideoJobError) -> PyErr {
 /// Slow motion by default (``fps`` frames a second of video, simulated time slowed ``slowmo``
 /// times); ``strobe`` (degrees) takes one frame per coil cycle at that phase instead; ``debug``
 /// puts the ratchet close-up beside live plots. ``from_`` and ``to`` are the CLI's ``--from`` and
-/// ``--to`` (seconds). MP4 needs the ``ffmpeg`` program; ``"auto"`` falls back to GIF without it.
+/// ``--to`` (seconds). ``exposure_us`` (µs of simulated time, as ``--exposure-us``) blurs each
+/// frame over the poses its shutter sees; it must not exceed the time between frames and
+/// cannot go with ``debug``. MP4 needs the ``ffmpeg`` program; ``"auto"`` falls back to GIF
+/// without it.
 #[pyfunction]
 #[pyo3(signature = (robot, out, model = "reduced", camera = "hero", from_ = 1.9, to = 1.912,
     fps = 30.0, slowmo = 200.0, strobe = None, debug = false, overlay = false, format = "auto",
-    width = 1280, height = 720, backend = "auto"))]
+    width = 1280, height = 720, backend = "auto", exposure_us = 0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn video(
     py: Python<'_>,
@@ -68,8 +71,11 @@ pub fn video(
     width: u32,
     height: u32,
     backend: &str,
+    exposure_us: f64,
 ) -> PyResult<PathBuf> {
     check_size(width, height)?;
+    let exposure_ms =
+        spinwing::render::exposure_ms_from_us("exposure_us", exposure_us).map_err(errors::bad)?;
     let job = VideoJob {
         model: model_of(model)?,
         camera: camera_of(camera)?,
@@ -80,7 +86,7 @@ pub fn video(
         strobe_deg: strobe,
         debug,
         overlay,
-        exposure_ms: 0.0,
+        exposure_ms,
         format: format_of(format)?,
         options: RenderOptions {
             width,
@@ -91,11 +97,8 @@ pub fn video(
     };
     let times = job.frame_times(&robot.robot).map_err(|e| video_error(&e))?;
     spinwing::output::ensure_parent(&out).map_err(|e| errors::output(&e))?;
-    let run_robot = robot.with_extra(&[duration_override(
-        "to (simulation.duration_s)",
-        job.duration_s(),
-        true,
-    )?])?;
+    let from = spinwing::params::run_flags("to", to, "exposure_us", exposure_us);
+    let run_robot = robot.with_extra(&[run_override(&from, job.duration_s())?])?;
     run_robot.check(job.model).map_err(|e| errors::sim(&e))?;
     // The CLI prints this note on stderr; Python says it as a warning.
     if let Some(note) = times

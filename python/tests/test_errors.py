@@ -100,3 +100,21 @@ def test_failed_sweep_point_is_a_nan_row(cli, tmp_path):
     assert np.isfinite(table["f_wing_rev_s"][0]) and np.isnan(table["f_wing_rev_s"][1])
     with pytest.raises(ValueError, match="every point of the sweep failed"):
         spinwing.sweep(spinwing.Robot(), vary={"coil.resistance_ohm": [1e-300]}, duration=0.05)
+
+
+def test_derived_run_lengths_name_their_arguments():
+    """A still's run (1 ms past `at`, half its exposure more) past the 600 s limit names `at`
+    and `exposure_us`, not `simulation.duration_s`."""
+    with pytest.raises(ValueError, match=r"at 599\.99 and exposure_us 100000: .*600\.041 s"):
+        spinwing.render(spinwing.Robot(), at=599.99, exposure_us=100000, width=64, height=64)
+
+
+def test_a_still_past_its_trace_is_refused():
+    """Drawing a trace at an instant (or an exposure) it does not reach is an error naming both,
+    not the trace's last pose."""
+    robot = spinwing.Robot()
+    trace = robot.simulate(duration=0.05)
+    with pytest.raises(ValueError, match=r"at 0\.2: the trace covers 0 to 0\.05 s"):
+        spinwing.render(robot, trace, at=0.2, width=64, height=64)
+    with pytest.raises(ValueError, match=r"at 0\.0495 with exposure_us 2000"):
+        spinwing.render(robot, trace, at=0.0495, exposure_us=2000, width=64, height=64)

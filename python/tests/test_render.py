@@ -1,6 +1,7 @@
 """A Python render is the CLI's: the same PNG bytes, and the array is those pixels."""
 
 import numpy as np
+import pytest
 
 import spinwing
 
@@ -51,3 +52,33 @@ def test_video_frames_equal_cli(cli, tmp_path):
     assert py_frames == cli_frames and len(py_frames) == 7  # 2 ms at 30 fps × 100
     for name in cli_frames:
         assert (path / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+
+def test_exposure_equals_cli(cli, tmp_path):
+    """`exposure_us` blurs a still and a video's frames as `--exposure-us` does, byte for byte,
+    and a bad exposure is refused naming the argument."""
+    cli_png = tmp_path / "cli.png"
+    cli("render", "--at", 0.3, "--exposure-us", 1000, "--width", 192, "--height", 108,
+        "--out", cli_png)
+    robot = spinwing.Robot()
+    blurred = spinwing.render(robot, at=0.3, exposure_us=1000, width=192, height=108)
+    assert spinwing.save_png(blurred, tmp_path / "py.png").read_bytes() == cli_png.read_bytes()
+    sharp = spinwing.render(robot, at=0.3, width=192, height=108)
+    assert np.abs(blurred.astype(int) - sharp.astype(int)).max() > 50
+
+    args = ["--from", 0.1, "--to", 0.101, "--slowmo", 100, "--fps", 30,
+            "--width", 96, "--height", 64, "--format", "png", "--exposure-us", 200]
+    cli("video", *args, "--out", tmp_path / "cli")
+    path = spinwing.video(robot, tmp_path / "py", from_=0.1, to=0.101, slowmo=100, fps=30,
+                          width=96, height=64, format="png", exposure_us=200)
+    names = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert sorted(p.name for p in path.iterdir()) == names and len(names) == 4
+    for name in names:
+        assert (path / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+
+    for bad in (-1.0, float("nan"), 1e9):
+        with pytest.raises(ValueError, match="exposure_us"):
+            spinwing.render(robot, at=0.3, exposure_us=bad, width=64, height=64)
+    with pytest.raises(ValueError, match="exposure"):
+        spinwing.video(robot, tmp_path / "long", from_=0.1, to=0.101, slowmo=100, fps=30,
+                       width=64, height=64, format="png", exposure_us=5000)

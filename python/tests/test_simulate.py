@@ -42,21 +42,41 @@ def test_simulate_equals_cli_bytes(cli, tmp_path, robot, set_, model, duration, 
     assert trace_csv.read_bytes() == csv and metrics_json.read_bytes() == metrics
 
 
-def test_channels_are_the_csv_columns(cli, tmp_path):
+@pytest.mark.parametrize(
+    "args, kwargs, rows",
+    [
+        ([], {}, 2001),
+        # A contact-ratchet run: its mechanism and per-beam columns are channels too.
+        (["--model", "rigid", "--set", "ratchet.kind=contact"],
+         {"model": "rigid", "ratchet": "contact"}, 101),
+    ],
+)
+def test_channels_are_the_csv_columns(cli, tmp_path, args, kwargs, rows):
     """Each channel rounds to the CSV's float32 value; time_s is t_ms in seconds."""
-    csv, _ = _cli_run(cli, tmp_path, "--duration", 0.2)
+    duration = 0.2 if rows == 2001 else 0.01
+    csv, _ = _cli_run(cli, tmp_path, *args, "--duration", duration)
     lines = csv.decode().splitlines()
     header = lines[0].split(",")
     table = np.array([[np.float32(x) for x in line.split(",")] for line in lines[1:]])
-    trace = spinwing.Robot().simulate(duration=0.2)
+    trace = spinwing.Robot().simulate(duration=duration, **kwargs)
     assert list(trace.channels) == header
-    assert len(trace) == table.shape[0] == 2001
+    assert len(trace) == table.shape[0] == rows
     for i, name in enumerate(header):
+        assert name in trace
         column = trace[name]
         assert column.dtype == np.float64 and column.shape == (len(trace),)
         np.testing.assert_array_equal(column.astype(np.float32), table[:, i], err_msg=name)
     np.testing.assert_array_equal(trace.time_s, trace["t_ms"] / 1000.0)
     assert trace.channels["f_wing_rev_s"] == "rev/s"
+    if kwargs:
+        assert trace.channels["beam0_force_mn"] == "mN"
+        assert trace.channels["max_overlap_mm"] == "mm"
+        assert trace.channels["beam9_contact"] == ""
+        assert "beam10_contact" not in trace
+        # Beams touch and carry load within the first 10 ms.
+        assert trace["beam0_contact"].max() == 1.0 and trace["beam0_force_mn"].max() > 0.1
+    else:
+        assert "beam0_force_mn" not in trace
     assert trace.channels["drag_torque_unm"] == "µN·m"
 
 

@@ -34,29 +34,28 @@ def test_gil_released_during_rigid_run():
     assert max(gaps) < 0.5 * result["wall"], (max(gaps), result["wall"])
 
 
-def test_ctrl_c_stops_a_long_run():
-    robot = spinwing.Robot()
+def _interrupted_within(seconds, work):
+    """Sends this process SIGINT (Ctrl-C) 0.3 s into `work`, which must then raise
+    KeyboardInterrupt, all within `seconds`."""
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     t0 = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        # 60 s of rigid simulation is ~20 s of CPU: only an interrupt ends it this soon.
-        robot.simulate(model="rigid", duration=60.0)
+        work()
     elapsed = time.perf_counter() - t0
     timer.join()
-    assert elapsed < 3.0, elapsed
+    assert elapsed < seconds, elapsed
+
+
+def test_ctrl_c_stops_a_long_run():
+    robot = spinwing.Robot()
+    # 60 s of rigid simulation is ~20 s of CPU: only an interrupt ends it this soon.
+    _interrupted_within(3.0, lambda: robot.simulate(model="rigid", duration=60.0))
 
 
 def test_ctrl_c_stops_a_parallel_sweep():
     """The sweep's points run on rayon's threads; Ctrl-C stops every one of them."""
     robot = spinwing.Robot()
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    t0 = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        # 4 points of 30 s rigid runs: ~40 s of CPU on 2 cores.
-        spinwing.sweep(robot, vary={"drive.voltage_v": [2.5, 2.7, 2.9, 3.1]}, model="rigid",
-                       duration=30.0)
-    elapsed = time.perf_counter() - t0
-    timer.join()
-    assert elapsed < 3.0, elapsed
+    # 4 points of 30 s rigid runs: ~40 s of CPU on 2 cores.
+    _interrupted_within(3.0, lambda: spinwing.sweep(
+        robot, vary={"drive.voltage_v": [2.5, 2.7, 2.9, 3.1]}, model="rigid", duration=30.0))

@@ -1,0 +1,49 @@
+//! `spinwing.compare`: the reduced and the rigid-body model on one robot, as `spinwing compare`.
+
+use crate::robot::PyRobot;
+use crate::trace::PyTrace;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use spinwing::study::compare;
+use spinwing::trace::ModelKind;
+
+/// Runs both models on ``robot`` (``duration`` seconds, or the file's) as ``spinwing compare``
+/// does and returns a dict: ``rows`` (one dict per metric of compare.csv: ``metric``,
+/// ``reduced``, ``rigid``, ``difference``, ``relative`` — ``None`` where a relative difference
+/// means nothing), ``reduced`` and ``rigid`` (the two ``Trace``s) and ``markdown`` (compare.md's
+/// text).
+#[pyfunction]
+#[pyo3(signature = (robot, duration = None))]
+pub fn compare_models<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    duration: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let run_robot = robot.with_duration(duration)?;
+    // Both checked before either runs, as the CLI checks the rigid model's settings first.
+    run_robot
+        .check(ModelKind::Rigid)
+        .map_err(|e| crate::errors::sim(&e))?;
+    let reduced = PyTrace::run(py, run_robot.clone(), ModelKind::Reduced)?;
+    let rigid = PyTrace::run(py, run_robot, ModelKind::Rigid)?;
+    let (ma, mb) = (reduced.metrics_checked()?, rigid.metrics_checked()?);
+    let rows = compare::rows(ma, mb);
+    let list = PyList::empty(py);
+    for r in &rows {
+        let row = PyDict::new(py);
+        row.set_item("metric", r.metric)?;
+        row.set_item("reduced", r.reduced)?;
+        row.set_item("rigid", r.rigid)?;
+        row.set_item("difference", r.difference())?;
+        let rel = r.relative();
+        row.set_item("relative", rel.is_finite().then_some(rel))?;
+        list.append(row)?;
+    }
+    let markdown = spinwing::units::tidy_negative_zeros(&compare::markdown(ma, mb, &rows));
+    let out = PyDict::new(py);
+    out.set_item("rows", list)?;
+    out.set_item("markdown", markdown)?;
+    out.set_item("reduced", Py::new(py, reduced)?)?;
+    out.set_item("rigid", Py::new(py, rigid)?)?;
+    Ok(out)
+}
