@@ -80,6 +80,24 @@ pub enum SimError {
     },
 }
 
+impl RobotError {
+    /// Whether the message already begins with the file or preset it is about (`calibrated:
+    /// key …`, `cannot read robot file …`), so a caller adding "loading robot `x`" would say the
+    /// name twice.
+    pub fn names_its_source(&self) -> bool {
+        matches!(
+            self,
+            Self::Param(
+                ParamError::Key { .. }
+                    | ParamError::Renamed { .. }
+                    | ParamError::Syntax { .. }
+                    | ParamError::Io { .. }
+                    | ParamError::TooLarge { .. }
+            )
+        )
+    }
+}
+
 impl crate::InputError for RobotError {
     fn is_input_error(&self) -> bool {
         match self {

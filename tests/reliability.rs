@@ -821,3 +821,76 @@ fn merges_and_messages_tell_the_truth() {
     ]);
     assert!(o.status.success(), "{}", text(&o).1);
 }
+
+#[test]
+fn messages_blame_the_key_that_causes_them() {
+    // Each error names the key (or keys) a user changes to fix it, shows that key's own value,
+    // speaks of tables and whole numbers rather than Rust types, and names the robot once.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    for (set, needles, absent) in [
+        // One sample spans no time: the run is refused, naming both keys of the product.
+        (
+            vec!["--set", "simulation.output_rate_hz=1e-9"],
+            vec!["simulation.output_rate_hz", "simulation.duration_s", "two samples"],
+            vec!["0.000 ms"],
+        ),
+        (
+            vec!["--duration", "1e-9"],
+            vec!["simulation.output_rate_hz", "1e-9 s", "two samples"],
+            vec!["0.000 ms"],
+        ),
+        // A swing too small to fit against is the swing's fault, not the field's.
+        (
+            vec!["--set", "field_fit.y_max_mm=1e-300"],
+            vec!["field_fit.y_max_mm", "field_fit.b_scale"],
+            vec!["e-1 N/A", "magnet.remanence_t"],
+        ),
+        // The arm's clearance shows the arm's value and the two keys its bound comes from.
+        (
+            vec!["--set", "coil.outer_diameter_mm=1000"],
+            vec![
+                "coil.arm_radius_mm` = 4",
+                "coil.outer_diameter_mm / 2",
+                "ratchet.ring_outer_diameter_mm / 2",
+                "502",
+            ],
+            vec!["-49"],
+        ),
+        // A section given a value, a count given as a float.
+        (
+            vec!["--set", "drive=3"],
+            vec!["table of keys", "spinwing keys drive"],
+            vec!["struct", "calibrated: calibrated", "`calibrated`: calibrated"],
+        ),
+        (
+            vec!["--set", "coil.turns_axial=1e9"],
+            vec!["coil.turns_axial", "whole number", "without a point or an exponent"],
+            vec!["u32", "`calibrated`: calibrated"],
+        ),
+    ] {
+        let mut args = vec!["simulate"];
+        args.extend(&set);
+        args.extend(["--out", s(&out)]);
+        let err = refused(&run(&args), &needles);
+        for a in absent {
+            assert!(!err.contains(a), "stderr should not contain `{a}`: {err}");
+        }
+    }
+    assert!(!out.exists());
+    // The same rule holds where a run length comes from a command's own flags.
+    refused(
+        &run(&[
+            "sweep",
+            "--vary",
+            "drive.voltage_v=3,3.5",
+            "--set",
+            "simulation.output_rate_hz=0.1",
+            "--duration",
+            "1",
+            "--out",
+            s(&out),
+        ]),
+        &["simulation.output_rate_hz"],
+    );
+}

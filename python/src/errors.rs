@@ -52,7 +52,11 @@ pub fn sim(e: &spinwing::robot::SimError) -> PyErr {
 
 /// A robot that could not be built.
 pub fn robot(context: &str, e: &spinwing::robot::RobotError) -> PyErr {
-    let text = format!("{context}: {}", error_text(e));
+    let text = if e.names_its_source() {
+        error_text(e)
+    } else {
+        format!("{context}: {}", error_text(e))
+    };
     if e.is_input_error() {
         PyValueError::new_err(text)
     } else {

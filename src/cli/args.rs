@@ -1,7 +1,6 @@
 //! Argument groups shared by the commands, and the command line's names for the library's enums
 //! (clap's `ValueEnum`s live here only; each maps onto a plain library enum).
 
-use anyhow::Context;
 use spinwing::render::{Backend, CameraPreset, RenderOptions};
 use spinwing::robot::Robot;
 use spinwing::trace::ModelKind;
@@ -83,7 +82,13 @@ impl RobotArgs {
             all.push(format!("simulation.duration_s={}", run.seconds));
         }
         all.extend_from_slice(extra);
-        Robot::load(&self.robot, &all).with_context(|| format!("loading robot `{}`", self.robot))
+        Robot::load(&self.robot, &all).map_err(|e| {
+            if e.names_its_source() {
+                anyhow::Error::new(e)
+            } else {
+                anyhow::Error::new(e).context(format!("loading robot `{}`", self.robot))
+            }
+        })
     }
 }
 

@@ -42,11 +42,31 @@ pub enum LawError {
     /// The magnet's geometric field through the coil is zero or not finite: nothing to scale.
     #[error(
         "key `field_fit.b_scale` = \"fit\": the magnet's geometric coupling through the coil \
-         peaks at κ = {peak_n_per_a:e} N/A, zero, too small or not finite to scale; check \
+         peaks at κ = {} N/A, zero, too small or not finite to scale; check \
          `magnet.remanence_t` and the magnet and coil dimensions (`magnet.diameter_mm`, \
-         `magnet.height_mm`, `coil.*`)"
+         `magnet.height_mm`, `coil.*`)",
+        crate::params::fmt_sig(*peak_n_per_a)
     )]
     FieldTooWeak {
+        /// The geometric table's peak coupling, N/A.
+        peak_n_per_a: f64,
+    },
+    /// The field is there, but the prescribed swing the fit measures P_mech on moves the coil too
+    /// little (or too fast) for a power to come out: nothing to fit the scale to.
+    #[error(
+        "key `field_fit.y_max_mm` = {}: the prescribed swing (±field_fit.y_max_mm at \
+         field_fit.coil_frequency_hz = {} Hz) gives no finite back-emf to fit the B(y) scale \
+         against (the field itself peaks at κ = {} N/A); set field_fit.y_max_mm to the \
+         swing the coil makes (the presets take §II-B's) or give field_fit.b_scale a number",
+        crate::params::fmt_value(*y_max_mm),
+        crate::params::fmt_value(*coil_frequency_hz),
+        crate::params::fmt_sig(*peak_n_per_a)
+    )]
+    FitSwing {
+        /// The prescribed swing's amplitude, mm.
+        y_max_mm: f64,
+        /// The prescribed swing's frequency, Hz.
+        coil_frequency_hz: f64,
         /// The geometric table's peak coupling, N/A.
         peak_n_per_a: f64,
     },
@@ -152,8 +172,15 @@ impl Laws {
                 // P_mech(c) = c·A − c²·B: take the smaller root (the weak-coupling branch the
                 // paper's numbers lie on: heat ≫ mechanical power).
                 if !(a.is_finite() && b.is_finite() && b > 0.0) {
-                    return Err(LawError::FieldTooWeak {
-                        peak_n_per_a: geometric_peak.1,
+                    let peak = geometric_peak.1;
+                    return Err(if peak.is_finite() && peak > 0.0 {
+                        LawError::FitSwing {
+                            y_max_mm: fit.y_max_mm,
+                            coil_frequency_hz: fit.coil_frequency_hz,
+                            peak_n_per_a: peak,
+                        }
+                    } else {
+                        LawError::FieldTooWeak { peak_n_per_a: peak }
                     });
                 }
                 let disc = a * a - 4.0 * b * fit.p_mech_mw;

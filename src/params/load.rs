@@ -261,10 +261,25 @@ fn plain_message(key: &str, message: &str) -> String {
             _ => format!("expected {expected}"),
         };
     }
-    message
+    let mut plain = message
         .replace("expected u32", "expected a whole number ≥ 0")
         .replace("expected f64", "expected a number")
         .replace("expected a boolean", "expected true or false")
+        .replace("invalid type: map", "invalid type: a table")
+        .replace("invalid type: sequence", "invalid type: an array");
+    // A section given a value (`--set drive=3`): serde names the Rust struct it wanted.
+    if let Some((head, rest)) = plain.split_once("expected struct ") {
+        let tail = rest.trim_start_matches(|c: char| c.is_alphanumeric() || c == '_');
+        plain = format!(
+            "{head}expected a table of keys (`[{key}]` in a file; set its keys one by one, \
+             e.g. `{key}.<key>=…`; `spinwing keys {key}` lists them){tail}"
+        );
+    }
+    // TOML reads `1e9` and `48.0` as floats, which a count refuses: say how to write one.
+    if plain.contains("whole number") && plain.contains("floating point") {
+        plain.push_str(" (write the digits without a point or an exponent, e.g. 48)");
+    }
+    plain
 }
 
 /// Sets `key.path=value` in a TOML tree. The key must already exist (so a typo is an error, not a

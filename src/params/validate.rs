@@ -492,6 +492,22 @@ fn check_simulation(c: &mut Checker, f: &RobotFile) {
             samples * 200.0 / 1e9
         ),
     );
+    // A trace of one sample spans no time: every metric would be read off t = 0 alone (and
+    // the warnings would call a 2 s run 0 ms long). Two samples, at the start and the end, are
+    // the least that spans the run.
+    c.require(
+        samples >= 1.0,
+        "simulation.output_rate_hz",
+        || fmt_value(sim.output_rate_hz),
+        &format!(
+            "at least two samples in the run, one at its start and one at its end: \
+             simulation.duration_s × simulation.output_rate_hz (here {} s × {} Hz = {}) must be \
+             at least 1; raise either",
+            fmt_value(sim.duration_s),
+            fmt_value(sim.output_rate_hz),
+            fmt_sig(samples)
+        ),
+    );
     let half_periods = 2.0 * f.drive.frequency_hz * sim.duration_s;
     c.require(
         not_above(half_periods, MAX_DRIVE_HALF_PERIODS),
@@ -651,11 +667,20 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         f.steel_spring.beam_width_mm / 2.0 + g.kapton_tube_outer_diameter_mm / 2.0,
         "larger than half steel_spring.beam_width_mm plus the Kapton tube radius",
     );
-    let coil_inner = f.coil.arm_radius_mm - f.coil.outer_diameter_mm / 2.0;
-    c.above(
+    // The key is the arm's radius; the bound comes from two other keys, so the message shows
+    // the arm's own value and names both.
+    let arm = f.coil.arm_radius_mm;
+    let clear = f.coil.outer_diameter_mm / 2.0 + f.ratchet.ring_outer_diameter_mm / 2.0;
+    c.require(
+        !(arm.is_finite() && clear.is_finite() && arm <= clear),
         "coil.arm_radius_mm",
-        coil_inner,
-        f.ratchet.ring_outer_diameter_mm / 2.0,
-        "large enough that the coil's winding clears the ratchet ring (arm_radius − OD/2 > ring radius)",
+        || fmt_value(arm),
+        &format!(
+            "large enough that the coil's winding clears the ratchet ring: more than \
+             coil.outer_diameter_mm / 2 + ratchet.ring_outer_diameter_mm / 2, here {} + {} = {}",
+            fmt_value(f.coil.outer_diameter_mm / 2.0),
+            fmt_value(f.ratchet.ring_outer_diameter_mm / 2.0),
+            fmt_value(clear)
+        ),
     );
 }
