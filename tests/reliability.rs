@@ -216,6 +216,21 @@ fn work_is_bounded_before_anything_is_allocated() {
         s(&out.join("r.png")),
     ]);
     refused(&o, &["--width 9000", "8192"]);
+    // An export of ten minutes would be 6e6 keyframes, a 1.5 GB file and ten minutes of work:
+    // refused before the run.
+    let o = limited(&[
+        "export",
+        "--from",
+        "0",
+        "--to",
+        "599",
+        "--out",
+        s(&out.join("r.glb")),
+    ]);
+    refused(
+        &o,
+        &["--from 0 --to 599", "simulation.output_rate_hz", "200000"],
+    );
     // A robot file that never ends (/dev/zero) is read no further than the size limit.
     let o = limited(&["simulate", "--robot", "/dev/zero", "--out", s(&out)]);
     refused(&o, &["/dev/zero", "larger than"]);
@@ -832,7 +847,11 @@ fn messages_blame_the_key_that_causes_them() {
         // One sample spans no time: the run is refused, naming both keys of the product.
         (
             vec!["--set", "simulation.output_rate_hz=1e-9"],
-            vec!["simulation.output_rate_hz", "simulation.duration_s", "two samples"],
+            vec![
+                "simulation.output_rate_hz",
+                "simulation.duration_s",
+                "two samples",
+            ],
             vec!["0.000 ms"],
         ),
         (
@@ -857,15 +876,36 @@ fn messages_blame_the_key_that_causes_them() {
             ],
             vec!["-49"],
         ),
+        // A step too large for both springs names the one whose bound it must meet.
+        (
+            vec![
+                "--model",
+                "rigid",
+                "--set",
+                "simulation.rigid_step_us=1000",
+                "--duration",
+                "0.01",
+            ],
+            vec!["simulation.rigid_step_us", "steel spring", "10.93 µs"],
+            vec!["titanium"],
+        ),
         // A section given a value, a count given as a float.
         (
             vec!["--set", "drive=3"],
             vec!["table of keys", "spinwing keys drive"],
-            vec!["struct", "calibrated: calibrated", "`calibrated`: calibrated"],
+            vec![
+                "struct",
+                "calibrated: calibrated",
+                "`calibrated`: calibrated",
+            ],
         ),
         (
             vec!["--set", "coil.turns_axial=1e9"],
-            vec!["coil.turns_axial", "whole number", "without a point or an exponent"],
+            vec![
+                "coil.turns_axial",
+                "whole number",
+                "without a point or an exponent",
+            ],
             vec!["u32", "`calibrated`: calibrated"],
         ),
     ] {
@@ -878,6 +918,22 @@ fn messages_blame_the_key_that_causes_them() {
         }
     }
     assert!(!out.exists());
+    // A scaled robot out of range names the factor that put it there.
+    for (args, needles) in [
+        (
+            vec!["--mass-factor", "1e300"],
+            vec!["--mass-factor 1e300", "aero.wing_length_mm"],
+        ),
+        (
+            vec!["--voltage-exponent", "nan"],
+            vec!["--voltage-exponent", "finite"],
+        ),
+    ] {
+        let mut all = vec!["scale"];
+        all.extend(&args);
+        all.extend(["--out", s(&out)]);
+        refused(&run(&all), &needles);
+    }
     // The same rule holds where a run length comes from a command's own flags.
     refused(
         &run(&[
@@ -893,4 +949,31 @@ fn messages_blame_the_key_that_causes_them() {
         ]),
         &["simulation.output_rate_hz"],
     );
+}
+
+#[test]
+fn tables_hold_numbers_or_nothing() {
+    // A comparison of runs too short to spin up: no t95, wings at rest. Its tables leave the
+    // missing value's cells empty (CSV) or "—" (Markdown), never NaN, and print a tiny number
+    // with an exponent, not fifty zeros.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cmp");
+    let o = run(&["compare", "--duration", "0.001", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", text(&o).1);
+    let csv = std::fs::read_to_string(out.join("compare.csv")).unwrap();
+    let md = std::fs::read_to_string(out.join("compare.md")).unwrap();
+    for t in [&csv, &md, &text(&o).0] {
+        assert!(!t.contains("NaN") && !t.contains("inf"), "{t}");
+        assert!(!t.contains("0000000000"), "{t}");
+    }
+    let t95 = csv.lines().find(|l| l.starts_with("t95_s,")).unwrap();
+    assert_eq!(t95, "t95_s,,,,", "{csv}");
+    assert!(md.contains("| t95_s | — | — | — | — |"), "{md}");
+    // Every other cell reads back as a finite number.
+    for line in csv.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        for cell in line.split(',').skip(1).filter(|c| !c.is_empty()) {
+            let v: f64 = cell.parse().unwrap_or_else(|_| panic!("{line}"));
+            assert!(v.is_finite(), "{line}");
+        }
+    }
 }

@@ -112,7 +112,9 @@ def calibrate_fit(
 
 def compare_models(robot: Robot, duration: Optional[float] = None) -> Dict[str, Any]:
     """Both models on one robot (``spinwing compare``; ``spinwing.compare``): ``rows`` (one dict
-    per metric of compare.csv), ``reduced`` and ``rigid`` (``Trace``s) and ``markdown``."""
+    per metric of compare.csv: ``metric``, ``reduced``, ``rigid``, ``difference``, ``relative``,
+    each ``None`` where compare.csv's cell is empty), ``reduced`` and ``rigid`` (``Trace``s) and
+    ``markdown``."""
 
 def paper(set: Optional[Mapping[str, Value]] = None) -> List[Dict[str, str]]:
     """Every number in the paper's text beside spinwing's (``spinwing paper``): exactly

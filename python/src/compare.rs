@@ -35,8 +35,7 @@ pub fn compare_models<'py>(
         row.set_item("reduced", r.reduced)?;
         row.set_item("rigid", r.rigid)?;
         row.set_item("difference", r.difference())?;
-        let rel = r.relative();
-        row.set_item("relative", rel.is_finite().then_some(rel))?;
+        row.set_item("relative", r.relative())?;
         list.append(row)?;
     }
     let markdown = spinwing::units::tidy_negative_zeros(&compare::markdown(ma, mb, &rows));

@@ -73,9 +73,13 @@ def test_compare_equals_cli(cli, tmp_path):
     for row, line in zip(result["rows"], lines[1:]):
         metric, reduced, rigid, difference, relative = line.split(",")
         assert row["metric"] == metric
-        for key, text in [("reduced", reduced), ("rigid", rigid), ("difference", difference)]:
-            assert row[key] == float(text) or (row[key] != row[key] and text == "NaN"), metric
-        assert row["relative"] == (float(relative) if relative else None), metric
+        for key, text in [
+            ("reduced", reduced),
+            ("rigid", rigid),
+            ("difference", difference),
+            ("relative", relative),
+        ]:
+            assert row[key] == (float(text) if text else None), metric
     assert result["markdown"] == (out / "compare.md").read_text()
     assert result["rigid"].model == "rigid" and result["reduced"].model == "reduced"
     for model in ("reduced", "rigid"):

@@ -66,6 +66,20 @@ pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
         )),
         &[],
     )?;
+    // Bounded before the run: the window's samples are the animation's keyframes.
+    let keyframes = (a.to - a.from) * robot.file.simulation.output_rate_hz;
+    if keyframes > spinwing::export::MAX_EXPORT_SAMPLES as f64 {
+        anyhow::bail!(BadInput(format!(
+            "--from {} --to {}: the window holds {} trace samples at simulation.output_rate_hz = \
+             {} Hz, more than the {} an export animates (≈ 250 bytes and ≈ 0.1 ms of work \
+             each); shorten the window or lower simulation.output_rate_hz (the keyframe rate)",
+            spinwing::params::fmt_value(a.from),
+            spinwing::params::fmt_value(a.to),
+            spinwing::params::fmt_sig(keyframes),
+            spinwing::params::fmt_value(robot.file.simulation.output_rate_hz),
+            spinwing::export::MAX_EXPORT_SAMPLES
+        )));
+    }
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
     if let Some(note) = robot.contact_window_note(model, a.from) {

@@ -375,7 +375,26 @@ pub struct ScaleArgs {
 /// Runs `scale`.
 pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
     let base = a.robot.load(None, &[])?;
-    let scaled = spinwing::study::scale::scale_robot(&base, a.mass_factor, a.voltage_exponent)?;
+    let scaled = spinwing::study::scale::scale_robot(&base, a.mass_factor, a.voltage_exponent)
+        .map_err(|e| {
+            // A scaled key out of range is the factor's doing: say which factor made it.
+            let flag = matches!(
+                &e,
+                spinwing::robot::RobotError::Param(spinwing::params::ParamError::OutOfRange { key, .. })
+                    if key.starts_with("--")
+            );
+            if flag {
+                anyhow::Error::new(e)
+            } else {
+                anyhow::Error::new(e).context(format!(
+                    "the robot scaled by --mass-factor {} (lengths × {}, drive voltage × {}) \
+                     is out of the robot file's ranges",
+                    spinwing::params::fmt_value(a.mass_factor),
+                    spinwing::params::fmt_sig(a.mass_factor.cbrt()),
+                    spinwing::params::fmt_sig(a.mass_factor.cbrt().powf(a.voltage_exponent))
+                ))
+            }
+        })?;
     check_dir(&a.out)?;
     let reduced = spinwing::trace::ModelKind::Reduced;
     let mb = base.metrics(&base.simulate(reduced, &mut |_| {})?)?;

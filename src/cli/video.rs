@@ -123,10 +123,11 @@ pub fn run(a: &VideoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let w = render_video(a)?;
     println!(
-        "wrote {} ({:?}, {} frames, {}×{}) in {:.1} s, peak memory {} MiB",
+        "wrote {} ({:?}, {} frame{}, {}×{}) in {:.1} s, peak memory {} MiB",
         w.path.display(),
         w.format,
         w.frames,
+        if w.frames == 1 { "" } else { "s" },
         a.image.width,
         a.image.height,
         started.elapsed().as_secs_f64(),

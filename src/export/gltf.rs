@@ -100,6 +100,11 @@ pub struct GltfWindow {
     pub slowmo: f64,
 }
 
+/// The most trace samples (keyframes) one export animates (chosen: 2 × 10⁵, 20 s of window at
+/// the presets' 10 kHz: a ≈ 50 MB file and ≈ 20 s of work, each sample posing every beam; a
+/// 10-minute window would be 1.5 GB, past what glTF viewers load).
+pub const MAX_EXPORT_SAMPLES: usize = 200_000;
+
 /// What can go wrong exporting.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -114,6 +119,22 @@ pub enum ExportError {
         /// Samples inside.
         samples: usize,
     },
+    /// The window holds more samples than an export is allowed to animate.
+    #[error(
+        "the window {from_ms} to {to_ms} ms holds {samples} trace samples, more than the {limit} \
+         an export animates (≈ 250 bytes and ≈ 0.1 ms of work each): shorten --from/--to or \
+         lower simulation.output_rate_hz (the keyframe rate)"
+    )]
+    TooManySamples {
+        /// Start, ms.
+        from_ms: f64,
+        /// End, ms.
+        to_ms: f64,
+        /// Samples inside.
+        samples: usize,
+        /// [`MAX_EXPORT_SAMPLES`].
+        limit: usize,
+    },
     /// The JSON chunk could not be serialised.
     #[error("serialising the glTF JSON: {0}")]
     Json(#[from] serde_json::Error),
@@ -121,7 +142,7 @@ pub enum ExportError {
 
 impl crate::InputError for ExportError {
     fn is_input_error(&self) -> bool {
-        matches!(self, Self::EmptyWindow { .. })
+        matches!(self, Self::EmptyWindow { .. } | Self::TooManySamples { .. })
     }
 }
 
@@ -198,6 +219,14 @@ pub fn write_glb(
         .iter()
         .filter(|s| s.t >= window.from_ms && s.t <= window.to_ms)
         .collect();
+    if samples.len() > MAX_EXPORT_SAMPLES {
+        return Err(ExportError::TooManySamples {
+            from_ms: window.from_ms,
+            to_ms: window.to_ms,
+            samples: samples.len(),
+            limit: MAX_EXPORT_SAMPLES,
+        });
+    }
     if samples.len() < 2 {
         return Err(ExportError::EmptyWindow {
             from_ms: window.from_ms,

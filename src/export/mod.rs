@@ -3,4 +3,4 @@
 
 pub mod gltf;
 
-pub use self::gltf::{write_glb, ExportError, GltfWindow, NODES};
+pub use self::gltf::{write_glb, ExportError, GltfWindow, MAX_EXPORT_SAMPLES, NODES};

@@ -166,8 +166,13 @@ pub fn check(
     }
     let modes = spring_modes(l, &b);
     let n_min = f.rigid.min_steps_per_spring_period;
-    for (what, inertia, spring) in modes {
-        let period = spring.period(inertia);
+    // The fastest mode bounds the step: a step too large for several names the one whose
+    // bound is the one to meet.
+    let fastest = modes
+        .into_iter()
+        .map(|(what, inertia, spring)| (what, spring.period(inertia)))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((what, period)) = fastest {
         // A hair of tolerance: the "auto" step is exactly period / n_min.
         if set.dt_ms > period / n_min * (1.0 + 1e-12) {
             return Err(invalid(

@@ -9,62 +9,66 @@ use std::io::Write;
 pub struct Row {
     /// Metric name with its unit.
     pub metric: &'static str,
-    /// Reduced model's value.
-    pub reduced: f64,
-    /// Rigid model's value.
-    pub rigid: f64,
+    /// Reduced model's value; `None` where the run has none (`t95_s` of wings that never
+    /// reached 95 % of their final speed).
+    pub reduced: Option<f64>,
+    /// Rigid model's value, `None` as for [`Row::reduced`].
+    pub rigid: Option<f64>,
     /// Whether a relative difference means anything: not for quantities that are ~0 by nature
     /// (the ledger's residual), circular (a phase) or a count of the window.
     pub relative_meaningful: bool,
 }
 
 impl Row {
-    /// rigid − reduced.
+    /// rigid − reduced, where both have a value.
     #[must_use]
-    pub fn difference(&self) -> f64 {
-        self.rigid - self.reduced
+    pub fn difference(&self) -> Option<f64> {
+        Some(self.rigid? - self.reduced?)
     }
 
-    /// (rigid − reduced) / |reduced|, or NaN where that means nothing (see
-    /// [`Row::relative_meaningful`]) or the reduced value is 0.
+    /// (rigid − reduced) / |reduced|, or `None` where that means nothing (see
+    /// [`Row::relative_meaningful`]), a value is missing or the reduced value is 0.
     #[must_use]
-    pub fn relative(&self) -> f64 {
-        if !self.relative_meaningful || self.reduced == 0.0 {
-            f64::NAN
+    pub fn relative(&self) -> Option<f64> {
+        let reduced = self.reduced?;
+        if !self.relative_meaningful || reduced == 0.0 {
+            None
         } else {
-            self.difference() / self.reduced.abs()
+            Some(self.difference()? / reduced.abs())
         }
     }
 }
 
 /// Reads one metric.
-type MetricOf = fn(&Metrics) -> f64;
+type MetricOf = fn(&Metrics) -> Option<f64>;
 
 /// The metrics both models are compared on.
 #[must_use]
 pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
     let get: [(&'static str, MetricOf); 21] = [
-        ("f_wing_rev_s", |m| m.f_wing_rev_s),
-        ("f_wing_min_rev_s", |m| m.f_wing_min_rev_s),
-        ("f_wing_max_rev_s", |m| m.f_wing_max_rev_s),
-        ("ripple_pct", |m| m.ripple_pct),
-        ("engaged_fraction", |m| m.engaged_fraction),
-        ("engagements_per_cycle", |m| m.engagements_per_cycle),
-        ("coil_frequency_hz", |m| m.coil_frequency_hz),
-        ("coil_phase_deg", |m| m.coil_phase_deg),
-        ("theta_coil_max_deg", |m| m.theta_coil_max_deg),
-        ("theta_coil_min_deg", |m| m.theta_coil_min_deg),
-        ("theta_con_max_deg", |m| m.theta_con_max_deg),
-        ("p_mech_mw", |m| m.p_mech_mw),
-        ("p_heat_mw", |m| m.p_heat_mw),
-        ("p_net_mw", |m| m.p_net_mw),
-        ("p_aero_mw", |m| m.p_aero_mw),
-        ("p_loss_mw", |m| m.p_loss_mw),
-        ("lift_mn", |m| m.lift_mn),
-        ("lift_to_power_g_per_w", |m| m.lift_to_power_g_per_w),
-        ("t95_s", |m| m.t95_s.unwrap_or(f64::NAN)),
-        ("ledger_residual_relative", |m| m.ledger.residual_relative),
-        ("window_cycles", |m| f64::from(m.window_cycles)),
+        ("f_wing_rev_s", |m| Some(m.f_wing_rev_s)),
+        ("f_wing_min_rev_s", |m| Some(m.f_wing_min_rev_s)),
+        ("f_wing_max_rev_s", |m| Some(m.f_wing_max_rev_s)),
+        ("ripple_pct", |m| Some(m.ripple_pct)),
+        ("engaged_fraction", |m| Some(m.engaged_fraction)),
+        ("engagements_per_cycle", |m| Some(m.engagements_per_cycle)),
+        ("coil_frequency_hz", |m| Some(m.coil_frequency_hz)),
+        ("coil_phase_deg", |m| Some(m.coil_phase_deg)),
+        ("theta_coil_max_deg", |m| Some(m.theta_coil_max_deg)),
+        ("theta_coil_min_deg", |m| Some(m.theta_coil_min_deg)),
+        ("theta_con_max_deg", |m| Some(m.theta_con_max_deg)),
+        ("p_mech_mw", |m| Some(m.p_mech_mw)),
+        ("p_heat_mw", |m| Some(m.p_heat_mw)),
+        ("p_net_mw", |m| Some(m.p_net_mw)),
+        ("p_aero_mw", |m| Some(m.p_aero_mw)),
+        ("p_loss_mw", |m| Some(m.p_loss_mw)),
+        ("lift_mn", |m| Some(m.lift_mn)),
+        ("lift_to_power_g_per_w", |m| Some(m.lift_to_power_g_per_w)),
+        ("t95_s", |m| m.t95_s),
+        ("ledger_residual_relative", |m| {
+            Some(m.ledger.residual_relative)
+        }),
+        ("window_cycles", |m| Some(f64::from(m.window_cycles))),
     ];
     get.iter()
         .map(|&(metric, f)| Row {
@@ -95,12 +99,17 @@ pub fn markdown(reduced: &Metrics, rigid: &Metrics, rows: &[Row]) -> String {
     }
     s += "\n| metric | reduced | rigid | difference | relative |\n|---|---:|---:|---:|---:|\n";
     for r in rows {
+        let cell = |x: Option<f64>, sign: bool| match x {
+            Some(x) if sign => format!("{x:+.6}"),
+            Some(x) => format!("{x:.6}"),
+            None => "—".into(),
+        };
         s += &format!(
-            "| {} | {:.6} | {:.6} | {:+.6} | {} |\n",
+            "| {} | {} | {} | {} | {} |\n",
             r.metric,
-            r.reduced,
-            r.rigid,
-            r.difference(),
+            cell(r.reduced, false),
+            cell(r.rigid, false),
+            cell(r.difference(), true),
             fmt_relative(r.relative())
         );
     }
@@ -115,17 +124,16 @@ pub fn markdown(reduced: &Metrics, rigid: &Metrics, rows: &[Row]) -> String {
     s
 }
 
-fn fmt_relative(x: f64) -> String {
-    if x.is_finite() {
-        format!("{:+.4} %", 100.0 * x)
-    } else {
-        "—".into()
+fn fmt_relative(x: Option<f64>) -> String {
+    match x {
+        Some(x) if x.is_finite() => format!("{:+.4} %", 100.0 * x),
+        _ => "—".into(),
     }
 }
 
 /// Writes compare.csv: both runs' provenance as comment lines, then a row per metric
-/// (`metric,reduced,rigid,difference,relative`; the relative difference empty where it means
-/// nothing).
+/// (`metric,reduced,rigid,difference,relative`; a cell is empty where its run has no value or
+/// the relative difference means nothing).
 pub fn write_csv(
     reduced: &Metrics,
     rigid: &Metrics,
@@ -135,20 +143,18 @@ pub fn write_csv(
     write!(w, "{}", reduced.provenance.comment_lines())?;
     writeln!(w, "# rigid model: {}", rigid.provenance.summary())?;
     writeln!(w, "metric,reduced,rigid,difference,relative")?;
+    // Shortest round-trip digits, with an exponent when very small or large (never 50 zeros);
+    // an empty cell where there is no value.
+    let cell = |x: Option<f64>| x.map_or_else(String::new, crate::params::fmt_value);
     for r in rows {
-        let rel = r.relative();
         writeln!(
             w,
             "{},{},{},{},{}",
             r.metric,
-            r.reduced,
-            r.rigid,
-            r.difference(),
-            if rel.is_finite() {
-                rel.to_string()
-            } else {
-                String::new()
-            }
+            cell(r.reduced),
+            cell(r.rigid),
+            cell(r.difference()),
+            cell(r.relative())
         )?;
     }
     Ok(())

@@ -31,8 +31,16 @@ pub fn scale_robot(
     if !(mass_factor.is_finite() && mass_factor > 0.0) {
         return Err(crate::params::ParamError::OutOfRange {
             key: "--mass-factor".into(),
-            value: mass_factor.to_string(),
+            value: crate::params::fmt_value(mass_factor),
             expected: "a finite number > 0".into(),
+        }
+        .into());
+    }
+    if !voltage_exponent.is_finite() {
+        return Err(crate::params::ParamError::OutOfRange {
+            key: "--voltage-exponent".into(),
+            value: crate::params::fmt_value(voltage_exponent),
+            expected: "a finite number".into(),
         }
         .into());
     }
