@@ -889,6 +889,18 @@ fn messages_blame_the_key_that_causes_them() {
             vec!["simulation.rigid_step_us", "steel spring", "10.93 µs"],
             vec!["titanium"],
         ),
+        // NaN as Rust and Python print it (TOML spells it `nan`) is a non-finite number,
+        // refused by the key's range, not a string of the wrong type.
+        (
+            vec!["--set", "drive.voltage_v=NaN"],
+            vec!["drive.voltage_v` = NaN is out of range", "finite"],
+            vec!["string"],
+        ),
+        (
+            vec!["--set", "drive.voltage_v=-Infinity"],
+            vec!["drive.voltage_v` = -inf is out of range"],
+            vec!["string"],
+        ),
         // A section given a value, a count given as a float.
         (
             vec!["--set", "drive=3"],

@@ -1,8 +1,9 @@
 //! `spinwing.calibrate`: the CLI's `spinwing calibrate` (least squares on model runs) from
 //! Python, returning the fitted robot instead of writing a robot file.
 
+use crate::errors::{self, Int};
+use crate::interrupt;
 use crate::robot::{model_of, PyRobot};
-use crate::{errors, interrupt};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use spinwing::robot::Robot;
@@ -31,16 +32,27 @@ fn calibrate_error(e: &CalibrateError) -> PyErr {
 /// ``metrics`` (the fitted robot's, as ``metrics.json``). Raises ``ValueError`` when a target is
 /// not reached within ``tolerance`` (relative), as the CLI then writes nothing.
 #[pyfunction]
-#[pyo3(signature = (robot, fit, target, model = "reduced", grid = 21, tolerance = 1e-3))]
+#[pyo3(signature = (robot, fit, target, model = "reduced", grid = Int(Some(21)),
+    tolerance = 1e-3))]
 pub fn calibrate_fit<'py>(
     py: Python<'py>,
     robot: &PyRobot,
     fit: Vec<(String, (f64, f64))>,
     target: Vec<(String, f64)>,
     model: &str,
-    grid: usize,
+    grid: Int,
     tolerance: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    // A negative or enormous grid is refused in check_settings' words, naming the value given.
+    let grid = match grid.within(0..=i64::MAX) {
+        Some(n) => usize::try_from(n).unwrap_or(usize::MAX),
+        None => {
+            return Err(errors::bad(format!(
+                "grid {grid}: expected at least 2 points per parameter (the scan is capped at \
+                 about 400 runs in all)"
+            )))
+        }
+    };
     spinwing::study::calibrate::check_settings("grid", grid, "tolerance", tolerance)
         .map_err(errors::bad)?;
     // Through the CLI's parsers, so bounds and metrics are checked and named as there (`{}`

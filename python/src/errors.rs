@@ -95,3 +95,41 @@ pub fn sweep(e: &spinwing::study::sweep::SweepError) -> PyErr {
 pub fn bad(text: impl Into<String>) -> PyErr {
     PyValueError::new_err(text.into())
 }
+
+/// A Python `int` of any size, so that a negative or enormous size or count is refused in the
+/// CLI's words, naming its argument, rather than by PyO3's "out of range integral type
+/// conversion". Anything else (a float, a string) is a `TypeError`, as for any Python function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Int(pub Option<i64>);
+
+impl<'py> pyo3::FromPyObject<'py> for Int {
+    fn extract_bound(ob: &pyo3::Bound<'py, pyo3::PyAny>) -> pyo3::PyResult<Self> {
+        use pyo3::types::{PyAnyMethods, PyInt, PyTypeMethods};
+        if let Ok(n) = ob.extract::<i64>() {
+            Ok(Self(Some(n)))
+        } else if ob.is_instance_of::<PyInt>() {
+            Ok(Self(None))
+        } else {
+            Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "expected an int, got {}",
+                ob.get_type().name()?
+            )))
+        }
+    }
+}
+
+impl Int {
+    /// The value if it lies in `range`.
+    pub fn within(self, range: std::ops::RangeInclusive<i64>) -> Option<i64> {
+        self.0.filter(|n| range.contains(n))
+    }
+}
+
+impl std::fmt::Display for Int {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(n) => write!(f, "{n}"),
+            None => f.write_str("(an int beyond 64 bits)"),
+        }
+    }
+}

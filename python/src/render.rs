@@ -1,8 +1,9 @@
 //! `spinwing.render` (one still, as `spinwing render`) and `spinwing.save_png`.
 
+use crate::errors::{self, Int};
+use crate::interrupt;
 use crate::robot::{model_of, run_override, PyRobot};
 use crate::trace::PyTrace;
-use crate::{errors, interrupt};
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer};
@@ -27,14 +28,15 @@ pub fn backend_of(name: &str) -> PyResult<Backend> {
         .map_err(|e| errors::bad(format!("backend: {e}")))
 }
 
-/// Checks an image size as the CLI does.
-pub fn check_size(width: u32, height: u32) -> PyResult<()> {
-    if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
-        return Err(errors::bad(format!(
+/// Checks an image size as the CLI does; any Python int is taken, so a negative or enormous one
+/// is refused here, naming it.
+pub fn check_size(width: Int, height: Int) -> PyResult<(u32, u32)> {
+    match (width.within(16..=8192), height.within(16..=8192)) {
+        (Some(w), Some(h)) => Ok((w as u32, h as u32)),
+        _ => Err(errors::bad(format!(
             "width {width} height {height}: each must be 16 to 8192 pixels"
-        )));
+        ))),
     }
-    Ok(())
 }
 
 /// Encodes RGBA pixels with the encoder every spinwing PNG goes through, and writes them.
@@ -71,8 +73,8 @@ fn check_png_path(out: &std::path::Path) -> PyResult<()> {
 /// (µs of simulated time centred on ``at``, as ``--exposure-us``) averages the poses the
 /// shutter sees into a motion blur: 1000 shows the wings as a blurred sector.
 #[pyfunction]
-#[pyo3(signature = (robot, trace = None, at = 1.9, camera = "hero", width = 1280, height = 720,
-    overlay = false, model = "reduced", backend = "auto", out = None, exposure_us = 0.0))]
+#[pyo3(signature = (robot, trace = None, at = 1.9, camera = "hero", width = Int(Some(1280)),
+    height = Int(Some(720)), overlay = false, model = "reduced", backend = "auto", out = None, exposure_us = 0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn render<'py>(
     py: Python<'py>,
@@ -80,8 +82,8 @@ pub fn render<'py>(
     trace: Option<&PyTrace>,
     at: f64,
     camera: &str,
-    width: u32,
-    height: u32,
+    width: Int,
+    height: Int,
     overlay: bool,
     model: &str,
     backend: &str,
@@ -96,7 +98,7 @@ pub fn render<'py>(
             spinwing::params::fmt_value(at)
         )));
     }
-    check_size(width, height)?;
+    let (width, height) = check_size(width, height)?;
     let exposure_ms =
         spinwing::render::exposure_ms_from_us("exposure_us", exposure_us).map_err(errors::bad)?;
     let camera = camera_of(camera)?;
@@ -172,12 +174,27 @@ pub fn render<'py>(
 /// Writes an ``(height, width, 4)`` uint8 RGBA array as a PNG with spinwing's encoder (the
 /// bytes ``spinwing render`` writes for the same pixels); returns the path.
 #[pyfunction]
-pub fn save_png(image: PyReadonlyArray3<'_, u8>, path: PathBuf) -> PyResult<PathBuf> {
+pub fn save_png(image: &Bound<'_, PyAny>, path: PathBuf) -> PyResult<PathBuf> {
+    // Any other array is refused naming what it is, not by PyO3's conversion.
+    let Ok(image) = image.extract::<PyReadonlyArray3<'_, u8>>() else {
+        let describe = |attr: &str| {
+            image
+                .getattr(attr)
+                .and_then(|a| a.str().map(|s| s.to_string()))
+                .unwrap_or_else(|_| "?".into())
+        };
+        return Err(errors::bad(format!(
+            "image: expected a (height, width, 4) uint8 RGBA array, got {} (shape {}, dtype {})",
+            image.get_type().name()?,
+            describe("shape"),
+            describe("dtype")
+        )));
+    };
     check_png_path(&path)?;
     let shape = image.shape();
-    if shape[2] != 4 {
+    if shape[2] != 4 || shape[0] == 0 || shape[1] == 0 {
         return Err(errors::bad(format!(
-            "image of shape {shape:?}: expected (height, width, 4) RGBA"
+            "image of shape {shape:?}: expected (height, width, 4) RGBA, at least one pixel"
         )));
     }
     let pixels = image.as_array().iter().copied().collect::<Vec<u8>>();

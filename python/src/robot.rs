@@ -39,7 +39,13 @@ fn value_text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
     } else if v.is_instance_of::<PyString>() {
         v.extract::<String>()
     } else if v.is_instance_of::<PyInt>() {
-        Ok(v.extract::<i64>()?.to_string())
+        v.extract::<i64>().map(|n| n.to_string()).map_err(|_| {
+            errors::bad(format!(
+                "set {key}: {} does not fit a 64-bit integer (no robot-file count comes near)",
+                v.str()
+                    .map_or_else(|_| "the integer".into(), |t| t.to_string())
+            ))
+        })
     } else if let Ok(x) = v.extract::<f64>() {
         // Covers float, numpy floats and anything with __float__.
         Ok(format!("{x}"))

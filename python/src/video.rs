@@ -1,8 +1,9 @@
 //! `spinwing.video`: a simulation as a video or image sequence, as `spinwing video` makes it.
 
+use crate::errors::{self, Int};
+use crate::interrupt;
 use crate::render::{backend_of, camera_of, check_size};
 use crate::robot::{model_of, run_override, PyRobot};
-use crate::{errors, interrupt};
 use pyo3::prelude::*;
 use spinwing::render::RenderOptions;
 use spinwing::video::{Format, VideoJob, VideoJobError};
@@ -52,7 +53,7 @@ fn video_error(e: &VideoJobError) -> PyErr {
 #[pyfunction]
 #[pyo3(signature = (robot, out, model = "reduced", camera = "hero", from_ = 1.9, to = 1.912,
     fps = 30.0, slowmo = 200.0, strobe = None, debug = false, overlay = false, format = "auto",
-    width = 1280, height = 720, backend = "auto", exposure_us = 0.0))]
+    width = Int(Some(1280)), height = Int(Some(720)), backend = "auto", exposure_us = 0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn video(
     py: Python<'_>,
@@ -68,12 +69,12 @@ pub fn video(
     debug: bool,
     overlay: bool,
     format: &str,
-    width: u32,
-    height: u32,
+    width: Int,
+    height: Int,
     backend: &str,
     exposure_us: f64,
 ) -> PyResult<PathBuf> {
-    check_size(width, height)?;
+    let (width, height) = check_size(width, height)?;
     let exposure_ms =
         spinwing::render::exposure_ms_from_us("exposure_us", exposure_us).map_err(errors::bad)?;
     let job = VideoJob {

@@ -118,3 +118,31 @@ def test_a_still_past_its_trace_is_refused():
         spinwing.render(robot, trace, at=0.2, width=64, height=64)
     with pytest.raises(ValueError, match=r"at 0\.0495 with exposure_us 2000"):
         spinwing.render(robot, trace, at=0.0495, exposure_us=2000, width=64, height=64)
+
+
+def test_out_of_range_ints_and_non_finite_values_name_their_argument(tmp_path):
+    """A NaN is refused by the key's range, as the CLI's `--set key=NaN`; an int too large or
+    negative for its argument, or an array of the wrong kind, is a ValueError naming it, not
+    PyO3's conversion error."""
+    with pytest.raises(ValueError, match=r"drive.voltage_v` = NaN is out of range.*finite"):
+        spinwing.Robot(set={"drive.voltage_v": float("nan")})
+    with pytest.raises(ValueError, match="coil.turns_axial.*64-bit"):
+        spinwing.Robot(set={"coil.turns_axial": 10**30})
+    robot = spinwing.Robot()
+    for width in (-1, 2**40, 10**30):
+        with pytest.raises(ValueError, match=f"width {width if width < 2**63 else ''}"):
+            spinwing.render(robot, at=0.01, width=width, height=64)
+    with pytest.raises(ValueError, match="height -5"):
+        spinwing.video(robot, tmp_path / "v.gif", height=-5)
+    with pytest.raises(TypeError, match="int"):
+        spinwing.render(robot, at=0.01, width=64.0, height=64)
+    with pytest.raises(ValueError, match="grid -1"):
+        spinwing.calibrate(robot, fit={"drive.voltage_v": (1, 3)}, target={"f_wing_rev_s": 47}, grid=-1)
+    for image, needle in [
+        (np.zeros((16, 16, 4), dtype=np.float32), "float32"),
+        (np.zeros((16, 16), dtype=np.uint8), r"\(16, 16\)"),
+        (np.zeros((0, 16, 4), dtype=np.uint8), "at least one pixel"),
+    ]:
+        with pytest.raises(ValueError, match=needle):
+            spinwing.save_png(image, tmp_path / "never.png")
+    assert not (tmp_path / "never.png").exists()

@@ -282,6 +282,18 @@ fn plain_message(key: &str, message: &str) -> String {
     plain
 }
 
+/// `NaN`, `Inf`, `-infinity`, … in any case (as Rust, Python and C print them; TOML spells only
+/// `nan` and `inf`) as the float they name, so that a non-finite number is refused by the key's
+/// range ("expected a finite number"), not taken for a string.
+fn non_finite(raw: &str) -> Option<f64> {
+    match raw.to_ascii_lowercase().as_str() {
+        "nan" | "+nan" | "-nan" => Some(f64::NAN),
+        "inf" | "+inf" | "infinity" | "+infinity" => Some(f64::INFINITY),
+        "-inf" | "-infinity" => Some(f64::NEG_INFINITY),
+        _ => None,
+    }
+}
+
 /// Sets `key.path=value` in a TOML tree. The key must already exist (so a typo is an error, not a
 /// silently ignored new key); the value is read as TOML (`2.5`, `"toothed"`, `true`) or, failing
 /// that, as a bare string (`toothed`).
@@ -303,10 +315,14 @@ pub fn apply_override(root: &mut toml::Value, text: &str) -> Result<(), ParamErr
             "`{path}` is no longer a robot-file key: {instead}"
         )));
     }
-    let parsed = format!("v = {raw}")
-        .parse::<toml::Table>()
-        .ok()
-        .and_then(|mut t| t.remove("v"))
+    let parsed = non_finite(raw)
+        .map(toml::Value::Float)
+        .or_else(|| {
+            format!("v = {raw}")
+                .parse::<toml::Table>()
+                .ok()
+                .and_then(|mut t| t.remove("v"))
+        })
         .unwrap_or_else(|| toml::Value::String(raw.to_string()));
     let known = super::keys::leaf_keys(root);
     let near = || {
