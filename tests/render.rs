@@ -393,11 +393,13 @@ fn render_unknown_or_missing_backend_is_a_clear_error() {
         .expect_err("no Metal on Linux");
         assert!(matches!(e, RenderError::NoAdapter { .. }), "{e}");
         assert!(e.is_input_error());
+        // Metal cannot exist on Linux: the fix is another backend, not a driver to install.
+        assert!(e.to_string().contains("does not exist on linux"), "{e}");
         assert!(
-            e.to_string()
-                .contains("apt-get install -y libvulkan1 mesa-vulkan-drivers"),
+            e.to_string().contains("--backend vulkan, gl or auto"),
             "{e}"
         );
+        assert!(!e.to_string().contains("apt-get"), "{e}");
     }
 }
 
@@ -408,15 +410,50 @@ fn render_cli_without_adapter_exits_2_with_the_apt_hint() {
     }
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("x.png");
+    // Vulkan with its driver list pointed at nothing: the machine lacks the driver, so the
+    // message gives the apt command that installs Mesa's.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_spinwing"))
-        .args(["render", "--at", "0.01", "--backend", "metal", "--out"])
+        .args(["render", "--at", "0.01", "--backend", "vulkan", "--out"])
         .arg(&out)
+        .env("VK_ICD_FILENAMES", dir.path().join("no-such-icd.json"))
+        .env("VK_DRIVER_FILES", dir.path().join("no-such-icd.json"))
         .output()
         .expect("runs");
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("apt-get install"), "{stderr}");
     assert!(!out.exists(), "no partial output");
+    // Metal, or WGPU_BACKEND=dx12 under `auto`: no driver would help on Linux; the message
+    // says so and names the way out.
+    for (args, env, needles) in [
+        (
+            ["--backend", "metal"],
+            None,
+            vec!["does not exist on linux"],
+        ),
+        (
+            ["--backend", "auto"],
+            Some("dx12"),
+            vec!["WGPU_BACKEND=dx12", "unset WGPU_BACKEND"],
+        ),
+    ] {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_spinwing"));
+        c.args(["render", "--at", "0.01"])
+            .args(args)
+            .arg("--out")
+            .arg(&out);
+        if let Some(v) = env {
+            c.env("WGPU_BACKEND", v);
+        }
+        let o = c.output().expect("runs");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{stderr}");
+        for n in needles {
+            assert!(stderr.contains(n), "stderr should contain `{n}`: {stderr}");
+        }
+        assert!(!stderr.contains("apt-get"), "{stderr}");
+        assert!(!out.exists(), "no partial output");
+    }
 }
 
 #[test]

@@ -113,6 +113,63 @@ pub(super) fn pick_adapter(backend: Backend) -> Result<wgpu::Adapter, RenderErro
         .next()
         .ok_or_else(|| RenderError::NoAdapter {
             backend: name,
-            detail: format!("none found among backends {backends:?}"),
+            detail: no_adapter_detail(backend, backends),
         })
+}
+
+/// Why no adapter was found, and the fix: a backend this operating system cannot have (Metal
+/// off Apple, Direct3D 12 off Windows) is the choice's fault, not a missing driver's.
+fn no_adapter_detail(backend: Backend, backends: wgpu::Backends) -> String {
+    let native = if cfg!(target_vendor = "apple") {
+        wgpu::Backends::METAL | wgpu::Backends::VULKAN | wgpu::Backends::GL
+    } else if cfg!(windows) {
+        wgpu::Backends::DX12 | wgpu::Backends::VULKAN | wgpu::Backends::GL
+    } else {
+        wgpu::Backends::VULKAN | wgpu::Backends::GL
+    };
+    let env = match (backend, std::env::var("WGPU_BACKEND")) {
+        (Backend::Auto, Ok(v)) => {
+            format!("WGPU_BACKEND={v} limits `auto` to {}; ", names(backends))
+        }
+        _ => String::new(),
+    };
+    if (backends & native).is_empty() {
+        format!(
+            "{env}{} does not exist on {}: pass --backend vulkan, gl or auto{}",
+            names(backends),
+            std::env::consts::OS,
+            if env.is_empty() {
+                ""
+            } else {
+                ", or unset WGPU_BACKEND"
+            }
+        )
+    } else {
+        format!(
+            "{env}none found for {}; on a machine without a GPU, install Mesa's CPU drivers: \
+             {APT_HINT}",
+            names(backends)
+        )
+    }
+}
+
+/// `Vulkan`, `GL or Metal`, …: the backends in a set, as a user names them.
+fn names(backends: wgpu::Backends) -> String {
+    let all = [
+        (wgpu::Backends::VULKAN, "Vulkan"),
+        (wgpu::Backends::GL, "GL"),
+        (wgpu::Backends::METAL, "Metal"),
+        (wgpu::Backends::DX12, "Direct3D 12"),
+        (wgpu::Backends::BROWSER_WEBGPU, "WebGPU"),
+    ];
+    let listed: Vec<&str> = all
+        .iter()
+        .filter(|(b, _)| backends.contains(*b))
+        .map(|(_, n)| *n)
+        .collect();
+    match listed.as_slice() {
+        [] => "no backend".into(),
+        [one] => (*one).into(),
+        [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
+    }
 }

@@ -1,20 +1,16 @@
 //! Why rendering failed, and which failures the user's input caused.
 
-use super::adapter::APT_HINT;
-
 /// Why rendering failed.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RenderError {
     /// No graphics adapter for the requested backend.
-    #[error(
-        "no graphics adapter for backend `{backend}` ({detail}); on a machine without a GPU, \
-         install Mesa's CPU drivers: {APT_HINT}"
-    )]
+    #[error("no graphics adapter for backend `{backend}`: {detail}")]
     NoAdapter {
         /// The backend asked for.
         backend: String,
-        /// What was found instead.
+        /// What was searched and the fix: Mesa's CPU drivers ([`super::APT_HINT`]), or another backend
+        /// where this one cannot exist on the operating system.
         detail: String,
     },
     /// `WGPU_BACKEND` names a backend that does not exist.
