@@ -901,6 +901,12 @@ fn messages_blame_the_key_that_causes_them() {
             vec!["drive.voltage_v` = -inf is out of range"],
             vec!["string"],
         ),
+        // A label is one line: a newline in it would break every CSV's `# robot:` comment.
+        (
+            vec!["--set", "name=evil\nname,x"],
+            vec!["key `name`", "control characters", "\\n at byte 4"],
+            vec![],
+        ),
         // A section given a value, a count given as a float.
         (
             vec!["--set", "drive=3"],
@@ -930,6 +936,38 @@ fn messages_blame_the_key_that_causes_them() {
         }
     }
     assert!(!out.exists());
+    // A file that lacks a key or a table names it in full and says where it goes.
+    let base = spinwing::params::CALIBRATED_TOML;
+    let no_drive: String = base
+        .split("\n[")
+        .filter(|t| !t.starts_with("drive]"))
+        .collect::<Vec<_>>()
+        .join("\n[");
+    let no_length = base.replacen("beam_length_mm", "# beam_length_mm", 1);
+    for (text, needles) in [
+        (
+            no_drive,
+            vec!["key `drive`", "no `[drive]` table", "spinwing keys drive"],
+        ),
+        (
+            no_length,
+            vec![
+                "key `titanium_spring.beam_length_mm`",
+                "under `[titanium_spring]`",
+            ],
+        ),
+    ] {
+        let f = dir.path().join("lacking.toml");
+        std::fs::write(&f, text).unwrap();
+        let err = refused(
+            &run(&["simulate", "--robot", s(&f), "--out", s(&out)]),
+            &needles,
+        );
+        assert!(
+            !err.contains("field") && !err.contains("top level"),
+            "{err}"
+        );
+    }
     // A scaled robot out of range names the factor that put it there.
     for (args, needles) in [
         (

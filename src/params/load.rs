@@ -196,9 +196,42 @@ impl RobotFile {
 fn deserialize(origin: &str, value: toml::Value) -> Result<RobotFile, ParamError> {
     serde_path_to_error::deserialize(value).map_err(|e| {
         let key = e.path().to_string();
+        let inner = e.inner().to_string();
+        // A missing key is named in full (serde names its table and the field apart), with
+        // where it goes and how to see the presets' value.
+        if let Some(name) = inner
+            .strip_prefix("missing field `")
+            .and_then(|r| r.split('`').next())
+        {
+            let top = key == ".";
+            let full = if top {
+                name.to_string()
+            } else {
+                format!("{key}.{name}")
+            };
+            let section = !top || name != "name";
+            let message = if top && section {
+                format!(
+                    "missing: the file has no `[{name}]` table; add it with its keys \
+                     (`spinwing keys {name}` lists them with the presets' values)"
+                )
+            } else if top {
+                format!("missing: add `{name} = \"…\"` at the top of the file")
+            } else {
+                format!(
+                    "missing: add `{name} = …` under `[{key}]` (`spinwing keys {full}` shows \
+                     the presets' value)"
+                )
+            };
+            return ParamError::Key {
+                origin: origin.to_string(),
+                key: full,
+                message,
+            };
+        }
         ParamError::Key {
             origin: origin.to_string(),
-            message: plain_message(&key, &e.inner().to_string()),
+            message: plain_message(&key, &inner),
             key: if key == "." {
                 "(top level)".into()
             } else {
@@ -262,6 +295,7 @@ fn plain_message(key: &str, message: &str) -> String {
         };
     }
     let mut plain = message
+        .replace("unknown field", "not a robot-file key:")
         .replace("expected u32", "expected a whole number ≥ 0")
         .replace("expected f64", "expected a number")
         .replace("expected a boolean", "expected true or false")

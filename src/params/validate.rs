@@ -208,6 +208,24 @@ fn run(f: &RobotFile) -> Checker {
         error: None,
         rules: Vec::new(),
     };
+    // The free-text keys are one-line labels: every CSV's header comment, the Markdown tables
+    // and the plots' captions carry them, and a newline in one would end a `# robot: …` comment
+    // line and start a row no CSV reader expects.
+    for (key, text) in [("name", &f.name), ("magnet.grade", &f.magnet.grade)] {
+        let bad = text.char_indices().find(|(_, ch)| ch.is_control());
+        c.require(
+            bad.is_none(),
+            key,
+            || format!("{text:?}"),
+            &match bad {
+                Some((at, ch)) => format!(
+                    "one line of text without control characters ({} at byte {at})",
+                    ch.escape_default()
+                ),
+                None => "one line of text without control characters".into(),
+            },
+        );
+    }
     let a = &f.aero;
     c.positive("aero.air_density_mg_per_mm3", a.air_density_mg_per_mm3);
     c.positive("aero.wing_length_mm", a.wing_length_mm);
