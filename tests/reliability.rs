@@ -907,6 +907,27 @@ fn messages_blame_the_key_that_causes_them() {
             vec!["key `name`", "control characters", "\\n at byte 4"],
             vec![],
         ),
+        // Rules whose bound comes from several keys name the one changed among them.
+        (
+            vec!["--set", "aero.drag_coefficient_amplitude=1500"],
+            vec!["aero.drag_coefficient_amplitude (1500)", "-748.1)"],
+            vec!["0000000"],
+        ),
+        (
+            vec!["--set", "coil.resistance_ohm=108000"],
+            vec!["coil.resistance_ohm", "field_fit.b_scale", "0.0128 mW"],
+            vec![],
+        ),
+        (
+            vec!["--set", "coil.arm_radius_mm=4000"],
+            vec![
+                "field_fit.table_half_range_mm",
+                "coil.arm_radius_mm",
+                "±0.0573°",
+                "simulation.initial_coil_angle_deg",
+            ],
+            vec!["swung"],
+        ),
         // A section given a value, a count given as a float.
         (
             vec!["--set", "drive=3"],

@@ -47,9 +47,12 @@ pub struct CoilElectrical {
 /// robot gets there, and both models stop with this error.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 #[error(
-    "the coil swung to {angle_deg:.1}° at t = {t_ms:.3} ms, past the ±{limit_deg:.1}° that \
-     field_fit.table_half_range_mm covers (the titanium spring fails at \
-     titanium_spring.max_rotation_deg); lower drive.voltage_v or check the springs"
+    "the coil swung to {}° at t = {t_ms:.3} ms, past the ±{}° that the B(y) table covers \
+     (field_fit.table_half_range_mm / coil.arm_radius_mm; the titanium spring fails at \
+     titanium_spring.max_rotation_deg); lower drive.voltage_v, check the springs, or widen \
+     field_fit.table_half_range_mm",
+    crate::params::fmt_sig(*angle_deg),
+    crate::params::fmt_sig(*limit_deg)
 )]
 pub struct CoilOutOfRange {
     /// When, ms.

@@ -34,6 +34,7 @@ impl Aero {
         if c_d.is_nan() || c_d <= 0.0 {
             return Err(super::LawError::DragCoefficient {
                 offset: p.drag_coefficient_offset,
+                amplitude: p.drag_coefficient_amplitude,
                 c_d,
                 alpha_deg: p.angle_of_attack_deg,
             });

@@ -30,8 +30,12 @@ use std::sync::Arc;
 pub enum LawError {
     /// No B(y) scale factor reaches the target mechanical power of the prescribed kinematics.
     #[error(
-        "key `field_fit.p_mech_mw` = {target_mw}: no B(y) scale gives this P_mech under the \
-         prescribed kinematics (the most any scale gives is {max_mw:.3} mW)"
+        "key `field_fit.p_mech_mw` = {}: no B(y) scale gives this P_mech under the \
+         prescribed kinematics (the most any scale gives is {} mW, set by field_fit.voltage_v, \
+         coil.resistance_ohm, field_fit.y_max_mm and field_fit.coil_frequency_hz); lower the \
+         target, change those, or give field_fit.b_scale a number",
+        crate::params::fmt_value(*target_mw),
+        crate::params::fmt_sig(*max_mw)
     )]
     FieldFit {
         /// The target, mW.
@@ -72,12 +76,19 @@ pub enum LawError {
     },
     /// The drag coefficient C_D = offset − amplitude·cos 2α (Eq. 2) is not positive.
     #[error(
-        "key `aero.drag_coefficient_offset` = {offset}: C_D = offset − amplitude·cos 2α must be \
-         > 0 (got {c_d} at α = {alpha_deg}°)"
+        "key `aero.drag_coefficient_offset` = {}: C_D = aero.drag_coefficient_offset − \
+         aero.drag_coefficient_amplitude ({}) · cos 2α, α = aero.angle_of_attack_deg ({}°), must \
+         be > 0 (here {}); raise the offset or lower the amplitude",
+        crate::params::fmt_value(*offset),
+        crate::params::fmt_value(*amplitude),
+        crate::params::fmt_value(*alpha_deg),
+        crate::params::fmt_sig(*c_d)
     )]
     DragCoefficient {
         /// The offset in the file.
         offset: f64,
+        /// The amplitude in the file.
+        amplitude: f64,
         /// The C_D it gives.
         c_d: f64,
         /// The angle of attack, degrees.

@@ -307,6 +307,25 @@ fn run(f: &RobotFile) -> Checker {
             fmt_value(ff.table_half_range_mm)
         ),
     );
+    // The table spans y = ±half range, the coil angle ±half range / arm radius: a coil that
+    // starts outside it stops both models at t = 0.
+    let covers_deg = (ff.table_half_range_mm / f.coil.arm_radius_mm).to_degrees();
+    let start_deg = f.simulation.initial_coil_angle_deg.abs();
+    c.require(
+        !(covers_deg.is_finite() && start_deg.is_finite() && covers_deg <= start_deg),
+        "field_fit.table_half_range_mm",
+        || fmt_value(ff.table_half_range_mm),
+        &format!(
+            "large enough that the B(y) table covers the coil's starting angle: \
+             field_fit.table_half_range_mm / coil.arm_radius_mm (here {} mm / {} mm) spans ±{}°, \
+             not more than simulation.initial_coil_angle_deg = {}°; raise it or shorten \
+             coil.arm_radius_mm",
+            fmt_value(ff.table_half_range_mm),
+            fmt_value(f.coil.arm_radius_mm),
+            fmt_sig(covers_deg),
+            fmt_value(f.simulation.initial_coil_angle_deg)
+        ),
+    );
 
     let ti = &f.titanium_spring;
     c.positive("titanium_spring.stiffness", ti.stiffness);
