@@ -10,6 +10,7 @@
 //! assert_eq!(file.drive.voltage_v, 2.5);
 //! ```
 
+mod checker;
 pub mod edit;
 mod file;
 mod keys;
@@ -17,6 +18,7 @@ mod load;
 pub mod suggest;
 mod validate;
 
+pub use self::checker::{check_run_length, fmt_sig, fmt_value, run_flags};
 pub use self::file::{
     AeroParams, AutoKeyword, BScale, CoilParams, ContactParams, DriveParams, FieldFitParams,
     FitKeyword, FlywheelParams, GeometryParams, LossParams, MagnetParams, RatchetKind,
@@ -28,8 +30,7 @@ pub use self::load::{
     apply_override, check_overrides, read_robot, CALIBRATED_TOML, PRESETS, PRINTED_TOML, RENAMED,
 };
 pub use self::validate::{
-    check_run_length, fmt_sig, fmt_value, rules, run_flags, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S,
-    MAX_TABLE_POINTS, MAX_TRACE_SAMPLES,
+    rules, MAX_DRIVE_HALF_PERIODS, MAX_DURATION_S, MAX_TABLE_POINTS, MAX_TRACE_SAMPLES,
 };
 
 /// Why a robot file could not become a checked [`RobotFile`].

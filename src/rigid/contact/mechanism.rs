@@ -203,7 +203,10 @@ pub fn check_settings(f: &RobotFile, m: &Mechanism, i_shaft: f64) -> Result<(), 
             c.step_us,
             format!(
                 "ω_beam·dt = {:.2} > {MAX_BEAM_OMEGA_DT}: the {:.1} kHz beam mode needs a step of \
-                 at most {:.2} µs",
+                 at most {:.2} µs (the mode is the Kapton beams' pseudo-rigid spring on their \
+                 links: contact.youngs_modulus_gpa, contact.prbm_k_theta, contact.prbm_gamma, \
+                 contact.tip_radius_mm and the ratchet.beam_* dimensions set it); lower \
+                 contact.step_us",
                 w * dt,
                 m.beam_frequency_hz / 1000.0,
                 MAX_BEAM_OMEGA_DT / w * 1000.0
