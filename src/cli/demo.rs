@@ -1,7 +1,9 @@
 //! `spinwing demo`: the paper's robot end to end into one folder, with an index (README.md) that
 //! lists and shows every output.
 
-use super::args::{simulate, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs, RunArgs};
+use super::args::{
+    simulate, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs, RunArgs, RunLength,
+};
 use super::plot::{run_paper, run_plot, PaperArgs, PlotArgs};
 use super::simulate::{metrics_table, write_run};
 use super::video::VideoArgs;
@@ -55,14 +57,15 @@ fn rel(out: &Path, p: &Path) -> String {
 pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     check_dir(&a.out)?;
-    let dur = vec![format!("simulation.duration_s={}", a.duration)];
+    // The run length travels as each command's own --duration (or its video window), once:
+    // an override here as well would print twice in every provenance line.
     let cal = RobotArgs {
         robot: "calibrated".into(),
-        set: dur.clone(),
+        set: Vec::new(),
     };
     let printed = RobotArgs {
         robot: "printed".into(),
-        set: dur.clone(),
+        set: Vec::new(),
     };
     let run = |robot: &RobotArgs| RunArgs {
         robot: robot.clone(),
@@ -81,7 +84,7 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         ),
     ] {
         eprintln!("[demo] simulating the {what} …");
-        let robot = args.load(None, &[])?;
+        let robot = args.load(Some(RunLength::duration(a.duration)), &[])?;
         let trace = simulate(&robot, ModelKind::Reduced)?;
         let m = robot.metrics(&trace)?;
         let dir = a.out.join(name);
