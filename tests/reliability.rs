@@ -1005,6 +1005,11 @@ fn messages_blame_the_key_that_causes_them() {
         all.extend(["--out", s(&out)]);
         refused(&run(&all), &needles);
     }
+    // A `keys` filter that matches nothing is a typo: exit 2 with the nearest keys.
+    refused(
+        &run(&["keys", "stifnes"]),
+        &["keys stifnes", "steel_spring.stiffness"],
+    );
     // The same rule holds where a run length comes from a command's own flags.
     refused(
         &run(&[

@@ -428,7 +428,7 @@ fn both_models_stop_alike_when_the_coil_leaves_the_field_table() {
     ] {
         println!("{what}: {text}");
         assert!(
-            text.contains("field_fit.table_half_range_mm") && text.contains("±28.6°"),
+            text.contains("field_fit.table_half_range_mm") && text.contains("±28.65°"),
             "{what}: {text}"
         );
     }

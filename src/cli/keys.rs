@@ -31,6 +31,15 @@ pub fn run(a: &KeysArgs) -> anyhow::Result<()> {
                 || k.unit.to_lowercase() == f
         });
     }
+    if let (Some(f), true) = (&a.filter, rows.is_empty()) {
+        // Nothing matched: a typo most likely, so an error (exit 2) with the nearest keys.
+        let all = key_table(&file, &text);
+        let near = spinwing::params::suggest::did_you_mean(f, all.iter().map(|k| k.key.as_str()));
+        anyhow::bail!(super::args::BadInput(format!(
+            "keys {f}: no key, paper symbol, unit or source matches{near}; `spinwing keys` \
+             lists them all"
+        )));
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rows)?);
         return Ok(());
@@ -48,9 +57,6 @@ pub fn run(a: &KeysArgs) -> anyhow::Result<()> {
         println!("{} = {} [{}]{alias}", k.key, k.value, k.unit);
         println!("    range:  {}", k.range);
         println!("    source: {}", k.source);
-    }
-    if rows.is_empty() {
-        println!("(no key matches)");
     }
     Ok(())
 }
