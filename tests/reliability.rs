@@ -856,7 +856,12 @@ fn messages_blame_the_key_that_causes_them() {
         ),
         (
             vec!["--duration", "1e-9"],
-            vec!["simulation.output_rate_hz", "1e-9 s", "two samples"],
+            vec![
+                "simulation.output_rate_hz",
+                "1e-9 s",
+                "two samples",
+                "simulation.duration_s, from --duration 1e-9",
+            ],
             vec!["0.000 ms"],
         ),
         // A swing too small to fit against is the swing's fault, not the field's.

@@ -77,17 +77,26 @@ impl RobotArgs {
             anyhow::bail!(BadInput(format!("--set {text}: {message}")));
         }
         let mut all = self.set.clone();
+        let mut from = None;
         if let Some(run) = run {
             spinwing::params::check_run_length(&run.from, run.seconds).map_err(BadInput)?;
             all.push(format!("simulation.duration_s={}", run.seconds));
+            from = Some(run.from);
         }
         all.extend_from_slice(extra);
         Robot::load(&self.robot, &all).map_err(|e| {
             if e.names_its_source() {
-                anyhow::Error::new(e)
-            } else {
-                anyhow::Error::new(e).context(format!("loading robot `{}`", self.robot))
+                return anyhow::Error::new(e);
             }
+            // A rule that involves the run length names simulation.duration_s; the user set it
+            // with a flag here, so say which.
+            let via = match &from {
+                Some(f) if e.to_string().contains("simulation.duration_s") => {
+                    format!(" (its run length, simulation.duration_s, from {f})")
+                }
+                _ => String::new(),
+            };
+            anyhow::Error::new(e).context(format!("loading robot `{}`{via}", self.robot))
         })
     }
 }
