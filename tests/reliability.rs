@@ -1058,3 +1058,22 @@ fn tables_hold_numbers_or_nothing() {
         }
     }
 }
+
+#[test]
+fn links_that_lead_nowhere_are_named_as_such() {
+    // An --out that is (or runs through) a symbolic link loop or a link to nothing is refused
+    // naming the link, not with the bare "File exists" that creating the folder would give.
+    let dir = tempfile::tempdir().unwrap();
+    let a_loop = dir.path().join("loop");
+    std::os::unix::fs::symlink(&a_loop, &a_loop).unwrap();
+    let dangling = dir.path().join("dangling");
+    std::os::unix::fs::symlink(dir.path().join("no-such-target"), &dangling).unwrap();
+    for out in [a_loop.clone(), dangling.clone(), dangling.join("sub")] {
+        let err = refused(
+            &run(&["simulate", "--duration", "0.01", "--out", s(&out)]),
+            &["symbolic link whose target cannot be reached"],
+        );
+        assert!(!err.contains("File exists"), "{err}");
+    }
+    assert!(!dir.path().join("no-such-target").exists());
+}

@@ -186,6 +186,17 @@ pub fn check_dir(dir: &Path) -> Result<(), OutputError> {
                     existing.display()
                 )));
             }
+            // A link that leads nowhere (a loop, a missing target): creating the folder would
+            // fail with a bare "File exists".
+            Err(e)
+                if std::fs::symlink_metadata(existing)
+                    .is_ok_and(|m| m.file_type().is_symlink()) =>
+            {
+                return Err(fail(format!(
+                    "{} is a symbolic link whose target cannot be reached ({e})",
+                    existing.display()
+                )));
+            }
             Err(_) => match existing.parent().filter(|p| !p.as_os_str().is_empty()) {
                 Some(p) => existing = p,
                 None => {
