@@ -96,8 +96,8 @@ fn python_package_installs_and_equals_the_cli() {
         .and_then(|(n, _)| n.parse().ok())
         .unwrap_or(0);
     assert!(
-        passed >= 31,
-        "fewer Python tests ran than python/tests holds (31):\n{out}"
+        passed >= 33,
+        "fewer Python tests ran than python/tests holds (33):\n{out}"
     );
     println!("{out}");
 }

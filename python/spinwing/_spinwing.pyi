@@ -116,6 +116,17 @@ def compare_models(robot: Robot, duration: Optional[float] = None) -> Dict[str, 
     each ``None`` where compare.csv's cell is empty), ``reduced`` and ``rigid`` (``Trace``s) and
     ``markdown``."""
 
+def export(
+    robot: Robot,
+    out: StrPath,
+    model: Model = "reduced",
+    from_: float = 1.9,
+    to: float = 1.912,
+    slowmo: float = 100.0,
+) -> Path:
+    """The robot animated over ``from_``…``to`` s as binary glTF 2.0 (``spinwing export``; the
+    CLI's bytes); returns the path. ``ValueError`` for a bad window, model or path."""
+
 def paper(set: Optional[Mapping[str, Value]] = None) -> List[Dict[str, str]]:
     """Every number in the paper's text beside spinwing's (``spinwing paper``): exactly
     ``paper.json``, one dict per row (quantity, section, paper, spinwing, verdict, note)."""

@@ -10,6 +10,7 @@ mod bench;
 mod calibrate;
 mod compare;
 mod errors;
+mod export;
 mod interrupt;
 mod paper;
 mod render;
@@ -29,6 +30,7 @@ fn _spinwing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trace::PyTrace>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate_fit, m)?)?;
     m.add_function(wrap_pyfunction!(compare::compare_models, m)?)?;
+    m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(paper::paper, m)?)?;
     m.add_function(wrap_pyfunction!(render::render, m)?)?;
     m.add_function(wrap_pyfunction!(render::save_png, m)?)?;

@@ -1,0 +1,70 @@
+//! `spinwing.export`: the animated robot as binary glTF 2.0, as `spinwing export` writes it.
+
+use crate::errors;
+use crate::robot::{model_of, run_override, PyRobot};
+use crate::trace::PyTrace;
+use pyo3::prelude::*;
+use spinwing::export::{check_keyframes, check_window, write_glb, PYTHON_NAMES};
+use std::path::PathBuf;
+
+/// Writes the robot animated over ``from_``…``to`` seconds of simulated time as a binary glTF
+/// 2.0 file (``.glb``), as ``spinwing export`` does, and returns the path: one node per moving
+/// body with the renderer's materials, each body's rotation keyed at every trace sample of the
+/// window, played ``slowmo`` times slower. The model runs to ``to`` + 0.5 ms exactly as the CLI
+/// runs it, so the file equals the CLI's bytes. Raises ``ValueError`` for a bad window, model or
+/// path (a window of more than 2 × 10⁵ keyframes included), ``OSError`` when the file cannot be
+/// written.
+#[pyfunction]
+#[pyo3(signature = (robot, out, model = "reduced", from_ = 1.9, to = 1.912, slowmo = 100.0))]
+pub fn export(
+    py: Python<'_>,
+    robot: &PyRobot,
+    out: PathBuf,
+    model: &str,
+    from_: f64,
+    to: f64,
+    slowmo: f64,
+) -> PyResult<PathBuf> {
+    let window = check_window(&PYTHON_NAMES, from_, to, slowmo).map_err(errors::bad)?;
+    if out.extension().and_then(|e| e.to_str()) != Some("glb") {
+        return Err(errors::bad(format!(
+            "out {}: expected a .glb file",
+            out.display()
+        )));
+    }
+    spinwing::output::check_file(&out).map_err(|e| errors::output(&e))?;
+    let model = model_of(model)?;
+    let from = format!("to {}", spinwing::params::fmt_value(to));
+    let seconds = to + spinwing::export::window::RUN_PAST_END_S;
+    let run_robot = robot.with_extra(&[run_override(&from, seconds)?])?;
+    check_keyframes(
+        &PYTHON_NAMES,
+        from_,
+        to,
+        run_robot.file.simulation.output_rate_hz,
+    )
+    .map_err(errors::bad)?;
+    // The CLI prints this note on stderr; Python says it as a warning.
+    if let Some(note) = run_robot.contact_window_note(model, from_) {
+        let text = std::ffi::CString::new(note).unwrap_or_default();
+        PyErr::warn(
+            py,
+            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+            &text,
+            1,
+        )?;
+    }
+    let trace = PyTrace::run(py, run_robot.clone(), model)?;
+    let bytes = write_glb(&run_robot.geometry, &trace.trace, &window).map_err(|e| {
+        use spinwing::InputError;
+        let text = errors::error_text(&e);
+        if e.is_input_error() {
+            errors::bad(text)
+        } else {
+            pyo3::exceptions::PyRuntimeError::new_err(text)
+        }
+    })?;
+    spinwing::output::ensure_parent(&out).map_err(|e| errors::output(&e))?;
+    spinwing::output::write_bytes(&out, &bytes).map_err(|e| errors::output(&e))?;
+    Ok(out)
+}

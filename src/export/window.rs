@@ -1,0 +1,117 @@
+//! The export window's checks, one set for `spinwing export` and Python's `spinwing.export`,
+//! each message naming the arguments as its caller spells them.
+
+use super::gltf::{GltfWindow, MAX_EXPORT_SAMPLES};
+use crate::params::{fmt_sig, fmt_value, MAX_DURATION_S};
+
+/// How far past the window's end the model runs, s (chosen: 0.5 ms, so the last keyframe is an
+/// interior sample of the trace, not its final one).
+pub const RUN_PAST_END_S: f64 = 0.0005;
+
+/// The shortest window, s (chosen: 0.1 ms, two samples at the presets' 10 kHz).
+pub const MIN_WINDOW_S: f64 = 1e-4;
+
+/// The slowest and fastest playback (chosen: 1e-3 to 1e6: 1 is real time, the default 100).
+pub const SLOWMO_RANGE: (f64, f64) = (1e-3, 1e6);
+
+/// What the caller calls the window's arguments (`--from` on the command line, `from_` in
+/// Python).
+#[derive(Debug, Clone, Copy)]
+pub struct WindowNames {
+    /// The window's start.
+    pub from: &'static str,
+    /// The window's end.
+    pub to: &'static str,
+    /// The slow-motion factor.
+    pub slowmo: &'static str,
+}
+
+/// The command line's names.
+pub const CLI_NAMES: WindowNames = WindowNames {
+    from: "--from",
+    to: "--to",
+    slowmo: "--slowmo",
+};
+
+/// Python's names.
+pub const PYTHON_NAMES: WindowNames = WindowNames {
+    from: "from_",
+    to: "to",
+    slowmo: "slowmo",
+};
+
+/// Checks a window given in seconds and returns it in the trace's ms.
+pub fn check_window(
+    n: &WindowNames,
+    from_s: f64,
+    to_s: f64,
+    slowmo: f64,
+) -> Result<GltfWindow, String> {
+    let max_to = MAX_DURATION_S - RUN_PAST_END_S - 0.0005;
+    if !(to_s.is_finite() && to_s > 0.0 && to_s <= max_to) {
+        return Err(format!(
+            "{} {}: expected seconds above 0 to {}",
+            n.to,
+            fmt_value(to_s),
+            fmt_value(max_to)
+        ));
+    }
+    if !(from_s.is_finite() && (0.0..=to_s).contains(&from_s)) {
+        return Err(format!(
+            "{} {}: expected seconds from 0 to {}",
+            n.from,
+            fmt_value(from_s),
+            fmt_value(to_s)
+        ));
+    }
+    if to_s - from_s < MIN_WINDOW_S {
+        return Err(format!(
+            "{} {} {} {}: the window must hold at least 0.1 ms",
+            n.from,
+            fmt_value(from_s),
+            n.to,
+            fmt_value(to_s)
+        ));
+    }
+    let (lo, hi) = SLOWMO_RANGE;
+    if !(slowmo.is_finite() && (lo..=hi).contains(&slowmo)) {
+        return Err(format!(
+            "{} {}: expected {} to {}",
+            n.slowmo,
+            fmt_value(slowmo),
+            fmt_value(lo),
+            fmt_value(hi)
+        ));
+    }
+    Ok(GltfWindow {
+        from_ms: from_s * 1000.0,
+        to_ms: to_s * 1000.0,
+        slowmo,
+    })
+}
+
+/// Checks, before the run, that the window's trace samples (the animation's keyframes, at
+/// `output_rate_hz`) stay within [`MAX_EXPORT_SAMPLES`].
+pub fn check_keyframes(
+    n: &WindowNames,
+    from_s: f64,
+    to_s: f64,
+    output_rate_hz: f64,
+) -> Result<(), String> {
+    let keyframes = (to_s - from_s) * output_rate_hz;
+    if keyframes > MAX_EXPORT_SAMPLES as f64 {
+        return Err(format!(
+            "{} {} {} {}: the window holds {} trace samples at simulation.output_rate_hz = {} Hz, \
+             more than the {MAX_EXPORT_SAMPLES} an export animates (≈ 250 bytes and ≈ 0.1 ms of \
+             work each); shorten the window or lower simulation.output_rate_hz (the keyframe \
+             rate)",
+            n.from,
+            fmt_value(from_s),
+            n.to,
+            fmt_value(to_s),
+            fmt_sig(keyframes),
+            fmt_value(output_rate_hz)
+        ));
+    }
+    Ok(())
+}
