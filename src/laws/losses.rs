@@ -31,6 +31,15 @@ impl Losses {
         }
     }
 
+    /// Computes the friction torque on a wheel sliding in direction `dir` (+1 forward, −1
+    /// backward): −τ·dir, the moving law with the direction held as a mode (the reduced model's
+    /// right-hand side, smooth within a step that overshoots ω = 0 before the stick event).
+    #[inline]
+    #[must_use]
+    pub fn sliding_torque(&self, dir: f64) -> f64 {
+        -self.torque * dir
+    }
+
     /// How far the other torques `applied` (µN·m) on a wheel at rest exceed the friction that
     /// holds it, µN·m: it breaks free when this turns positive (the reduced model locates that
     /// instant as a root).

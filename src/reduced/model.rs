@@ -9,7 +9,8 @@
 //! |-----------------|---------------------------|-------------------------------------|
 //! | free            | ω_coil − ω_wing ↑ 0       | engage (the ring catches the shaft) |
 //! | engaged         | θ_con ↓ 0                 | release (θ_con never negative)      |
-//! | wing moving     | ω_wing ↓ 0                | stick                               |
+//! | wing moving     | ω_wing reaches 0          | stick (the friction −τ·sign of the  |
+//! |                 |                           | motion is the mode's, constant)     |
 //! | stuck, engaged  | k_con·θ_con − τ_losses ↑ 0 | the spring breaks the wheel free    |
 //!
 //! Long file: the reduced model's right-hand side, its ratchet events and their location, and its
@@ -67,10 +68,16 @@ impl crate::InputError for ReducedError {
 }
 
 /// The discrete state of the hybrid system.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Mode {
     ratchet: RatchetState,
     stuck: bool,
+    /// The direction the wheel slides in while not stuck (+1 forward, −1 backward), set when it
+    /// breaks free: the sliding friction −τ·dir is the mode's, not the sign of the current ω,
+    /// so a step that overshoots ω = 0 sees a smooth right-hand side and the stick event is
+    /// located as a root (a friction that flipped inside the step made the error estimate
+    /// first-order: every decade of rtol below 1e-9 cost ten times the steps).
+    dir: f64,
 }
 
 /// Settings of one run (defaults from the robot file's `[simulation]`).
@@ -124,7 +131,12 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     // Eq. (11): I_wing θ̈_wing = k_con θ_con − b θ̇² − τ_losses (zero while stuck).
     // (Stuck, the friction holds the wheel: the sum is exactly 0.)
     let applied = tau_con - l.aero.drag_torque(ww);
-    d[WW] = (applied + l.losses.friction(ww, applied, mode.stuck)) / l.i_wing;
+    let friction = if mode.stuck {
+        l.losses.friction(ww, applied, true)
+    } else {
+        l.losses.sliding_torque(mode.dir)
+    };
+    d[WW] = (applied + friction) / l.i_wing;
     d[EIN] = e.p_net;
     d[EHEAT] = e.p_heat;
     d[EAERO] = l.aero.power(ww);
@@ -161,7 +173,7 @@ fn event_value(l: &Laws, mode: Mode, ev: Event, y: &[f64; N]) -> f64 {
     match ev {
         Event::Engage => y[WC] - if mode.stuck { 0.0 } else { y[WW] },
         Event::Release => -y[TCON],
-        Event::Stick => -y[WW],
+        Event::Stick => -mode.dir * y[WW],
         Event::Unstick => l.losses.breakaway_margin(-l.steel_spring.torque(y[TCON])),
     }
 }
@@ -283,6 +295,7 @@ fn run(
     let mut mode = Mode {
         ratchet: RatchetState::Free,
         stuck: true,
+        dir: 1.0,
     };
     let mut k_half: u64 = 0;
     let mut v_s = act.supply_in_half_period(k_half);
@@ -319,6 +332,8 @@ fn run(
                 } else {
                     0.1
                 };
+            #[cfg(test)]
+            tests::STEPS.with(|c| c.set((c.get().0, c.get().1 + 1)));
             if h < 1e-12 {
                 return Err(ReducedError::StepUnderflow { t_ms: t, h_ms: h });
             }
@@ -424,7 +439,16 @@ fn run(
                     mode.stuck = true;
                     y[WW] = 0.0;
                 }
-                Event::Unstick => mode.stuck = false,
+                Event::Unstick => {
+                    // It breaks free the way the spring pushes it (the only torque on a
+                    // wheel at rest: drag is zero there).
+                    mode.stuck = false;
+                    mode.dir = if -l.steel_spring.torque(y[TCON]) < 0.0 {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                }
             }
         }
         if event.is_none() && hits_stop && t_stop == t_edge {
@@ -439,6 +463,8 @@ fn run(
         f = if changed { rhs(l, mode, v_s, &y) } else { f1 };
         h = next_step(h_try.max(h), err, h_max);
         steps += 1;
+        #[cfg(test)]
+        tests::STEPS.with(|c| c.set((c.get().0 + 1, c.get().1)));
         if steps.is_multiple_of(4096) {
             progress(t / t_end);
         }
@@ -580,6 +606,47 @@ fn locate(g: &impl Crossing, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::next_step;
+
+    thread_local! {
+        /// Steps (accepted, rejected) taken on this thread by the run loops (test builds only).
+        pub(super) static STEPS: std::cell::Cell<(u64, u64)> = const { std::cell::Cell::new((0, 0)) };
+    }
+
+    /// Runs the calibrated robot with `set`, returning the trace and the (accepted, rejected)
+    /// steps of the baseline run loop.
+    fn counted(set: &[&str]) -> (crate::trace::Trace, (u64, u64)) {
+        let overrides: Vec<String> = set.iter().map(|s| (*s).to_string()).collect();
+        let file = crate::params::RobotFile::from_toml(
+            "calibrated",
+            crate::params::CALIBRATED_TOML,
+            &overrides,
+        )
+        .unwrap();
+        let laws = crate::laws::Laws::new(&file).unwrap();
+        let settings = super::ReducedSettings::from_file(&file);
+        STEPS.with(|c| c.set((0, 0)));
+        let trace = super::run(&laws, &settings, &mut |_| {}).unwrap();
+        (trace, STEPS.with(std::cell::Cell::get))
+    }
+
+    /// The wheel's friction is the mode's (−τ·dir), so a step that overshoots ω_wing = 0 sees a
+    /// smooth right-hand side and the stick is located as a root: a tight tolerance costs what
+    /// a fifth-order method's does (h ∝ rtol^⅕), not ten times the steps per decade, as when the
+    /// friction's sign flipped inside the step (0.1 s at rtol 1e-11 took 2 × 10⁶ steps and
+    /// 5 × 10⁶ rejections then; 1e-12 took 13 s).
+    #[test]
+    fn tight_tolerances_cost_what_a_fifth_order_method_costs() {
+        let (_, (loose, _)) = counted(&["simulation.duration_s=0.1", "simulation.rtol=1e-8"]);
+        let (_, (tight, rejected)) =
+            counted(&["simulation.duration_s=0.1", "simulation.rtol=1e-12"]);
+        // Four decades at order 5: 10^(4/5) ≈ 6.3 times the steps; 10 allows for the events
+        // and the step cap, which sets most steps at 1e-8. The old law took ≈ 10⁴ times.
+        assert!(
+            tight < 10 * loose,
+            "{tight} steps at 1e-12 against {loose} at 1e-8"
+        );
+        assert!(rejected < tight / 2, "{rejected} rejected of {tight}");
+    }
 
     /// The run loop compiled for AVX2 gives the same bits as the baseline build, in every
     /// channel of every sample, over a spin-up with its ratchet events.
