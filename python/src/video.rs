@@ -22,11 +22,31 @@ fn format_of(name: &str) -> PyResult<Format> {
     }
 }
 
+/// The video library names its settings as the command line spells them (`--fps`, `--from`):
+/// here they read as this function's arguments.
+fn python_words(text: &str) -> String {
+    // Longest first, so `--from/--to` is not taken apart and `--exposure-us` not cut.
+    const NAMES: [(&str, &str); 9] = [
+        ("--from/--to", "from_/to"),
+        ("--exposure-us", "exposure_us"),
+        ("--slowmo", "slowmo"),
+        ("--strobe", "strobe"),
+        ("--format", "format"),
+        ("--debug", "debug"),
+        ("--from", "from_"),
+        ("--fps", "fps"),
+        ("--to", "to"),
+    ];
+    NAMES
+        .iter()
+        .fold(text.to_string(), |t, (flag, arg)| t.replace(flag, arg))
+}
+
 /// A video error as a Python exception: bad flags `ValueError`, no adapter or ffmpeg failing
 /// `RuntimeError`, an unwritable output `OSError`.
 fn video_error(e: &VideoJobError) -> PyErr {
     use spinwing::InputError;
-    let text = errors::error_text(e);
+    let text = python_words(&errors::error_text(e));
     match e {
         VideoJobError::Sim(s) => errors::sim(s),
         VideoJobError::Render(r) => errors::render(r),

@@ -134,6 +134,15 @@ def test_out_of_range_ints_and_non_finite_values_name_their_argument(tmp_path):
             spinwing.render(robot, at=0.01, width=width, height=64)
     with pytest.raises(ValueError, match="height -5"):
         spinwing.video(robot, tmp_path / "v.gif", height=-5)
+    # The video's own checks name this function's arguments, not the CLI's flags.
+    for kwargs, needle in [
+        ({"strobe": float("nan")}, "strobe: the phase"),
+        ({"from_": 0.2, "to": 0.1}, "from_/to: need"),
+        ({"fps": 1e9}, "fps 1e9"),
+    ]:
+        with pytest.raises(ValueError, match=needle) as e:
+            spinwing.video(robot, tmp_path / "v.gif", **kwargs)
+        assert "--" not in str(e.value), str(e.value)
     with pytest.raises(TypeError, match="int"):
         spinwing.render(robot, at=0.01, width=64.0, height=64)
     with pytest.raises(ValueError, match="grid -1"):
