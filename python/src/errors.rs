@@ -133,3 +133,14 @@ impl std::fmt::Display for Int {
         }
     }
 }
+
+/// Says a note the CLI prints on stderr (the contact window's, say) as a Python `UserWarning`.
+pub fn warn_note(py: pyo3::Python<'_>, note: String) -> pyo3::PyResult<()> {
+    let text = std::ffi::CString::new(note).unwrap_or_default();
+    PyErr::warn(
+        py,
+        &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+        &text,
+        1,
+    )
+}

@@ -46,13 +46,7 @@ pub fn export(
     .map_err(errors::bad)?;
     // The CLI prints this note on stderr; Python says it as a warning.
     if let Some(note) = run_robot.contact_window_note(model, from_) {
-        let text = std::ffi::CString::new(note).unwrap_or_default();
-        PyErr::warn(
-            py,
-            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
-            &text,
-            1,
-        )?;
+        errors::warn_note(py, note)?;
     }
     let trace = PyTrace::run(py, run_robot.clone(), model)?;
     let bytes = write_glb(&run_robot.geometry, &trace.trace, &window).map_err(|e| {

@@ -126,13 +126,7 @@ pub fn video(
         .first()
         .and_then(|t| run_robot.contact_window_note(job.model, t / 1000.0))
     {
-        let text = std::ffi::CString::new(note).unwrap_or_default();
-        PyErr::warn(
-            py,
-            &py.get_type::<pyo3::exceptions::PyUserWarning>(),
-            &text,
-            1,
-        )?;
+        errors::warn_note(py, note)?;
     }
     let written = interrupt::run(py, move |stop| {
         job.render(&run_robot, &times, &mut |_| stop.check(), &mut |_, _| {
