@@ -63,6 +63,7 @@ fn strobe_frames_sit_at_the_requested_phase() {
             },
             800.0,
             1200.0,
+            &spinwing::params::CLI_ARGS,
         )
         .unwrap();
         // 400 ms of 4 ms cycles: 100 frames (101 when the phase puts one on both ends).

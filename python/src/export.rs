@@ -4,7 +4,8 @@ use crate::errors;
 use crate::robot::{model_of, run_override, PyRobot};
 use crate::trace::PyTrace;
 use pyo3::prelude::*;
-use spinwing::export::{check_keyframes, check_window, write_glb, PYTHON_NAMES};
+use spinwing::export::{check_keyframes, check_window, write_glb};
+use spinwing::params::PYTHON_ARGS;
 use std::path::PathBuf;
 
 /// Writes the robot animated over ``from_``…``to`` seconds of simulated time as a binary glTF
@@ -25,7 +26,7 @@ pub fn export(
     to: f64,
     slowmo: f64,
 ) -> PyResult<PathBuf> {
-    let window = check_window(&PYTHON_NAMES, from_, to, slowmo).map_err(errors::bad)?;
+    let window = check_window(&PYTHON_ARGS, from_, to, slowmo).map_err(errors::bad)?;
     if out.extension().and_then(|e| e.to_str()) != Some("glb") {
         return Err(errors::bad(format!(
             "out {}: expected a .glb file",
@@ -38,7 +39,7 @@ pub fn export(
     let seconds = to + spinwing::export::window::RUN_PAST_END_S;
     let run_robot = robot.with_extra(&[run_override(&from, seconds)?])?;
     check_keyframes(
-        &PYTHON_NAMES,
+        &PYTHON_ARGS,
         from_,
         to,
         run_robot.file.simulation.output_rate_hz,

@@ -22,37 +22,21 @@ fn format_of(name: &str) -> PyResult<Format> {
     }
 }
 
-/// The video library names its settings as the command line spells them (`--fps`, `--from`):
-/// here they read as this function's arguments.
-fn python_words(text: &str) -> String {
-    // Longest first, so `--from/--to` is not taken apart and `--exposure-us` not cut.
-    const NAMES: [(&str, &str); 9] = [
-        ("--from/--to", "from_/to"),
-        ("--exposure-us", "exposure_us"),
-        ("--slowmo", "slowmo"),
-        ("--strobe", "strobe"),
-        ("--format", "format"),
-        ("--debug", "debug"),
-        ("--from", "from_"),
-        ("--fps", "fps"),
-        ("--to", "to"),
-    ];
-    NAMES
-        .iter()
-        .fold(text.to_string(), |t, (flag, arg)| t.replace(flag, arg))
-}
-
 /// A video error as a Python exception: bad flags `ValueError`, no adapter or ffmpeg failing
 /// `RuntimeError`, an unwritable output `OSError`.
 fn video_error(e: &VideoJobError) -> PyErr {
     use spinwing::InputError;
-    let text = python_words(&errors::error_text(e));
+    let text = errors::error_text(e);
     match e {
         VideoJobError::Sim(s) => errors::sim(s),
         VideoJobError::Render(r) => errors::render(r),
         VideoJobError::Video(spinwing::video::VideoError::Output(o)) => errors::output(o),
+        // Its library text names the CLI's `--format`: say it in this function's words.
         VideoJobError::Video(spinwing::video::VideoError::FfmpegMissing) => {
-            pyo3::exceptions::PyRuntimeError::new_err(text)
+            pyo3::exceptions::PyRuntimeError::new_err(
+                "format=\"mp4\" needs the `ffmpeg` program: apt-get install -y ffmpeg (or use \
+                 format=\"gif\")",
+            )
         }
         _ if e.is_input_error() => errors::bad(text),
         _ => pyo3::exceptions::PyRuntimeError::new_err(text),
@@ -115,6 +99,7 @@ pub fn video(
             backend: backend_of(backend)?,
         },
         out: out.clone(),
+        args: &spinwing::params::PYTHON_ARGS,
     };
     let times = job.frame_times(&robot.robot).map_err(|e| video_error(&e))?;
     spinwing::output::ensure_parent(&out).map_err(|e| errors::output(&e))?;

@@ -32,7 +32,7 @@ pub struct ExportArgs {
 
 /// Runs `export`.
 pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
-    let names = spinwing::export::CLI_NAMES;
+    let names = spinwing::params::CLI_ARGS;
     let window =
         spinwing::export::check_window(&names, a.from, a.to, a.slowmo).map_err(BadInput)?;
     if a.out.extension().and_then(|e| e.to_str()) != Some("glb") {

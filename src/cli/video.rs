@@ -66,6 +66,7 @@ impl VideoArgs {
             format: self.format.into(),
             options: self.image.render_options(),
             out: self.out.clone(),
+            args: &spinwing::params::CLI_ARGS,
         })
     }
 }

@@ -5,4 +5,4 @@ pub mod gltf;
 pub mod window;
 
 pub use self::gltf::{write_glb, ExportError, GltfWindow, MAX_EXPORT_SAMPLES, NODES};
-pub use self::window::{check_keyframes, check_window, WindowNames, CLI_NAMES, PYTHON_NAMES};
+pub use self::window::{check_keyframes, check_window};

@@ -1,8 +1,8 @@
 //! The export window's checks, one set for `spinwing export` and Python's `spinwing.export`,
-//! each message naming the arguments as its caller spells them.
+//! each message naming the arguments as its caller spells them ([`ArgNames`]).
 
 use super::gltf::{GltfWindow, MAX_EXPORT_SAMPLES};
-use crate::params::{fmt_sig, fmt_value, MAX_DURATION_S};
+use crate::params::{fmt_sig, fmt_value, ArgNames, MAX_DURATION_S};
 
 /// How far past the window's end the model runs, s (chosen: 0.5 ms, so the last keyframe is an
 /// interior sample of the trace, not its final one).
@@ -14,40 +14,16 @@ pub const MIN_WINDOW_S: f64 = 1e-4;
 /// The slowest and fastest playback (chosen: 1e-3 to 1e6: 1 is real time, the default 100).
 pub const SLOWMO_RANGE: (f64, f64) = (1e-3, 1e6);
 
-/// What the caller calls the window's arguments (`--from` on the command line, `from_` in
-/// Python).
-#[derive(Debug, Clone, Copy)]
-pub struct WindowNames {
-    /// The window's start.
-    pub from: &'static str,
-    /// The window's end.
-    pub to: &'static str,
-    /// The slow-motion factor.
-    pub slowmo: &'static str,
-}
-
-/// The command line's names.
-pub const CLI_NAMES: WindowNames = WindowNames {
-    from: "--from",
-    to: "--to",
-    slowmo: "--slowmo",
-};
-
-/// Python's names.
-pub const PYTHON_NAMES: WindowNames = WindowNames {
-    from: "from_",
-    to: "to",
-    slowmo: "slowmo",
-};
-
 /// Checks a window given in seconds and returns it in the trace's ms.
 pub fn check_window(
-    n: &WindowNames,
+    n: &ArgNames,
     from_s: f64,
     to_s: f64,
     slowmo: f64,
 ) -> Result<GltfWindow, String> {
-    let max_to = MAX_DURATION_S - RUN_PAST_END_S - 0.0005;
+    // The run goes RUN_PAST_END_S past the end: the end keeps as much again inside the longest
+    // run (599.999 s).
+    let max_to = MAX_DURATION_S - 2.0 * RUN_PAST_END_S;
     if !(to_s.is_finite() && to_s > 0.0 && to_s <= max_to) {
         return Err(format!(
             "{} {}: expected seconds above 0 to {}",
@@ -93,7 +69,7 @@ pub fn check_window(
 /// Checks, before the run, that the window's trace samples (the animation's keyframes, at
 /// `output_rate_hz`) stay within [`MAX_EXPORT_SAMPLES`].
 pub fn check_keyframes(
-    n: &WindowNames,
+    n: &ArgNames,
     from_s: f64,
     to_s: f64,
     output_rate_hz: f64,

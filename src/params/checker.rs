@@ -45,6 +45,49 @@ pub fn run_flags(time_name: &str, time: f64, exposure_name: &str, exposure_us: f
     }
 }
 
+/// What a caller calls the arguments of a picture's or an animation's window, so that one set
+/// of checks (the video's frame times, the export's window) names them as the user typed them:
+/// `--from` on the command line, `from_` in Python.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ArgNames {
+    /// The window's start.
+    pub from: &'static str,
+    /// The window's end.
+    pub to: &'static str,
+    /// The slow-motion factor.
+    pub slowmo: &'static str,
+    /// The video frame rate.
+    pub fps: &'static str,
+    /// The stroboscopic phase.
+    pub strobe: &'static str,
+    /// The exposure, µs.
+    pub exposure_us: &'static str,
+    /// The ratchet debug view.
+    pub debug: &'static str,
+}
+
+/// The command line's names.
+pub const CLI_ARGS: ArgNames = ArgNames {
+    from: "--from",
+    to: "--to",
+    slowmo: "--slowmo",
+    fps: "--fps",
+    strobe: "--strobe",
+    exposure_us: "--exposure-us",
+    debug: "--debug",
+};
+
+/// Python's names (the keyword arguments of `spinwing.video` and `spinwing.export`).
+pub const PYTHON_ARGS: ArgNames = ArgNames {
+    from: "from_",
+    to: "to",
+    slowmo: "slowmo",
+    fps: "fps",
+    strobe: "strobe",
+    exposure_us: "exposure_us",
+    debug: "debug",
+};
+
 /// Formats a value for a message: short, with an exponent when very large or small (never a
 /// 309-digit number).
 #[must_use]

@@ -209,8 +209,7 @@ fn deserialize(origin: &str, value: toml::Value) -> Result<RobotFile, ParamError
             } else {
                 format!("{key}.{name}")
             };
-            let section = !top || name != "name";
-            let message = if top && section {
+            let message = if top && name != "name" {
                 format!(
                     "missing: the file has no `[{name}]` table; add it with its keys \
                      (`spinwing keys {name}` lists them with the presets' values)"

@@ -18,7 +18,9 @@ mod load;
 pub mod suggest;
 mod validate;
 
-pub use self::checker::{check_run_length, fmt_sig, fmt_value, run_flags};
+pub use self::checker::{
+    check_run_length, fmt_sig, fmt_value, run_flags, ArgNames, CLI_ARGS, PYTHON_ARGS,
+};
 pub use self::file::{
     AeroParams, AutoKeyword, BScale, CoilParams, ContactParams, DriveParams, FieldFitParams,
     FitKeyword, FlywheelParams, GeometryParams, LossParams, MagnetParams, RatchetKind,

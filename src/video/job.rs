@@ -77,6 +77,9 @@ pub struct VideoJob {
     pub options: RenderOptions,
     /// Output file, or folder for [`Format::Png`].
     pub out: PathBuf,
+    /// How the caller names these settings in its errors ([`crate::params::CLI_ARGS`],
+    /// [`crate::params::PYTHON_ARGS`]).
+    pub args: &'static crate::params::ArgNames,
 }
 
 /// Samples inside a video's window at most (chosen: 2e6, ≈ 400 MB of trace; a strobe video over
@@ -140,12 +143,12 @@ impl VideoJob {
                 slowmo: self.slowmo,
             },
         };
-        let times = frame_times(timing, self.from_s * 1000.0, self.to_s * 1000.0)
+        let times = frame_times(timing, self.from_s * 1000.0, self.to_s * 1000.0, self.args)
             .map_err(VideoJobError::Timing)?;
         if !(self.fps.is_finite() && self.fps > 0.0 && self.fps <= 240.0) {
             return Err(VideoJobError::Timing(format!(
-                "--fps {}: need 0 < fps ≤ 240",
-                self.fps
+                "{} {}: need 0 < fps ≤ 240",
+                self.args.fps, self.fps
             )));
         }
         self.check_exposure(&times)?;
@@ -160,15 +163,16 @@ impl VideoJob {
             return Ok(());
         }
         if self.debug {
-            return Err(VideoJobError::Timing(
-                "--exposure-us with --debug: the debug view stays sharp (its plots and tints are \
-                 of one instant); drop one of them"
-                    .into(),
-            ));
+            return Err(VideoJobError::Timing(format!(
+                "{} with {}: the debug view stays sharp (its plots and tints are of one instant); \
+                 drop one of them",
+                self.args.exposure_us, self.args.debug
+            )));
         }
         if !(e.is_finite() && e > 0.0) {
             return Err(VideoJobError::Timing(format!(
-                "--exposure-us {}: expected a duration ≥ 0",
+                "{} {}: expected a duration ≥ 0",
+                self.args.exposure_us,
                 crate::params::fmt_sig(e * 1000.0)
             )));
         }
@@ -176,11 +180,13 @@ impl VideoJob {
             let spacing = b - a;
             if e > spacing + 1e-9 {
                 return Err(VideoJobError::Timing(format!(
-                    "--exposure-us {}: longer than the {} µs of simulated time between two frames \
-                     (a shutter closes before the next frame; at --slowmo 1 and --fps 30, 1/60 s \
-                     is 16667)",
+                    "{} {}: longer than the {} µs of simulated time between two frames (a \
+                     shutter closes before the next frame; at {} 1 and {} 30, 1/60 s is 16667)",
+                    self.args.exposure_us,
                     crate::params::fmt_sig(e * 1000.0),
-                    crate::params::fmt_sig(spacing * 1000.0)
+                    crate::params::fmt_sig(spacing * 1000.0),
+                    self.args.slowmo,
+                    self.args.fps
                 )));
             }
         }

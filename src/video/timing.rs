@@ -1,6 +1,8 @@
 //! Which instants of a simulation become frames: slow motion at a frame rate, or stroboscopic
 //! (one frame per coil cycle at a fixed phase), since 47 rev/s aliases at video rates.
 
+use crate::params::ArgNames;
+
 /// How simulated time maps to frames.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Timing {
@@ -26,13 +28,19 @@ pub enum Timing {
 /// that is ~100 GB of raw frames through the encoder, hours of rendering on a CPU).
 pub const MAX_FRAMES: f64 = 1.0e5;
 
-/// Returns the frame times (ms) in [from_ms, to_ms]; an error names the bad flag. The count is
-/// computed, and bounded by [`MAX_FRAMES`], before any list is built.
-pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>, String> {
+/// Returns the frame times (ms) in [from_ms, to_ms]; an error names the bad argument as `a`
+/// names it. The count is computed, and bounded by [`MAX_FRAMES`], before any list is built.
+pub fn frame_times(
+    timing: Timing,
+    from_ms: f64,
+    to_ms: f64,
+    a: &ArgNames,
+) -> Result<Vec<f64>, String> {
     let fmt = crate::params::fmt_value;
+    let window = format!("{}/{}", a.from, a.to);
     if !(from_ms.is_finite() && to_ms.is_finite() && from_ms >= 0.0 && to_ms > from_ms) {
         return Err(format!(
-            "--from/--to: need 0 ≤ from < to (got {} s to {} s)",
+            "{window}: need 0 ≤ from < to (got {} s to {} s)",
             fmt(from_ms / 1000.0),
             fmt(to_ms / 1000.0)
         ));
@@ -48,10 +56,10 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
     let (n, time): (f64, Box<dyn Fn(usize) -> f64>) = match timing {
         Timing::SlowMotion { fps, slowmo } => {
             if !(fps.is_finite() && fps > 0.0 && fps <= 240.0) {
-                return Err(format!("--fps {}: need 0 < fps ≤ 240", fmt(fps)));
+                return Err(format!("{} {}: need 0 < fps ≤ 240", a.fps, fmt(fps)));
             }
             if !(slowmo.is_finite() && slowmo > 0.0) {
-                return Err(format!("--slowmo {}: need a factor > 0", fmt(slowmo)));
+                return Err(format!("{} {}: need a factor > 0", a.slowmo, fmt(slowmo)));
             }
             let dt = 1000.0 / (fps * slowmo);
             let n = ((to_ms - from_ms) / dt + 1e-9).floor() + 1.0;
@@ -59,11 +67,14 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
                 return Err(too_many(
                     n,
                     &format!(
-                        "--fps {} × --slowmo {} over --from/--to ({} s): lower --fps or \
-                         --slowmo, or narrow --from/--to",
+                        "{} {} × {} {} over {window} ({} s): lower {} or {}, or narrow {window}",
+                        a.fps,
                         fmt(fps),
+                        a.slowmo,
                         fmt(slowmo),
-                        fmt((to_ms - from_ms) / 1000.0)
+                        fmt((to_ms - from_ms) / 1000.0),
+                        a.fps,
+                        a.slowmo
                     ),
                 ));
             }
@@ -74,12 +85,15 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
             coil_period_ms,
         } => {
             if !phase_deg.is_finite() {
-                return Err("--strobe: the phase must be a number of degrees".into());
+                return Err(format!(
+                    "{}: the phase must be a number of degrees",
+                    a.strobe
+                ));
             }
             if !(coil_period_ms.is_finite() && coil_period_ms > 0.0) {
                 return Err(format!(
-                    "--strobe: the coil period {} ms (2 / drive.frequency_hz) is not a positive \
-                     number",
+                    "{}: the coil period {} ms (2 / drive.frequency_hz) is not a positive number",
+                    a.strobe,
                     fmt(coil_period_ms)
                 ));
             }
@@ -95,7 +109,7 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
                 return Err(too_many(
                     n,
                     &format!(
-                        "one per coil cycle ({} ms) over --from/--to ({} s): narrow --from/--to",
+                        "one per coil cycle ({} ms) over {window} ({} s): narrow {window}",
                         fmt(coil_period_ms),
                         fmt((to_ms - from_ms) / 1000.0)
                     ),
@@ -109,8 +123,10 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
     };
     if n < 1.0 {
         return Err(format!(
-            "no frame falls between --from {} s and --to {} s: widen the window",
+            "no frame falls between {} {} s and {} {} s: widen the window",
+            a.from,
             fmt(from_ms / 1000.0),
+            a.to,
             fmt(to_ms / 1000.0)
         ));
     }
@@ -120,6 +136,7 @@ pub fn frame_times(timing: Timing, from_ms: f64, to_ms: f64) -> Result<Vec<f64>,
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::CLI_ARGS;
 
     #[test]
     fn slow_motion_spacing() {
@@ -130,6 +147,7 @@ mod tests {
             },
             100.0,
             104.0,
+            &CLI_ARGS,
         )
         .unwrap();
         assert_eq!(t.len(), 21);
@@ -145,6 +163,7 @@ mod tests {
             },
             0.0,
             20.0,
+            &CLI_ARGS,
         )
         .unwrap();
         assert_eq!(t, vec![1.0, 5.0, 9.0, 13.0, 17.0]);
@@ -154,7 +173,8 @@ mod tests {
                 coil_period_ms: 4.0
             },
             5.0,
-            5.5
+            5.5,
+            &CLI_ARGS
         )
         .is_err());
     }
