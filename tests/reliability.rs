@@ -231,6 +231,19 @@ fn work_is_bounded_before_anything_is_allocated() {
         &o,
         &["--from 0 --to 599", "simulation.output_rate_hz", "200000"],
     );
+    // At the limit the count is the one the writer makes (both ends sampled): 20 s at 10 kHz
+    // is 200 001 samples, refused before the run, not after it.
+    let o = limited(&[
+        "export",
+        "--from",
+        "1",
+        "--to",
+        "21",
+        "--out",
+        s(&out.join("r.glb")),
+    ]);
+    let err = refused(&o, &["--from 1 --to 21", "200001 trace samples"]);
+    assert!(!err.contains("ms holds"), "refused after the run: {err}");
     // A robot file that never ends (/dev/zero) is read no further than the size limit.
     let o = limited(&["simulate", "--robot", "/dev/zero", "--out", s(&out)]);
     refused(&o, &["/dev/zero", "larger than"]);

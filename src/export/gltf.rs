@@ -122,7 +122,7 @@ pub enum ExportError {
     /// The window holds more samples than an export is allowed to animate.
     #[error(
         "the window {from_ms} to {to_ms} ms holds {samples} trace samples, more than the {limit} \
-         an export animates (≈ 250 bytes and ≈ 0.1 ms of work each): shorten --from/--to or \
+         an export animates (≈ 250 bytes and ≈ 0.1 ms of work each): shorten the window or \
          lower simulation.output_rate_hz (the keyframe rate)"
     )]
     TooManySamples {

@@ -2,7 +2,7 @@
 //! each message naming the arguments as its caller spells them ([`ArgNames`]).
 
 use super::gltf::{GltfWindow, MAX_EXPORT_SAMPLES};
-use crate::params::{fmt_sig, fmt_value, ArgNames, MAX_DURATION_S};
+use crate::params::{fmt_value, ArgNames, MAX_DURATION_S};
 
 /// How far past the window's end the model runs, s (chosen: 0.5 ms, so the last keyframe is an
 /// interior sample of the trace, not its final one).
@@ -74,7 +74,9 @@ pub fn check_keyframes(
     to_s: f64,
     output_rate_hz: f64,
 ) -> Result<(), String> {
-    let keyframes = (to_s - from_s) * output_rate_hz;
+    // The samples on the trace's clock in [from, to], both ends included, as `write_glb` counts
+    // them (so a window that passes here is not refused after its run).
+    let keyframes = ((to_s - from_s) * output_rate_hz).floor() + 1.0;
     if keyframes > MAX_EXPORT_SAMPLES as f64 {
         return Err(format!(
             "{} {} {} {}: the window holds {} trace samples at simulation.output_rate_hz = {} Hz, \
@@ -85,7 +87,7 @@ pub fn check_keyframes(
             fmt_value(from_s),
             n.to,
             fmt_value(to_s),
-            fmt_sig(keyframes),
+            fmt_value(keyframes),
             fmt_value(output_rate_hz)
         ));
     }
