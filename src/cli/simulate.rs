@@ -27,10 +27,11 @@ pub fn metrics_table(m: &Metrics) -> String {
         ("engaged", format!("{:.3} of a cycle ({:.3} ms per cycle, {:.2} engagements per cycle)", m.engaged_fraction, m.engaged_ms_per_cycle, m.engagements_per_cycle)),
         ("θ_coil", format!("max {:.2}°, min {:.2}° (|min| − max = {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg, m.theta_coil_asymmetry_deg)),
         ("θ_con max", format!("{:.2}°", m.theta_con_max_deg)),
+        ("coil stop", if m.stop_hits_per_s > 0.0 { format!("{:.0} hits/s, {:.3} mW absorbed", m.stop_hits_per_s, m.p_stop_mw) } else { "never reached".into() }),
         ("powers", format!("P_mech {:.3} mW, P_heat {:.3} mW, P_net {:.3} mW, P_aero {:.3} mW, P_loss {:.3} mW", m.p_mech_mw, m.p_heat_mw, m.p_net_mw, m.p_aero_mw, m.p_loss_mw)),
         ("lift", format!("{:.4} mN = {:.1} mg, {:.3} g/W", m.lift_mn, m.lift_mg, m.lift_to_power_g_per_w)),
         ("spin-up t95", m.t95_s.map_or("never (the wings do not spin up)".into(), |t| format!("{t:.3} s"))),
-        ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + ratchet {:.3} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.e_ratchet_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
+        ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + ratchet {:.3} + stop {:.3} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.e_ratchet_uj, m.ledger.e_stop_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
     ]);
     let w = rows
         .iter()

@@ -7,6 +7,8 @@
 pub struct Losses {
     /// The friction torque τ_losses, µN·m (= P_losses / ω_ref, Eq. 11 and §II-F).
     pub torque: f64,
+    /// Viscous damping of the coil rotor c, µN·m·ms/rad (`losses.coil_power_mw`; 0: none).
+    pub coil_damping: f64,
 }
 
 impl Losses {
@@ -15,7 +17,38 @@ impl Losses {
     pub fn from_power(power_mw: f64, omega_ref: f64) -> Self {
         Self {
             torque: power_mw / omega_ref,
+            coil_damping: 0.0,
         }
+    }
+
+    /// Adds the coil rotor's viscous damping that drains `coil_power_mw` on a swing of
+    /// amplitude `amplitude` (rad) at `frequency` (1/ms): c = P / ⟨ω²⟩, ⟨ω²⟩ = ½(2πf·A)².
+    #[must_use]
+    pub fn with_coil_power(self, coil_power_mw: f64, amplitude: f64, frequency: f64) -> Self {
+        let w = std::f64::consts::TAU * frequency * amplitude;
+        let mean_sq = 0.5 * w * w;
+        Self {
+            coil_damping: if coil_power_mw > 0.0 && mean_sq > 0.0 {
+                coil_power_mw / mean_sq
+            } else {
+                0.0
+            },
+            ..self
+        }
+    }
+
+    /// Computes the coil rotor's damping torque at speed `omega` (rad/ms), µN·m.
+    #[inline]
+    #[must_use]
+    pub fn coil_torque(&self, omega: f64) -> f64 {
+        -self.coil_damping * omega
+    }
+
+    /// Computes the power the coil's damping drains at speed `omega`, mW.
+    #[inline]
+    #[must_use]
+    pub fn coil_power(&self, omega: f64) -> f64 {
+        self.coil_damping * omega * omega
     }
 
     /// Computes the friction torque on a wheel moving at `omega` (rad/ms): −τ·sign(ω), 0 at rest.

@@ -11,6 +11,7 @@ mod field_presets;
 mod losses;
 mod ratchet;
 mod spring;
+mod stop;
 
 pub use self::actuator::{Actuator, CoilElectrical, CoilOutOfRange};
 pub use self::aero::Aero;
@@ -18,6 +19,7 @@ pub use self::field::{CouplingTable, WindingGeometry};
 pub use self::losses::Losses;
 pub use self::ratchet::RatchetState;
 pub use self::spring::TorsionSpring;
+pub use self::stop::{damping_ratio, CoilStop};
 
 use crate::params::{BScale, RobotFile};
 use crate::units::{per_ms_from_hz, rad_per_ms_from_rev_per_s};
@@ -120,12 +122,15 @@ pub struct Laws {
     pub aero: Aero,
     /// Coil, field and drive.
     pub actuator: Actuator,
-    /// Friction torque on the flywheel.
+    /// Friction torque on the flywheel, and the coil rotor's damping.
     pub losses: Losses,
     /// The titanium spring k_coil between the base and the coil rotor (§II-C).
     pub titanium_spring: TorsionSpring,
     /// The steel spring k_con between the ratchet's shaft and the wings (§II-F).
     pub steel_spring: TorsionSpring,
+    /// The coil's stop: the arm meets the support base past `structure.max_coil_angle_deg`
+    /// (§II-F).
+    pub coil_stop: CoilStop,
     /// Coil rotor inertia of the reduced model I_coil = 2·m_coil·r² (§II-C), mg·mm².
     pub i_coil: f64,
     /// Flywheel inertia I_wing (§II-D), mg·mm².
@@ -138,7 +143,8 @@ pub struct Laws {
 
 impl Laws {
     /// Fills the channels of a trace sample that follow from its state through the laws —
-    /// back-emf, current and the three coil powers, lift, drag torque and the springs' energy —
+    /// back-emf, current and the three coil powers, lift, drag torque, the springs' and the coil
+    /// stop's energy and the stop's torque —
     /// from `theta_coil`, `omega_coil`, `v_s`, `omega_wing` and `theta_con`. Both models build
     /// their samples with this, so a channel cannot mean one thing in one model and another in
     /// the other.
@@ -155,7 +161,9 @@ impl Laws {
             lift: self.aero.lift(s.omega_wing),
             drag_torque: self.aero.drag_torque(s.omega_wing),
             e_spring: self.titanium_spring.energy(s.theta_coil)
-                + self.steel_spring.energy(s.theta_con),
+                + self.steel_spring.energy(s.theta_con)
+                + self.coil_stop.energy(s.theta_coil),
+            stop_torque: self.coil_stop.torque(s.theta_coil, s.omega_coil),
             ..s
         }
     }
@@ -224,6 +232,11 @@ impl Laws {
             losses: Losses::from_power(
                 f.losses.power_mw,
                 rad_per_ms_from_rev_per_s(f.losses.reference_speed_rev_s),
+            )
+            .with_coil_power(
+                f.losses.coil_power_mw,
+                fit.y_max_mm / r,
+                per_ms_from_hz(fit.coil_frequency_hz),
             ),
             titanium_spring: TorsionSpring {
                 stiffness: f.titanium_spring.stiffness,
@@ -231,6 +244,12 @@ impl Laws {
             steel_spring: TorsionSpring {
                 stiffness: f.steel_spring.stiffness,
             },
+            coil_stop: CoilStop::new(
+                f.structure.max_coil_angle_deg.to_radians(),
+                f.structure.stop_stiffness,
+                f.structure.stop_restitution,
+                2.0 * f.coil.mass_mg * r * r,
+            ),
             i_coil: 2.0 * f.coil.mass_mg * r * r,
             i_wing: f.flywheel.inertia_mg_mm2,
             geometric_peak,

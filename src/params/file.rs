@@ -314,6 +314,11 @@ pub struct LossParams {
     pub power_mw: f64,
     /// Wing speed at which `power_mw` is drained, rev/s (§II-A: 47).
     pub reference_speed_rev_s: f64,
+    /// The share of §II-B's other losses taken on the coil rotor (its aerodynamic damping,
+    /// §II-B), mW: viscous damping −c·ω_coil sized to drain this at the §II-B swing
+    /// (`field_fit.y_max_mm` at `field_fit.coil_frequency_hz`); 0 puts every loss on the
+    /// flywheel, as Eq. (11) does. ≥ 0.
+    pub coil_power_mw: f64,
 }
 
 /// Structural numbers that are not part of a moving body, Table III, §II-F.
@@ -324,8 +329,13 @@ pub struct StructureParams {
     pub support_base_mass_mg: f64,
     /// Total robot mass, mg (Table III: 133).
     pub total_mass_mg: f64,
-    /// Coil angle at which the arm hits the support base, degrees (§II-F: 30).
+    /// Coil angle at which the arm hits the support base, degrees (§II-F: 30), in (0, 90).
     pub max_coil_angle_deg: f64,
+    /// Stiffness of the arm's contact with the support base past `max_coil_angle_deg`,
+    /// µN·m/rad (chosen; > 0).
+    pub stop_stiffness: f64,
+    /// Coefficient of restitution of a hit on the stop, in [0, 1] (chosen).
+    pub stop_restitution: f64,
 }
 
 /// Simulation settings (none of these are in the paper).

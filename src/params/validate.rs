@@ -213,6 +213,7 @@ fn run(f: &RobotFile) -> Checker {
     c.positive("steel_spring.mass_mg", st.mass_mg);
 
     c.non_negative("losses.power_mw", f.losses.power_mw);
+    c.non_negative("losses.coil_power_mw", f.losses.coil_power_mw);
     c.positive(
         "losses.reference_speed_rev_s",
         f.losses.reference_speed_rev_s,
@@ -226,6 +227,14 @@ fn run(f: &RobotFile) -> Checker {
         s.max_coil_angle_deg,
         0.0,
         90.0,
+    );
+    c.positive("structure.stop_stiffness", s.stop_stiffness);
+    c.require(
+        (0.0..=1.0).contains(&s.stop_restitution),
+        "structure.stop_restitution",
+        || fmt_value(s.stop_restitution),
+        "a coefficient of restitution in [0, 1] (0: the arm stays on the base, 1: it bounces \
+         back at its approach speed)",
     );
 
     check_simulation(&mut c, f);

@@ -12,7 +12,11 @@
 //! | wing moving     | ω_wing reaches 0          | stick (the friction −τ·sign of the  |
 //! |                 |                           | motion is the mode's, constant)     |
 //! | stuck, engaged  | k_con·θ_con − τ_losses ↑ 0 | the spring breaks the wheel free    |
+//! | coil clear      | ±θ_coil − θ_stop ↑ 0      | the arm hits the support base       |
+//! | coil at stop    | θ_stop − s·θ_coil ↑ 0     | the arm leaves the base             |
 //!
+//! The stop's contact law ([`crate::laws::CoilStop`]) acts only in the at-stop mode, so a run
+//! that never reaches the stop integrates exactly the equations it did before the stop existed.
 //! Long file: the reduced model's right-hand side, its ratchet events and their location, and its
 //! run loop, which share the state layout and must change together.
 
@@ -30,7 +34,8 @@ const EIN: usize = 5;
 const EHEAT: usize = 6;
 const EAERO: usize = 7;
 const ELOSS: usize = 8;
-const N: usize = 9;
+const ESTOP: usize = 9;
+const N: usize = 10;
 
 /// Error-control scales of the mechanical states (rad, rad/ms): the error allowed on component i
 /// is rtol·(scale_i + |y_i|). Energy quadratures follow the mechanics and are not controlled.
@@ -78,6 +83,8 @@ struct Mode {
     /// located as a root (a friction that flipped inside the step made the error estimate
     /// first-order: every decade of rtol below 1e-9 cost ten times the steps).
     dir: f64,
+    /// The coil's arm on its stop: +1 past +θ_stop, −1 past −θ_stop, 0 clear.
+    stop: f64,
 }
 
 /// Settings of one run (defaults from the robot file's `[simulation]`).
@@ -123,8 +130,17 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     let ww = if mode.stuck { 0.0 } else { y[WW] };
     let mut d = [0.0; N];
     d[TC] = y[WC];
-    // Eq. (10): I_coil θ̈_coil = −k_coil θ_coil − k_con θ_con + r·F_coil.
-    d[WC] = (l.titanium_spring.torque(y[TC]) - tau_con + e.torque) / l.i_coil;
+    // Eq. (10): I_coil θ̈_coil = −k_coil θ_coil − k_con θ_con + r·F_coil, and the stop's push
+    // while the arm is on it (§II-F).
+    // The coil's share of the other losses, when it has one, is a torque beside them.
+    let mut tau_coil = l.titanium_spring.torque(y[TC]) - tau_con + e.torque;
+    if l.losses.coil_damping != 0.0 {
+        tau_coil += l.losses.coil_torque(y[WC]);
+    }
+    if mode.stop != 0.0 {
+        tau_coil += l.coil_stop.torque(y[TC], y[WC]);
+    }
+    d[WC] = tau_coil / l.i_coil;
     // Eq. (13).
     d[TCON] = mode.ratchet.theta_con_rate(y[WC], ww);
     d[TW] = ww;
@@ -141,6 +157,12 @@ fn rhs(l: &Laws, mode: Mode, v_s: f64, y: &[f64; N]) -> [f64; N] {
     d[EHEAT] = e.p_heat;
     d[EAERO] = l.aero.power(ww);
     d[ELOSS] = if mode.stuck { 0.0 } else { l.losses.power(ww) };
+    if l.losses.coil_damping != 0.0 {
+        d[ELOSS] += l.losses.coil_power(y[WC]);
+    }
+    if mode.stop != 0.0 {
+        d[ESTOP] = l.coil_stop.dissipation(y[TC], y[WC]);
+    }
     d
 }
 
@@ -166,6 +188,12 @@ enum Event {
     Release,
     Stick,
     Unstick,
+    /// The arm reaches +θ_stop.
+    StopPlus,
+    /// The arm reaches −θ_stop.
+    StopMinus,
+    /// The arm leaves the stop it is on.
+    StopLeave,
 }
 
 #[inline]
@@ -175,11 +203,14 @@ fn event_value(l: &Laws, mode: Mode, ev: Event, y: &[f64; N]) -> f64 {
         Event::Release => -y[TCON],
         Event::Stick => -mode.dir * y[WW],
         Event::Unstick => l.losses.breakaway_margin(-l.steel_spring.torque(y[TCON])),
+        Event::StopPlus => y[TC] - l.coil_stop.angle,
+        Event::StopMinus => -y[TC] - l.coil_stop.angle,
+        Event::StopLeave => l.coil_stop.angle - mode.stop * y[TC],
     }
 }
 
-fn active_events(mode: Mode) -> ([Event; 2], usize) {
-    let mut ev = [Event::Engage; 2];
+fn active_events(mode: Mode) -> ([Event; 4], usize) {
+    let mut ev = [Event::Engage; 4];
     let mut n = 0;
     match mode.ratchet {
         RatchetState::Free => {
@@ -200,6 +231,14 @@ fn active_events(mode: Mode) -> ([Event; 2], usize) {
         ev[n] = Event::Stick;
         n += 1;
     }
+    if mode.stop == 0.0 {
+        ev[n] = Event::StopPlus;
+        ev[n + 1] = Event::StopMinus;
+        n += 2;
+    } else {
+        ev[n] = Event::StopLeave;
+        n += 1;
+    }
     (ev, n)
 }
 
@@ -214,6 +253,7 @@ fn sample(
     y: &[f64; N],
     t_engaged: f64,
     engagements: u64,
+    stop_hits: u64,
 ) -> Sample {
     let engaged = mode.ratchet == RatchetState::Engaged;
     let ww = if mode.stuck { 0.0 } else { y[WW] };
@@ -240,6 +280,8 @@ fn sample(
         e_kinetic: 0.5 * l.i_coil * y[WC] * y[WC] + 0.5 * l.i_wing * ww * ww,
         t_engaged,
         engagements: engagements as f64,
+        e_stop: y[ESTOP],
+        stop_hits: stop_hits as f64,
         ..Sample::default()
     })
 }
@@ -296,6 +338,7 @@ fn run(
         ratchet: RatchetState::Free,
         stuck: true,
         dir: 1.0,
+        stop: 0.0,
     };
     let mut k_half: u64 = 0;
     let mut v_s = act.supply_in_half_period(k_half);
@@ -304,10 +347,11 @@ fn run(
     let n_samples = set.clock.count(t_end) as usize;
     // Capacity capped: the count is bounded by the caller's checks, and a larger one grows.
     let mut samples = Vec::with_capacity(n_samples.min(1 << 20));
-    samples.push(sample(l, mode, v_s, 0.0, &y, 0.0, 0));
+    samples.push(sample(l, mode, v_s, 0.0, &y, 0.0, 0, 0));
     // Engaged time accumulates exactly, step by step (mode switches end steps).
     let mut t_engaged = 0.0;
     let mut engagements = 0u64;
+    let mut stop_hits = 0u64;
     let mut next_sample = 1usize;
     let mut f = rhs(l, mode, v_s, &y);
     let mut steps = 0u64;
@@ -414,7 +458,16 @@ fn run(
             } else {
                 0.0
             };
-            samples.push(sample(l, mode, v_s, ts, &z, t_engaged + eng, engagements));
+            samples.push(sample(
+                l,
+                mode,
+                v_s,
+                ts,
+                &z,
+                t_engaged + eng,
+                engagements,
+                stop_hits,
+            ));
             next_sample += 1;
         }
         if mode.ratchet == RatchetState::Engaged {
@@ -449,6 +502,15 @@ fn run(
                         1.0
                     };
                 }
+                Event::StopPlus => {
+                    mode.stop = 1.0;
+                    stop_hits += 1;
+                }
+                Event::StopMinus => {
+                    mode.stop = -1.0;
+                    stop_hits += 1;
+                }
+                Event::StopLeave => mode.stop = 0.0,
             }
         }
         if event.is_none() && hits_stop && t_stop == t_edge {

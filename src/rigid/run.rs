@@ -112,7 +112,7 @@ pub fn simulate(
         if run.contact_run.is_some() {
             run.book_contact_step(&step, &theta, &omega);
         } else {
-            run.book_limit_step(&step, &omega);
+            run.book_limit_step(&step, &theta, &omega);
         }
         let s = &mut run.s;
         s.theta = theta;
@@ -178,6 +178,10 @@ struct StepInputs {
     e: crate::laws::CoilElectrical,
     drag: f64,
     friction: f64,
+    /// The coil stop's torque on the rotor (part of `torques[ROTOR]`).
+    stop: f64,
+    /// The coil's damping torque (`losses.coil_power_mw`; part of `torques[ROTOR]`).
+    coil_loss: f64,
     torques: [f64; 3],
 }
 
@@ -352,8 +356,11 @@ impl<'a> Run<'a> {
             self.stuck = false;
         }
         let friction = l.losses.friction(ww, applied, self.stuck);
+        // The arm on the support base past θ_stop (§II-F): the shared contact law.
+        let stop = l.coil_stop.torque(tc_s, wc);
+        let coil_loss = l.losses.coil_torque(wc);
         let torques = [
-            l.titanium_spring.torque(tc_s) + e.torque,
+            l.titanium_spring.torque(tc_s) + e.torque + stop + coil_loss,
             -tau_con,
             applied + friction,
         ];
@@ -374,6 +381,8 @@ impl<'a> Run<'a> {
             e,
             drag,
             friction,
+            stop,
+            coil_loss,
             torques,
         }
     }
@@ -438,7 +447,11 @@ impl<'a> Run<'a> {
         s.e_in += e.p_net * dt;
         s.e_heat += e.p_heat * dt;
         s.e_aero += drag * turn(WINGS);
-        s.e_loss -= friction * turn(WINGS);
+        s.e_loss -= friction * turn(WINGS) + step.coil_loss * turn(ROTOR);
+        let stop = &self.l.coil_stop;
+        s.e_stop -=
+            step.stop * turn(ROTOR) + (stop.energy(theta[ROTOR]) - stop.energy(s.theta[ROTOR]));
+        let on_stop = stop.penetration(theta[ROTOR]) > 0.0;
         // The shaft assembly's balance: what the ring gave it through the contacts and the
         // steel spring's pull on the shaft, less what it stored, was dissipated.
         let e_assembly =
@@ -458,6 +471,7 @@ impl<'a> Run<'a> {
         diag.e_ratchet_uj += absorbed;
         s.link_kinetic = m.link_kinetic_uj;
         s.beam_spring = m.spring_energy_uj;
+        s.note_stop(on_stop);
         s.note_engagement(m.loaded_beams > 0, dt);
         s.ratchet_torque = m.tip_torque_sum_unm;
         let miss = m.tip_torque_sum_unm - m.transmitted_torque_unm;
@@ -481,7 +495,7 @@ impl<'a> Run<'a> {
     /// A joint-limit step's energies (each torque's work with the step's mean speed, so each
     /// body's kinetic energy balances its torques; the limit's, its impulse times the mean
     /// slip) and the ratchet's state from the limit's impulse.
-    fn book_limit_step(&mut self, step: &StepInputs, omega: &[f64; 3]) {
+    fn book_limit_step(&mut self, step: &StepInputs, theta: &[f64; 3], omega: &[f64; 3]) {
         let scene = &self.world;
         let impulse = scene
             .ratchet
@@ -504,7 +518,14 @@ impl<'a> Run<'a> {
         s.e_in += e.p_net * dt;
         s.e_heat += e.p_heat * dt;
         s.e_aero += drag * w_mean * dt;
-        s.e_loss -= friction * w_mean * dt;
+        s.e_loss -= friction * w_mean * dt + step.coil_loss * mean(ROTOR, omega) * dt;
+        // The stop's work on the rotor (with the mean speed, as the other torques') less what
+        // its contact holds elastically is what it dissipated.
+        let stop = &self.l.coil_stop;
+        let theta_end = theta[ROTOR];
+        s.e_stop -= step.stop * mean(ROTOR, omega) * dt
+            + (stop.energy(theta_end) - stop.energy(s.theta[ROTOR]));
+        s.note_stop(stop.penetration(theta_end) > 0.0);
         // The limit's angular impulse on the shaft is −impulse (it pushes the shaft ahead of
         // the ring); its work is that times the step's mean slip speed ω_shaft − ω_ring.
         let slip = 0.5 * ((s.omega[SHAFT] - s.omega[ROTOR]) + (omega[SHAFT] - omega[ROTOR]));
@@ -536,6 +557,7 @@ impl<'a> Run<'a> {
                 engaged: b.engaged,
                 v_s: b.v_s,
                 engagements: b.engagements,
+                stop_hits: b.stop_hits,
                 ..Sample::lerp(&a, &b, u)
             });
             let ch = match &mut self.contact_run {

@@ -76,12 +76,13 @@ impl RigidSettings {
 }
 
 /// The spring modes the rigid step must resolve: (what, inertia mg·mm², spring) — the rotor on
-/// the titanium spring, and the shaft on the steel spring against the wings (reduced inertia;
-/// the mode that remains when the ratchet is free).
+/// the titanium spring, the shaft on the steel spring against the wings (reduced inertia;
+/// the mode that remains when the ratchet is free), and the rotor pressed into its stop (the
+/// stop's contact stiffness beside the titanium spring's, §II-F).
 fn spring_modes(
     l: &Laws,
     b: &BodyInertias,
-) -> [(&'static str, f64, crate::laws::TorsionSpring); 2] {
+) -> [(&'static str, f64, crate::laws::TorsionSpring); 3] {
     let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
     [
         (
@@ -90,6 +91,13 @@ fn spring_modes(
             l.titanium_spring,
         ),
         ("steel spring on the ratchet shaft", i_shaft, l.steel_spring),
+        (
+            "coil stop (structure.stop_stiffness) on the coil rotor",
+            b.izz[0],
+            crate::laws::TorsionSpring {
+                stiffness: l.titanium_spring.stiffness + l.coil_stop.stiffness,
+            },
+        ),
     ]
 }
 

@@ -23,6 +23,11 @@ pub(super) struct State {
     pub(super) e_ratchet: f64,
     pub(super) t_engaged: f64,
     pub(super) engagements: u64,
+    /// Cumulative energy the coil's stop dissipated, µJ.
+    pub(super) e_stop: f64,
+    /// Hits on the coil's stop so far, and whether the arm is on it now.
+    pub(super) stop_hits: u64,
+    pub(super) on_stop: bool,
     /// Kinetic energy of the contact ratchet's links, µJ.
     pub(super) link_kinetic: f64,
     /// Energy in the beam springs, µJ.
@@ -42,6 +47,14 @@ impl State {
             }
         }
         self.engaged = engaged;
+    }
+
+    /// Books whether the arm ended a step on the coil's stop: a new hit when it was clear.
+    pub(super) fn note_stop(&mut self, on_stop: bool) {
+        if on_stop && !self.on_stop {
+            self.stop_hits += 1;
+        }
+        self.on_stop = on_stop;
     }
 }
 
@@ -67,6 +80,8 @@ pub(super) fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
         t_engaged: s.t_engaged,
         engagements: s.engagements as f64,
         e_ratchet: s.e_ratchet,
+        e_stop: s.e_stop,
+        stop_hits: s.stop_hits as f64,
         ..Sample::default()
     });
     if s.link_kinetic != 0.0 || s.beam_spring != 0.0 {

@@ -4,7 +4,8 @@ use super::{Sample, Trace};
 use crate::units::{grams_per_watt, milligrams_force_from_mn, rev_per_s_from_rad_per_ms};
 use serde::Serialize;
 
-/// Electrical energy in = heat + aero + losses + Δkinetic + Δspring, over the steady window, µJ.
+/// Electrical energy in = heat + aero + losses + ratchet + stop + Δkinetic + Δspring, over the
+/// steady window, µJ.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Ledger {
     /// Electrical energy drawn ∫V_s·I dt.
@@ -17,11 +18,13 @@ pub struct Ledger {
     pub e_loss_uj: f64,
     /// Energy the ratchet dissipated (catches; the contact ratchet's friction and impacts).
     pub e_ratchet_uj: f64,
+    /// Energy the coil's stop dissipated (the arm's hits on the support base, §II-F).
+    pub e_stop_uj: f64,
     /// Change of kinetic energy.
     pub d_kinetic_uj: f64,
     /// Change of spring energy.
     pub d_spring_uj: f64,
-    /// in − (heat + aero + losses + ratchet + Δkinetic + Δspring).
+    /// in − (heat + aero + losses + ratchet + stop + Δkinetic + Δspring).
     pub residual_uj: f64,
     /// |residual| / in.
     pub residual_relative: f64,
@@ -118,6 +121,11 @@ pub struct Metrics {
     /// The shaft's backward travel per coil cycle, degrees: how far it swings back against the
     /// drive sense (on the steel spring, between catches) each cycle.
     pub backswing_deg_per_cycle: f64,
+    /// Mean power the coil's stop dissipated, mW (0 when the arm never reaches it).
+    pub p_stop_mw: f64,
+    /// Hits of the arm on the coil's stop per second over the window (§II-F: the robot was
+    /// tuned to have none).
+    pub stop_hits_per_s: f64,
     /// Mean lift, mN.
     pub lift_mn: f64,
     /// Mean lift, mg-force.
@@ -128,7 +136,7 @@ pub struct Metrics {
     pub spun_up: bool,
     /// Time at which the cycle-mean wing speed first reaches 95 % of the steady mean, s.
     pub t95_s: Option<f64>,
-    /// The coil passes the mechanical stop (structure.max_coil_angle_deg, §II-F).
+    /// The coil reaches its mechanical stop (structure.max_coil_angle_deg, §II-F) in the window.
     pub coil_hits_stop: bool,
     /// Whether the window is steady.
     pub steady_state: SteadyState,
@@ -340,6 +348,8 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let d_spring = last.e_spring - first.e_spring;
     let e_ratchet = last.e_ratchet - first.e_ratchet;
     let p_ratchet = e_ratchet / dt;
+    let e_stop = last.e_stop - first.e_stop;
+    let stop_hits_per_s = 1000.0 * (last.stop_hits - first.stop_hits) / dt;
     // The shaft's backward travel, per cycle.
     let back: f64 = win
         .windows(2)
@@ -349,7 +359,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     let contact = trace.contact.as_ref().map_or_else(Default::default, |c| {
         super::ContactMetrics::compute(c, s, i0.min(s.len().saturating_sub(1)))
     });
-    let residual = e_in - (e_heat + e_aero + e_loss + e_ratchet + d_kin + d_spring);
+    let residual = e_in - (e_heat + e_aero + e_loss + e_ratchet + e_stop + d_kin + d_spring);
 
     let steady_state = steady_state(trace, t_start, cycles, period);
 
@@ -361,7 +371,8 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         0.0
     };
     let spun_up = f_wing > 1.0;
-    let coil_hits_stop = theta_max.max(theta_min.abs()) > max_coil_angle_deg;
+    let theta_abs_max = theta_max.max(theta_min.abs());
+    let coil_hits_stop = theta_abs_max > max_coil_angle_deg || stop_hits_per_s > 0.0;
     let mut warnings = Vec::new();
     if t_end < period {
         warnings.push(format!(
@@ -415,9 +426,15 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     }
     if coil_hits_stop {
         warnings.push(format!(
-            "the coil swings to {:.1}°, past the {max_coil_angle_deg}° stop of §II-F \
-             (structure.max_coil_angle_deg): the real arm would hit the support base",
-            theta_max.max(theta_min.abs())
+            "the coil hits its stop: the arm knocks the support base {:.0} times a second \
+             (|θ_coil| reaches {:.1}°, {}° past structure.max_coil_angle_deg = \
+             {max_coil_angle_deg}°, §II-F), and the knocks absorb {} mW; the paper tuned k_con so \
+             that it never does (lower the drive, raise steel_spring.stiffness, or retune \
+             titanium_spring.stiffness)",
+            stop_hits_per_s,
+            theta_abs_max,
+            crate::params::fmt_sig(theta_abs_max - max_coil_angle_deg),
+            crate::params::fmt_sig(e_stop / dt)
         ));
     }
     Metrics {
@@ -450,6 +467,8 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         p_loss_mw: p_loss,
         p_ratchet_mw: p_ratchet,
         backswing_deg_per_cycle: backswing,
+        p_stop_mw: e_stop / dt,
+        stop_hits_per_s,
         lift_mn: lift,
         lift_mg: milligrams_force_from_mn(lift),
         lift_to_power_g_per_w: lift_to_power,
@@ -463,6 +482,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
             e_aero_uj: e_aero,
             e_loss_uj: e_loss,
             e_ratchet_uj: e_ratchet,
+            e_stop_uj: e_stop,
             d_kinetic_uj: d_kin,
             d_spring_uj: d_spring,
             residual_uj: residual,

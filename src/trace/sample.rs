@@ -62,6 +62,14 @@ pub struct Sample {
     /// the friction and impacts at the beam tips), µJ; 0 in the reduced model, whose massless
     /// shaft locks without loss.
     pub e_ratchet: f64,
+    /// Cumulative energy the coil's stop dissipated (the arm's hits on the support base past
+    /// `structure.max_coil_angle_deg`, §II-F), µJ; its elastic part while pressed is in
+    /// `e_spring`.
+    pub e_stop: f64,
+    /// Cumulative number of hits on the coil's stop since t = 0.
+    pub stop_hits: f64,
+    /// Torque of the coil's stop on the coil rotor, µN·m (0 while the arm is clear).
+    pub stop_torque: f64,
 }
 
 impl Sample {
@@ -73,7 +81,7 @@ impl Sample {
     /// Every channel, in field order (destructured, so a new field must be added here).
     #[inline]
     #[must_use]
-    pub fn channels(&self) -> [f64; 26] {
+    pub fn channels(&self) -> [f64; 29] {
         // Each field named once: bound by the destructuring, then listed in the array.
         macro_rules! all {
             ($($field:ident),* $(,)?) => {{
@@ -108,6 +116,9 @@ impl Sample {
             t_engaged,
             engagements,
             e_ratchet,
+            e_stop,
+            stop_hits,
+            stop_torque,
         )
     }
 
@@ -124,7 +135,7 @@ impl Sample {
 
     /// Blends two samples at fraction `u` ∈ [0, 1]: continuous channels linearly (angles are
     /// unwrapped, so this is exact for them to first order), the discrete ones (`engaged`, `v_s`,
-    /// `engagements`) taken from `a` so a blend never mixes two ratchet states.
+    /// `engagements`, `stop_hits`) taken from `a` so a blend never mixes two ratchet states.
     #[must_use]
     pub fn lerp(a: &Sample, b: &Sample, u: f64) -> Sample {
         let l = |x: f64, y: f64| x + (y - x) * u;
@@ -155,6 +166,9 @@ impl Sample {
             t_engaged: l(a.t_engaged, b.t_engaged),
             engagements: a.engagements,
             e_ratchet: l(a.e_ratchet, b.e_ratchet),
+            e_stop: l(a.e_stop, b.e_stop),
+            stop_hits: a.stop_hits,
+            stop_torque: l(a.stop_torque, b.stop_torque),
         }
     }
 }
@@ -309,6 +323,18 @@ pub const COLUMNS: &[Column] = &[
         get: |s| s.e_ratchet,
     },
     Column {
+        header: "e_stop_uj",
+        get: |s| s.e_stop,
+    },
+    Column {
+        header: "stop_hits",
+        get: |s| s.stop_hits,
+    },
+    Column {
+        header: "stop_torque_unm",
+        get: |s| s.stop_torque,
+    },
+    Column {
         header: "ring_minus_shaft_deg",
         get: |s| (s.theta_coil - s.theta_shaft) * DEG,
     },
@@ -369,12 +395,15 @@ mod tests {
             t_engaged: v,
             engagements: v,
             e_ratchet: v,
+            e_stop: v,
+            stop_hits: v,
+            stop_torque: v,
         };
         assert!(s.channels().iter().all(|&x| x == v));
         s
     }
 
-    /// Every column but the ratchet's flag and count carries a unit, and the units are the ones
+    /// Every column but the ratchet's flag and the two counts carries a unit, and the units are the ones
     /// DESIGN.md §1 names for these quantities.
     #[test]
     fn every_column_has_its_unit() {
@@ -390,6 +419,6 @@ mod tests {
             .filter(|c| c.unit().is_empty())
             .map(|c| c.header)
             .collect();
-        assert_eq!(unitless, ["engaged", "engagements"]);
+        assert_eq!(unitless, ["engaged", "engagements", "stop_hits"]);
     }
 }
