@@ -13,7 +13,11 @@ use std::fmt::Write as _;
 #[path = "src/laws/field.rs"]
 mod field;
 
-const PRESETS: [&str; 2] = ["assets/paper-robot.toml", "assets/calibrated-robot.toml"];
+const PRESETS: [&str; 3] = [
+    "assets/paper-robot.toml",
+    "assets/calibrated-robot.toml",
+    "assets/mechanism-robot.toml",
+];
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");

@@ -138,11 +138,21 @@ fn halving_the_step_moves_the_steady_numbers_little() {
     //! where the spin-up's path no longer matters): f_wing within 0.5 %, the mean tip force
     //! within 2 %, the ratchet's loss within 2 %. The peak force is not converged (it follows the
     //! contact softness and the step): the metrics say so.
+    // On the calibrated robot as these numbers were first established (500 Hz, k_coil 955, all
+    // 6 mW on the flywheel, no stop): a design whose contact ratchet settles in 2 s (the
+    // recalibrated robot's light-shaft contact ratchet is still wandering between two catch
+    // locks at 2 s, README "Why the contact ratchet is slower"); the solver is what is tested.
     let run = |step: &str| {
         let r = robot(&[
             "ratchet.kind=contact",
             "simulation.duration_s=2",
             &format!("contact.step_us={step}"),
+            "drive.frequency_hz=500",
+            "titanium_spring.stiffness=955",
+            "losses.power_mw=6",
+            "losses.coil_power_mw=0",
+            "field_fit.p_mech_mw=8.8",
+            "structure.stop_stiffness=0",
         ]);
         rigid(&r).0
     };

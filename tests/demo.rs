@@ -66,8 +66,14 @@ fn strobe_frames_sit_at_the_requested_phase() {
             &spinwing::params::CLI_ARGS,
         )
         .unwrap();
-        // 400 ms of 4 ms cycles: 100 frames (101 when the phase puts one on both ends).
-        assert!((100..=101).contains(&times.len()), "{} frames", times.len());
+        // 400 ms of coil cycles: one frame a cycle, one more when the phase puts one on both
+        // ends (at 252.5 Hz: 101 or 102).
+        let cycles = (400.0 / trace.coil_period_ms()).floor() as usize;
+        assert!(
+            (cycles..=cycles + 1).contains(&times.len()),
+            "{} frames for {cycles} cycles",
+            times.len()
+        );
         let angles: Vec<f64> = times
             .iter()
             .map(|&t| trace.at(t).theta_coil.to_degrees())

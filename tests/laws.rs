@@ -87,8 +87,9 @@ fn prescribed_kinematics_after_calibration() {
     //! §II-B: y = 1.8 mm·sin 2π·250t, ±2.75 V: after fitting the one B scale, P_mech = 8.80 mW
     //! (±0.5 %), and P_heat, P_net come out near the paper's 51 and 59.8 mW (48–52, 57–61: no
     //! B(y) gives all three together for a square drive, DESIGN.md §7); the fitted factor is the
-    //! independent check's ≈ 0.89 (±2 %: a different quadrature).
-    let r = robot();
+    //! independent check's ≈ 0.89 (±2 %: a different quadrature). The printed robot fits §II-B's
+    //! 8.8 mW (the calibrated one's target is 9.3, README "Calibration").
+    let r = Robot::load("printed", &[]).unwrap();
     let p = r.laws.prescribed;
     assert!(rel(p.p_mech, 8.80) < 0.005, "P_mech {}", p.p_mech);
     assert!((48.0..=52.0).contains(&p.p_heat), "P_heat {}", p.p_heat);
@@ -102,8 +103,13 @@ fn the_loss_torque_drains_6_mw_at_47_rev_s() {
     //! §II-B/§II-F: τ_losses drains 6 mW at 47 rev/s, so a constant torque drains 6·f/47 mW at the
     //! model's steady mean speed f. The loss power is the model's integrated loss energy over the
     //! steady window; the speed comes from the wing angle advanced. ±1e-6: the two are integrated
-    //! by different quadratures of the same step.
-    let r = robot();
+    //! by different quadratures of the same step. All 6 mW on the flywheel here (Eq. 11 as
+    //! printed; the calibrated robot puts half on the coil, checked below).
+    let r = Robot::load(
+        "calibrated",
+        &["losses.power_mw=6".into(), "losses.coil_power_mw=0".into()],
+    )
+    .unwrap();
     let m = r.metrics(&reduced(&r)).unwrap();
     let expected = 6.0 * m.f_wing_rev_s / 47.0;
     assert!(
@@ -170,4 +176,42 @@ fn the_reduced_model_obeys_the_ratchet_law() {
         }
     }
     assert!(engaged_pairs > 1000, "only {engaged_pairs} engaged samples");
+}
+
+#[test]
+fn the_coils_share_of_the_losses_drains_its_power_on_the_section_ii_b_swing() {
+    //! `losses.coil_power_mw` is viscous damping sized so that the prescribed motion of §II-B
+    //! (±1.8 mm at 250 Hz) loses exactly that power: checked here by a quadrature of c·ω² over
+    //! that motion written out in the test (independent of the law's closed form), and in a
+    //! calibrated run by the ledger's loss line: flywheel τ·ω̄ plus the coil's c·⟨ω_coil²⟩
+    //! from the trace's samples (1 % covers the trapezoidal sum at 40 samples a cycle).
+    let r = robot();
+    let c = r.laws.losses.coil_damping;
+    let amp = r.file.field_fit.y_max_mm / r.file.coil.arm_radius_mm;
+    let w = std::f64::consts::TAU * r.file.field_fit.coil_frequency_hz / 1000.0;
+    let n = 10_000;
+    let mean: f64 = (0..n)
+        .map(|i| {
+            let om = amp * w * (std::f64::consts::TAU * i as f64 / n as f64).cos();
+            c * om * om
+        })
+        .sum::<f64>()
+        / n as f64;
+    assert!(rel(mean, r.file.losses.coil_power_mw) < 1e-9, "{mean}");
+    let t = reduced(&r);
+    let m = r.metrics(&t).unwrap();
+    let s = &t.samples;
+    let i0 = s.partition_point(|x| x.t < 1000.0 * m.window_start_s);
+    let mut coil = 0.0;
+    for p in s[i0..].windows(2) {
+        let (a, b) = (p[0].omega_coil, p[1].omega_coil);
+        coil += 0.5 * c * (a * a + b * b) * (p[1].t - p[0].t);
+    }
+    let coil = coil / (s[s.len() - 1].t - s[i0].t);
+    let fly = r.file.losses.power_mw * m.f_wing_rev_s / r.file.losses.reference_speed_rev_s;
+    assert!(
+        rel(m.p_loss_mw, fly + coil) < 0.01,
+        "P_loss {} vs {fly} + {coil}",
+        m.p_loss_mw
+    );
 }

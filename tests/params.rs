@@ -1,7 +1,7 @@
 //! Robot files: both presets load, they differ only where calibration requires, and bad input is
 //! rejected with the key named.
 
-use spinwing::params::{ParamError, CALIBRATED_TOML, PRINTED_TOML};
+use spinwing::params::{ParamError, CALIBRATED_TOML, MECHANISM_TOML, PRINTED_TOML};
 use spinwing::robot::{Robot, RobotError};
 
 fn err(text: &str, set: &[&str]) -> String {
@@ -14,21 +14,41 @@ fn err(text: &str, set: &[&str]) -> String {
 
 #[test]
 fn presets_differ_only_in_the_calibrated_keys() {
-    //! The calibrated robot is the printed one with k_coil changed (and its name): nothing else.
+    //! The calibrated robot is the printed one with the CALIBRATED keys changed (and its name):
+    //! the drive's frequency, k_coil, the B(y) fit's target and the split of the losses; nothing
+    //! else. The mechanism is the calibrated one with its FITTED keys changed.
     let p = Robot::load("printed", &[]).unwrap();
     let c = Robot::load("calibrated", &[]).unwrap();
     let mut p2 = p.file.clone();
     p2.titanium_spring.stiffness = c.file.titanium_spring.stiffness;
+    p2.drive.frequency_hz = c.file.drive.frequency_hz;
+    p2.field_fit.p_mech_mw = c.file.field_fit.p_mech_mw;
+    p2.losses = c.file.losses.clone();
     p2.name = c.file.name.clone();
     assert_eq!(p2, c.file);
     assert_eq!(p.file.titanium_spring.stiffness, 1100.0);
+    assert_eq!(p.file.drive.frequency_hz, 500.0);
+    let m = Robot::load("mechanism", &[]).unwrap();
+    let mut c2 = c.file.clone();
+    c2.name = m.file.name.clone();
+    c2.titanium_spring.stiffness = m.file.titanium_spring.stiffness;
+    c2.field_fit.p_mech_mw = m.file.field_fit.p_mech_mw;
+    c2.losses = m.file.losses.clone();
+    c2.ratchet = m.file.ratchet.clone();
+    c2.rigid.shaft_inertia_mg_mm2 = m.file.rigid.shaft_inertia_mg_mm2;
+    c2.contact.substeps = m.file.contact.substeps;
+    assert_eq!(c2, m.file);
 }
 
 #[test]
 fn every_number_in_the_printed_file_cites_its_source() {
     //! Each `key = value` line carries a comment citing the paper (§, Table, Eq.) or marking the
     //! number as chosen / not in the paper.
-    for (name, text) in [("printed", PRINTED_TOML), ("calibrated", CALIBRATED_TOML)] {
+    for (name, text) in [
+        ("printed", PRINTED_TOML),
+        ("calibrated", CALIBRATED_TOML),
+        ("mechanism", MECHANISM_TOML),
+    ] {
         for line in text.lines() {
             let l = line.trim();
             if l.is_empty() || l.starts_with('#') || l.starts_with('[') || l.starts_with("name") {
@@ -42,6 +62,8 @@ fn every_number_in_the_printed_file_cites_its_source() {
                 "CHOSEN",
                 "NOT IN THE PAPER",
                 "CALIBRATED",
+                "FITTED",
+                "MECHANISM",
             ]
             .iter()
             .any(|c| comment.contains(c));

@@ -119,8 +119,10 @@ fn engaged_has_one_definition_in_metrics_and_plots() {
         .map(|s| s.1)
         .collect();
     let mean = window.iter().sum::<f64>() / window.len() as f64;
+    // 2e-6: at 252.5 Hz a coil cycle (3.9604 ms) is no whole number of 0.1 ms samples, so the
+    // per-cycle shares' edges and the window's differ by a fraction of a sample's engaged time.
     assert!(
-        (mean - m.engaged_fraction).abs() < 1e-6,
+        (mean - m.engaged_fraction).abs() < 2e-6,
         "plot {mean} vs metric {}",
         m.engaged_fraction
     );
@@ -147,10 +149,12 @@ fn the_papers_own_arithmetic_is_labelled_and_sits_beside_the_model() {
     };
     let arith = find("260 mg: lift-to-power, the paper's arithmetic");
     assert_eq!(arith["verdict"], "arithmetic");
+    // The model's row is the scaled robot simulated: a verdict of its own, never "arithmetic"
+    // (3.54 g/W for the calibrated robot: the paper's 3.6 within its rounding).
     let model = find("260 mg: lift-to-power, spinwing's model");
-    assert_ne!(model["verdict"], "match");
+    assert_ne!(model["verdict"], "arithmetic");
     assert!(
-        model["spinwing"].as_str().unwrap().starts_with("2.9"),
+        model["spinwing"].as_str().unwrap().starts_with("3.5"),
         "{model}"
     );
     // No row that is arithmetic says "match".
@@ -159,13 +163,15 @@ fn the_papers_own_arithmetic_is_labelled_and_sits_beside_the_model() {
 
 #[test]
 fn an_unsteady_run_is_flagged_and_a_steady_one_is_not() {
-    //! A toothed ratchet catching 10 times a turn wanders from cycle to cycle (±50 % ripple,
-    //! 20-cycle means far apart); the calibrated ideal clutch at 2 s is steady.
+    //! A toothed ratchet catching 10 times a turn, driven at 2.4 V, wanders from cycle to cycle
+    //! between its catch locks (at 2.75 V it locks at one 36° pitch a cycle, 25.25 rev/s, and is
+    //! steady); the calibrated ideal clutch at 2 s is steady.
     let toothed = Robot::load(
         "calibrated",
         &[
             "ratchet.kind=toothed".into(),
             "ratchet.ring_teeth=10".into(),
+            "drive.voltage_v=2.4".into(),
         ],
     )
     .unwrap();
@@ -344,6 +350,10 @@ fn calibrate_keeps_every_comment_of_its_source_and_marks_the_fitted_line() {
             "calibrate",
             "--robot",
             "printed",
+            // The paper's model without the coil's stop (Eq. 10): with it, 6 mW on the
+            // flywheel caps the speed below 47 rev/s (README "Calibration").
+            "--set",
+            "structure.stop_stiffness=0",
             "--fit",
             "titanium_spring.stiffness=900:1100",
             "--target",

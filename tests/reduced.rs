@@ -17,24 +17,26 @@ fn run(robot: &str, set: &[&str]) -> Metrics {
 
 #[test]
 fn calibrated_robot_reproduces_section_ii_f() {
-    //! 2 s from θ_coil(0) = 0.1°: coil locked at the drive (±0.05 Hz); f_wing 47.3 ± 0.5 rev/s;
-    //! ripple ±1.5–2.5 %; engaged 0.50–0.70 of a cycle; θ_coil,max 25–33° with |θ_min| larger by
-    //! 1–5° (the paper's asymmetry, §II-F); lift ≥ 1.35 mN (§III); 2.2–2.8 g/W; the ledger
-    //! closes within 0.1 % over the steady window (the integrator's error, nothing physical).
+    //! 2 s from θ_coil(0) = 0.1° at §III's 505 Hz drive: coil locked at the drive (±0.05 Hz);
+    //! f_wing 47 ± 1 rev/s (§III); ripple ±1.0–2.5 % (the paper's ±2 %: with half the losses on
+    //! the coil the free wheel slows less, ±1.3 %); engaged 0.50–0.70 of a cycle; θ_coil,max
+    //! 26 ± 1.5° (§III) with |θ_min| larger by 1–5° (the paper's asymmetry, §II-F) and the coil
+    //! never on its 30° stop; lift ≥ 1.35 mN (§III); 2.2–2.8 g/W; the ledger closes within
+    //! 0.1 % over the steady window (the integrator's error, nothing physical).
     let m = run("calibrated", &[]);
     assert!(
-        (m.coil_frequency_hz - 250.0).abs() < 0.05,
+        (m.coil_frequency_hz - 252.5).abs() < 0.05,
         "f_coil {}",
         m.coil_frequency_hz
     );
     assert!(m.phase_locked, "phase spread {}", m.coil_phase_spread_deg);
     assert!(
-        (m.f_wing_rev_s - 47.3).abs() < 0.5,
+        (m.f_wing_rev_s - 47.0).abs() < 1.0,
         "f_wing {}",
         m.f_wing_rev_s
     );
     assert!(
-        (1.5..=2.5).contains(&m.ripple_pct),
+        (1.0..=2.5).contains(&m.ripple_pct),
         "ripple {}",
         m.ripple_pct
     );
@@ -44,9 +46,15 @@ fn calibrated_robot_reproduces_section_ii_f() {
         m.engaged_fraction
     );
     assert!(
-        (25.0..=33.0).contains(&m.theta_coil_max_deg),
+        (24.5..=27.5).contains(&m.theta_coil_max_deg),
         "θ_max {}",
         m.theta_coil_max_deg
+    );
+    assert!(!m.coil_hits_stop && m.stop_hits_per_s == 0.0);
+    assert!(
+        m.theta_coil_min_deg > -30.0,
+        "θ_min {}",
+        m.theta_coil_min_deg
     );
     let asym = m.theta_coil_min_deg.abs() - m.theta_coil_max_deg;
     assert!((1.0..=5.0).contains(&asym), "asymmetry {asym}");
@@ -87,8 +95,12 @@ fn printed_robot_does_not_spin_up() {
         m.coil_frequency_hz
     );
     assert!(m.t95_s.is_none());
-    // Driving at the loaded resonance instead spins it up (DESIGN.md §7: ≈ 267 Hz with 1100).
-    let m = run("printed", &["drive.frequency_hz=534"]);
+    // Driving at the loaded resonance instead spins it up (DESIGN.md §7: ≈ 267 Hz with 1100) —
+    // the paper's model, without the coil's stop (Eq. 10): its coil swings to ≈ 33°.
+    let m = run(
+        "printed",
+        &["drive.frequency_hz=534", "structure.stop_stiffness=0"],
+    );
     assert!(
         m.spun_up && (m.f_wing_rev_s - 47.3).abs() < 1.0,
         "f_wing at 267 Hz {}",

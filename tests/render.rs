@@ -1049,8 +1049,9 @@ fn blurred_contact_frames_move_their_beams() {
         "calibrated",
         &[
             "ratchet.kind=contact".into(),
-            "contact.start_s=0.03".into(),
-            "simulation.duration_s=0.04".into(),
+            // Late enough in the spin-up that the wings move far within the exposure.
+            "contact.start_s=0.3".into(),
+            "simulation.duration_s=0.31".into(),
         ],
     )
     .expect("loads");
@@ -1066,7 +1067,7 @@ fn blurred_contact_frames_move_their_beams() {
         },
     )
     .expect("a renderer");
-    let (t, e) = (35.0, 8.0);
+    let (t, e) = (305.0, 8.0);
     let poses = r.shutter().poses(&trace, t, e);
     assert!(poses.len() >= 3, "{} sub-frames", poses.len());
     let deflection = |p: &spinwing::render::Pose| {

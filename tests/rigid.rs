@@ -158,7 +158,15 @@ fn rigid_free_coil_keeps_period_and_amplitude() {
     //! oscillator: period 2π√(I_coil/k_coil) within 0.1 %, amplitude kept within 0.1 % over 1000
     //! cycles (user-torque springs with one solver iteration are symplectic Euler, DESIGN §7).
     // The shaft from its shape: its slow steel-spring mode allows the 10 µs step.
-    let robot = Robot::load("calibrated", &["rigid.shaft_inertia_mg_mm2=-1".into()]).unwrap();
+    // Without the coil's share of the losses (a damper) the free coil keeps its energy.
+    let robot = Robot::load(
+        "calibrated",
+        &[
+            "rigid.shaft_inertia_mg_mm2=-1".into(),
+            "losses.coil_power_mw=0".into(),
+        ],
+    )
+    .unwrap();
     let l = &robot.laws;
     let period = l.titanium_spring.period(l.i_coil);
     let set = RigidSettings {
@@ -208,15 +216,15 @@ fn rigid_matches_reduced_on_the_calibrated_robot() {
 
 #[test]
 fn rigid_matches_reduced_at_a_second_design_point() {
-    //! Away from the preset — a lower drive (2.5 V) and a stiffer titanium spring than the
-    //! calibrated one (930 vs 955 µN·m/rad): the wings still spin up (to ≈ 32 rev/s, a different
-    //! regime: shorter stroke, longer engagement) and the two models still agree as tightly.
-    let p = pair(&["drive.voltage_v=2.5", "titanium_spring.stiffness=930"]);
+    //! Away from the preset — a lower drive (2.4 V) and a softer titanium spring than the
+    //! calibrated one (990 vs 995 µN·m/rad): the wings spin up to ≈ 43 rev/s on a 4° shorter
+    //! stroke, and the two models still agree as tightly.
+    let p = pair(&["drive.voltage_v=2.4", "titanium_spring.stiffness=990"]);
     assert!(
         p.rigid.spun_up && p.rigid.f_wing_rev_s > 25.0,
         "it spins up"
     );
-    assert_agrees(&p, "2.5 V, k_coil 930");
+    assert_agrees(&p, "2.4 V, k_coil 990");
 }
 
 #[test]
@@ -226,8 +234,9 @@ fn rigid_table_iii_shaft_is_slower() {
     //! ≫ 250 Hz for the spring to act quasi-statically. At each release the shaft leaves the ring
     //! at the ring's speed (≈ 1 rad/ms slower than the wings) and rings with ≈ Δω·√(I/k) ≈ 12° of
     //! swing: the ring then catches it early, on its backswing, and the steel spring's stroke and
-    //! the wing's share of each cycle's work shrink. Measured: f_wing ≈ 20 % below the reduced
-    //! model (38 vs 47.3 rev/s), the coil's stroke ≈ 8° shorter.
+    //! the wing's share of each cycle's work shrink. Measured: f_wing ≈ 9 % below the reduced
+    //! model (43.4 vs 47.6 rev/s; 20 % with the earlier calibration's 6 mW on the flywheel), the
+    //! coil's stroke ≈ 2° shorter.
     // Its slow steel-spring mode allows the 10 µs step.
     let robot = Robot::load(
         "calibrated",
@@ -257,9 +266,9 @@ fn rigid_table_iii_shaft_is_slower() {
         m.theta_coil_max_deg,
         reduced.theta_coil_max_deg
     );
-    // The measured 20 % with room either side: the claim is "markedly slower, still spinning".
-    assert!(drop > 0.1 && drop < 0.3, "drop {drop}");
-    assert!(m.theta_coil_max_deg < reduced.theta_coil_max_deg - 4.0);
+    // The measured 9 % with room either side: the claim is "markedly slower, still spinning".
+    assert!(drop > 0.05 && drop < 0.3, "drop {drop}");
+    assert!(m.theta_coil_max_deg < reduced.theta_coil_max_deg - 1.0);
 }
 
 #[test]
@@ -379,21 +388,25 @@ fn rigid_rejects_bad_input_before_running() {
     assert!(spinwing::InputError::is_input_error(&e));
 
     // The titanium spring limits the step too (shaft from its shape on a soft steel spring: the
-    // steel mode is slow).
-    let robot = Robot::load(
-        "calibrated",
-        &[
+    // steel mode is slow; without the coil's stop, whose contact mode is faster still).
+    let slow = |more: &[&str]| {
+        let mut o: Vec<String> = vec![
             "rigid.shaft_inertia_mg_mm2=-1".into(),
             "steel_spring.stiffness=1".into(),
             "simulation.rigid_step_us=500".into(),
-        ],
-    )
-    .unwrap();
-    let text = robot
-        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
-        .unwrap_err()
-        .to_string();
+        ];
+        o.extend(more.iter().map(|s| s.to_string()));
+        let robot = Robot::load("calibrated", &o).unwrap();
+        robot
+            .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+            .unwrap_err()
+            .to_string()
+    };
+    let text = slow(&["structure.stop_stiffness=0"]);
     assert!(text.contains("titanium spring"), "{text}");
+    // With the stop, its 5 kHz contact mode on the rotor is the one to resolve.
+    let text = slow(&[]);
+    assert!(text.contains("structure.stop_stiffness"), "{text}");
 
     let e = Robot::load(
         "calibrated",
@@ -407,11 +420,13 @@ fn rigid_rejects_bad_input_before_running() {
 #[test]
 fn both_models_stop_alike_when_the_coil_leaves_the_field_table() {
     //! A B(y) table that ends at 2 mm (28.6° on the 4 mm arm) is passed by the calibrated coil
-    //! (θ_min ≈ −33°): both models stop with the one shared error, naming the key, exit code 2.
+    //! driven at 3.5 V (it swings to its 30° stop): both models stop with the one shared error,
+    //! naming the key, exit code 2.
     let robot = Robot::load(
         "calibrated",
         &[
             "field_fit.table_half_range_mm=2.0".into(),
+            "drive.voltage_v=3.5".into(),
             "simulation.duration_s=0.6".into(),
         ],
     )
@@ -441,9 +456,56 @@ fn both_models_stop_alike_when_the_coil_leaves_the_field_table() {
     else {
         panic!("both must be CoilOutOfRange: {reduced:?} / {rigid:?}");
     };
-    // The same swing trips both, within a step or two of the rigid model.
+    // The same growing swing trips both, in the same or the next coil cycle: the swing grows by
+    // a small fraction of a degree a cycle as it nears the table's end, so the models' 0.1 %
+    // difference can move the crossing by one cycle.
     assert!(a.angle_deg.abs() > 28.6 && b.angle_deg.abs() > 28.6);
-    assert!((a.t_ms - b.t_ms).abs() < 1.0, "{} vs {} ms", a.t_ms, b.t_ms);
+    let period = 2000.0 / robot.file.drive.frequency_hz;
+    assert!(
+        (a.t_ms - b.t_ms).abs() < 1.5 * period,
+        "{} vs {} ms",
+        a.t_ms,
+        b.t_ms
+    );
     assert!(spinwing::InputError::is_input_error(&reduced));
     assert!(spinwing::InputError::is_input_error(&rigid));
+}
+
+#[test]
+fn a_toothed_ratchet_locks_the_wings_to_whole_catch_pitches_per_coil_cycle() {
+    //! The mechanism's speed is quantised (issue "The contact ratchet is the robot the paper
+    //! measured", README "Why the contact ratchet is slower"): a ratchet that can catch only
+    //! every p = 2π/lcm(beams, teeth) lets each coil stroke advance the shaft by a whole number n
+    //! of catch pitches, so where the coil's stroke and the flywheel's load allow, the wings
+    //! lock to f_wing = n·p·f_coil/2π exactly, whatever the loads in detail. Here 10 beams on 20
+    //! teeth (p = 18°) on Table III's shaft, driven as §III did at 505 Hz: the predicted lock
+    //! n = 3 is 37.875 rev/s — 20 % below the ideal clutch's 47, which no lock of this pitch can
+    //! give (n = 4 would be 50.5).
+    let o: Vec<String> = [
+        "ratchet.kind=toothed",
+        "rigid.shaft_inertia_mg_mm2=-1",
+        "simulation.rigid_step_us=5",
+        "drive.frequency_hz=505",
+        "titanium_spring.stiffness=1000",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let robot = Robot::load("calibrated", &o).unwrap();
+    let t = robot
+        .simulate(spinwing::trace::ModelKind::Rigid, &mut |_| {})
+        .unwrap();
+    let m = metrics(&robot, &t);
+    let pitch_deg = 360.0 / f64::from(robot.geometry.catches_per_turn());
+    assert_eq!(pitch_deg, 18.0);
+    let f_coil = 0.5 * robot.file.drive.frequency_hz;
+    let lock = 3.0 * pitch_deg / 360.0 * f_coil;
+    // A lock holds the mean speed to the cycle: 2e-4 covers the window's edges (100 cycles,
+    // one 0.1 ms sample of 4 ms at each end, sampled angles).
+    assert!(
+        (m.f_wing_rev_s - lock).abs() < 2e-4 * lock,
+        "f_wing {} against the lock {lock}",
+        m.f_wing_rev_s
+    );
+    assert!(m.steady_state.steady);
 }

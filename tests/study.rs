@@ -162,11 +162,22 @@ fn calibrate_recovers_a_known_parameter() {
 
 #[test]
 fn calibrating_the_printed_robot_to_the_measurements_lands_near_the_shipped_one() {
-    //! From the robot as printed (wings do not turn) and the paper's f_wing ≈ 47 rev/s (§III),
-    //! fitting k_coil lands within 1 % of the shipped calibrated value (955). The response has two
-    //! roots either side of the resonance peak (≈ 954 and ≈ 957): both are within 1 %.
-    let printed = Robot::load("printed", &[]).unwrap();
-    let targets = vec![Target::parse("f_wing_rev_s=47").unwrap()];
+    //! From the robot as printed (wings do not turn) with the calibrated robot's other
+    //! CALIBRATED keys (§III's 505 Hz drive, the loss split, the B(y) target) and f_wing ≈ 47.5
+    //! rev/s, fitting k_coil alone lands within 1 % of the shipped calibrated value (995). The
+    //! response has two roots either side of the resonance peak (≈ 987 and ≈ 995): both are
+    //! within 1 %.
+    let printed = Robot::load(
+        "printed",
+        &[
+            "drive.frequency_hz=505".into(),
+            "losses.power_mw=3".into(),
+            "losses.coil_power_mw=3".into(),
+            "field_fit.p_mech_mw=9.3".into(),
+        ],
+    )
+    .unwrap();
+    let targets = vec![Target::parse("f_wing_rev_s=47.5").unwrap()];
     let params = vec![FitParam::parse("titanium_spring.stiffness=900:1100").unwrap()];
     let fit = calibrate(&printed, &params, &targets, &quiet, 21, &|| {}).unwrap();
     let shipped = Robot::load("calibrated", &[])
@@ -180,7 +191,7 @@ fn calibrating_the_printed_robot_to_the_measurements_lands_near_the_shipped_one(
         "fitted {k} vs shipped {shipped}"
     );
     assert!(
-        (fit.residuals[0].2 - 47.0).abs() < 0.05,
+        (fit.residuals[0].2 - 47.5).abs() < 0.05,
         "f_wing {}",
         fit.residuals[0].2
     );

@@ -275,6 +275,38 @@ pub struct BaseGeometry {
     pub post_angle: f64,
     /// Radius of the holder's rod and post, mm.
     pub holder_radius: f64,
+    /// The coil's stop (§II-F): posts standing on the base, one either side of each arm, placed
+    /// so that an arm's side meets one when the rotor has turned ±`structure.max_coil_angle_deg`.
+    pub stop: StopGeometry,
+}
+
+/// The posts the arms meet at the coil's stop angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopGeometry {
+    /// Whether the robot has a stop (`structure.stop_stiffness` > 0); without one no post is
+    /// drawn.
+    pub present: bool,
+    /// The stop angle θ_stop, rad.
+    pub angle: f64,
+    /// Radius of each post, mm.
+    pub post_radius: f64,
+    /// Distance of the posts' axes from the spin axis, mm (the arms' middle).
+    pub radius: f64,
+    /// Polar angle of the posts' axes: the +θ post of the arm at 0 (the others at −, and at
+    /// π ±), rad.
+    pub post_angle: f64,
+    /// Heights of the posts: from the base's top to the arms' top.
+    pub span: Span,
+}
+
+impl StopGeometry {
+    /// The four posts' polar angles, rad: the +θ and −θ posts of the arm at 0, then of the arm
+    /// at π.
+    #[must_use]
+    pub fn post_angles(&self) -> [f64; 4] {
+        let a = self.post_angle;
+        [a, -a, std::f64::consts::PI + a, std::f64::consts::PI - a]
+    }
 }
 
 /// The revolute joints (§II-E): carbon-fibre rods in Kapton tubes.

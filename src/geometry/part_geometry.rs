@@ -18,7 +18,7 @@ use glam::{DVec2, DVec3};
 
 pub use super::dimensions::{
     ArmGeometry, BaseGeometry, BeamGeometry, CoilGeometry, HubGeometry, JointGeometry,
-    RingGeometry, ShaftGeometry, Span, SpringGeometry, WingGeometry,
+    RingGeometry, ShaftGeometry, Span, SpringGeometry, StopGeometry, WingGeometry,
 };
 pub use super::ratchet_profile::RatchetProfile;
 use crate::params::RobotFile;
@@ -148,6 +148,9 @@ impl PartGeometry {
         let tip_angle = (beam_length * lean.sin()).atan2(shaft_radius + beam_length * c);
         profile.phase = tip_angle - seat_angle;
 
+        // The arms reach from inside the ring's rim into the coils' windings.
+        let arm_inner = ring_radius - 0.1;
+        let arm_outer = f.coil.arm_radius_mm - 0.5 * f.coil.outer_diameter_mm + 0.1;
         let a = &f.aero;
         let hub_radius = 0.5 * g.wing_hub_diameter_mm;
         let rod_radius = 0.5 * g.cf_rod_diameter_mm;
@@ -161,6 +164,26 @@ impl PartGeometry {
                 magnet_length: f.magnet.height_mm,
                 post_angle: g.magnet_post_angle_deg.to_radians(),
                 holder_radius: 0.5 * g.magnet_holder_diameter_mm,
+                stop: {
+                    // An arm (half width w/2 about its centre line) touches a post of radius ρ
+                    // whose axis sits at radius r_p and polar angle φ when
+                    // r_p·sin(φ − θ) = w/2 + ρ: at θ = θ_stop for φ below.
+                    let angle = f.structure.max_coil_angle_deg.to_radians();
+                    let post_radius = 0.5 * g.stop_post_diameter_mm;
+                    let radius = 0.5 * (arm_inner + arm_outer);
+                    let reach = ((0.5 * g.arm_width_mm + post_radius) / radius).min(1.0);
+                    StopGeometry {
+                        present: f.structure.stop_stiffness > 0.0,
+                        angle,
+                        post_radius,
+                        radius,
+                        post_angle: angle + reach.asin(),
+                        span: Span {
+                            low: base_span.high,
+                            high: ring_middle + 0.5 * g.arm_thickness_mm,
+                        },
+                    }
+                },
             },
             joints: JointGeometry {
                 rod_radius,
@@ -187,8 +210,8 @@ impl PartGeometry {
                 angles: [0.0, PI],
             },
             arms: ArmGeometry {
-                r_inner: ring_radius - 0.1,
-                r_outer: f.coil.arm_radius_mm - 0.5 * f.coil.outer_diameter_mm + 0.1,
+                r_inner: arm_inner,
+                r_outer: arm_outer,
                 width: g.arm_width_mm,
                 thickness: g.arm_thickness_mm,
                 center: ring_middle,
@@ -362,6 +385,55 @@ mod tests {
             assert!(p.signed_distance(at * (r + 0.01)) < 0.0);
             assert!(p.signed_distance(at * r).abs() < 1e-9);
         }
+    }
+
+    /// The stop's posts are placed so that parry finds the arm's collider touching the first
+    /// post exactly at the stop angle (clear 0.2° before it, overlapping 0.2° past it), for
+    /// either arm and either sense; and clear of the ring, coil and titanium spring.
+    #[test]
+    fn the_arms_meet_the_stop_posts_at_the_stop_angle() {
+        use glam::DQuat;
+        use parry3d_f64::math::Pose;
+        use parry3d_f64::query;
+        use parry3d_f64::shape::{Cuboid, Cylinder};
+        let g = geometry();
+        let (a, st) = (&g.arms, &g.base.stop);
+        assert!((st.angle - 30f64.to_radians()).abs() < 1e-12);
+        let arm = Cuboid::new(DVec3::new(
+            0.5 * (a.r_outer - a.r_inner),
+            0.5 * a.width,
+            0.5 * a.thickness,
+        ));
+        let post = Cylinder::new(0.5 * st.span.length(), st.post_radius);
+        // Parry's cylinder stands along y: turned onto z, at its polar angle.
+        let post_at = |phi: f64| {
+            let c = PartGeometry::point(st.radius, phi, st.span.middle());
+            Pose::from_parts(c, DQuat::from_rotation_x(0.5 * PI))
+        };
+        let arm_at = |arm_angle: f64, theta: f64| {
+            let turn = DQuat::from_rotation_z(arm_angle + theta);
+            let c = PartGeometry::point(0.5 * (a.r_inner + a.r_outer), arm_angle + theta, a.center);
+            Pose::from_parts(c, turn)
+        };
+        let posts = st.post_angles();
+        for (arm_angle, plus, minus) in [(0.0, posts[0], posts[1]), (PI, posts[2], posts[3])] {
+            for (sign, phi) in [(1.0, plus), (-1.0, minus)] {
+                let gap = |deg: f64| {
+                    let th = sign * (st.angle + deg.to_radians());
+                    query::contact(&arm_at(arm_angle, th), &arm, &post_at(phi), &post, 1.0)
+                        .unwrap()
+                        .map_or(f64::INFINITY, |c| c.dist)
+                };
+                assert!(gap(-0.2) > 1e-4, "{arm_angle} {sign}: {}", gap(-0.2));
+                // 1 nm: parry's contact of a support-mapped cylinder is iterative.
+                assert!(gap(0.0).abs() < 1e-6, "{arm_angle} {sign}: {}", gap(0.0));
+                assert!(gap(0.2) < -1e-4, "{arm_angle} {sign}: {}", gap(0.2));
+            }
+        }
+        // Clear of what turns inside and outside them.
+        assert!(st.radius - st.post_radius > g.ring.outer_radius);
+        assert!(st.radius + st.post_radius < g.coil.arc_radius - g.coil.outer_radius);
+        assert!(st.span.low >= g.base.span.high);
     }
 
     #[test]

@@ -27,7 +27,7 @@ mod tests {
 
     #[test]
     fn presets_take_their_build_time_tables() {
-        for preset in ["printed", "calibrated"] {
+        for preset in ["printed", "calibrated", "mechanism"] {
             let (origin, text) = read_robot(preset).expect("the preset reads");
             let file = RobotFile::from_toml(&origin, &text, &[]).expect("the preset loads");
             let g = super::super::winding_geometry(&file);

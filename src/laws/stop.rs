@@ -7,7 +7,8 @@
 //! (clamped at 0, so the arm leaves the base freely). The damping follows from a coefficient of
 //! restitution e through the linear spring–damper's closed form, ζ = −ln e / √(π² + ln² e),
 //! c = 2ζ·√(k·I_coil): a hit that stays on the linear branch rebounds at e times its approach
-//! speed (the clamp makes the real rebound slightly faster; tested). Neither number is in the
+//! speed (the clamp makes the real rebound slightly faster, by up to 0.14 of the approach
+//! speed at e = 0; tested). Neither number is in the
 //! paper: both are `[structure]` keys marked CHOSEN with their reasons.
 
 /// The stop's law: where it is, how stiff, how lossy.
@@ -33,6 +34,14 @@ impl CoilStop {
         }
     }
 
+    /// Whether the robot has a stop at all (`structure.stop_stiffness` > 0; the paper's Eq. 10
+    /// has none).
+    #[inline]
+    #[must_use]
+    pub fn is_present(&self) -> bool {
+        self.stiffness > 0.0
+    }
+
     /// Computes the penetration |θ| − θ_stop past the stop, rad (≤ 0 while clear).
     #[inline]
     #[must_use]
@@ -46,7 +55,7 @@ impl CoilStop {
     #[must_use]
     pub fn torque(&self, theta: f64, omega: f64) -> f64 {
         let d = self.penetration(theta);
-        if d <= 0.0 {
+        if d <= 0.0 || !self.is_present() {
             return 0.0;
         }
         let s = theta.signum();
@@ -58,7 +67,7 @@ impl CoilStop {
     #[must_use]
     pub fn energy(&self, theta: f64) -> f64 {
         let d = self.penetration(theta);
-        if d <= 0.0 {
+        if d <= 0.0 || !self.is_present() {
             0.0
         } else {
             0.5 * self.stiffness * d * d
@@ -72,7 +81,7 @@ impl CoilStop {
     #[must_use]
     pub fn dissipation(&self, theta: f64, omega: f64) -> f64 {
         let d = self.penetration(theta);
-        if d <= 0.0 {
+        if d <= 0.0 || !self.is_present() {
             return 0.0;
         }
         let d_rate = theta.signum() * omega;
@@ -133,10 +142,10 @@ mod tests {
                 }
             }
             // The clamp lets the arm leave before d = 0, so the rebound is a little faster than
-            // e (by up to ≈ 0.1 at e = 0.3 for a linear contact); at e = 0 nothing comes back
-            // but the unloading spring's last push.
+            // e: by up to e⁻² ≈ 0.135 at e = 0 (critical damping: the force reaches 0 while the
+            // arm is still in, and it leaves with what it has then).
             let back = -w;
-            assert!(back >= e - 0.02 && back <= e + 0.12, "e {e}: back {back}");
+            assert!(back >= e - 0.02 && back <= e + 0.14, "e {e}: back {back}");
             let ke_lost = 0.5 * inertia * (1.0 - w * w);
             assert!(
                 (lost - ke_lost).abs() < 1e-3 * ke_lost.max(1.0),

@@ -332,7 +332,7 @@ pub struct StructureParams {
     /// Coil angle at which the arm hits the support base, degrees (§II-F: 30), in (0, 90).
     pub max_coil_angle_deg: f64,
     /// Stiffness of the arm's contact with the support base past `max_coil_angle_deg`,
-    /// µN·m/rad (chosen; > 0).
+    /// µN·m/rad (chosen; ≥ 0, 0 = no stop, as the paper's Eq. 10 has none).
     pub stop_stiffness: f64,
     /// Coefficient of restitution of a hit on the stop, in [0, 1] (chosen).
     pub stop_restitution: f64,
@@ -512,6 +512,10 @@ pub struct GeometryParams {
     /// Radius where each wing plate begins, mm; a spar joins it to the hub (not in the paper:
     /// chosen 2.6 so the pitched plate clears the steel spring; the tip stays at R).
     pub wing_root_radius_mm: f64,
+    /// Diameter of the posts on the support base that the arms meet at
+    /// ±`structure.max_coil_angle_deg` (the coil's stop, §II-F), mm (not in the paper: chosen
+    /// 0.2).
+    pub stop_post_diameter_mm: f64,
 }
 
 impl Default for GeometryParams {
@@ -534,6 +538,7 @@ impl Default for GeometryParams {
             wing_hub_diameter_mm: 3.0,
             wing_hub_height_mm: 0.4,
             wing_root_radius_mm: 2.6,
+            stop_post_diameter_mm: 0.2,
         }
     }
 }

@@ -14,8 +14,16 @@ pub const CALIBRATED_TOML: &str = include_str!("../../assets/calibrated-robot.to
 /// The largest robot file [`read_robot`] reads, bytes (chosen: 1 MiB; the presets are 12 KiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
+/// The calibrated robot with its ratchet resolved as the mechanism, on Table III's shaft
+/// (`assets/mechanism-robot.toml`; rigid model).
+pub const MECHANISM_TOML: &str = include_str!("../../assets/mechanism-robot.toml");
+
 /// The preset names [`read_robot`] accepts besides a file path, with their embedded text.
-pub const PRESETS: [(&str, &str); 2] = [("printed", PRINTED_TOML), ("calibrated", CALIBRATED_TOML)];
+pub const PRESETS: [(&str, &str); 3] = [
+    ("printed", PRINTED_TOML),
+    ("calibrated", CALIBRATED_TOML),
+    ("mechanism", MECHANISM_TOML),
+];
 
 /// Keys of earlier robot files that are gone, each with what replaced it: a file (or a `--set`)
 /// that still uses one gets this instead of a bare "unknown field".

@@ -228,7 +228,7 @@ fn run(f: &RobotFile) -> Checker {
         0.0,
         90.0,
     );
-    c.positive("structure.stop_stiffness", s.stop_stiffness);
+    c.non_negative("structure.stop_stiffness", s.stop_stiffness);
     c.require(
         (0.0..=1.0).contains(&s.stop_restitution),
         "structure.stop_restitution",
@@ -502,6 +502,7 @@ fn check_geometry(c: &mut Checker, f: &RobotFile) {
         ("geometry.wing_hub_diameter_mm", g.wing_hub_diameter_mm),
         ("geometry.wing_hub_height_mm", g.wing_hub_height_mm),
         ("geometry.wing_root_radius_mm", g.wing_root_radius_mm),
+        ("geometry.stop_post_diameter_mm", g.stop_post_diameter_mm),
     ];
     for (key, v) in lengths {
         c.positive(key, v);

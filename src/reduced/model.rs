@@ -209,7 +209,7 @@ fn event_value(l: &Laws, mode: Mode, ev: Event, y: &[f64; N]) -> f64 {
     }
 }
 
-fn active_events(mode: Mode) -> ([Event; 4], usize) {
+fn active_events(l: &Laws, mode: Mode) -> ([Event; 4], usize) {
     let mut ev = [Event::Engage; 4];
     let mut n = 0;
     match mode.ratchet {
@@ -231,7 +231,9 @@ fn active_events(mode: Mode) -> ([Event; 4], usize) {
         ev[n] = Event::Stick;
         n += 1;
     }
-    if mode.stop == 0.0 {
+    if !l.coil_stop.is_present() {
+        // No stop (the paper's Eq. 10): nothing to locate.
+    } else if mode.stop == 0.0 {
         ev[n] = Event::StopPlus;
         ev[n + 1] = Event::StopMinus;
         n += 2;
@@ -384,7 +386,7 @@ fn run(
             continue;
         }
         // Earliest event inside the accepted step.
-        let (events, n_ev) = active_events(mode);
+        let (events, n_ev) = active_events(l, mode);
         // (where, which, the step to there when it has already been taken).
         let mut first: Option<(f64, Event, Option<dopri::Step<N>>)> = None;
         for &ev in &events[..n_ev] {

@@ -128,3 +128,6 @@ impl Frame {
 pub const ENGAGED_TINT: [f32; 3] = [0.02, 0.80, 0.08];
 /// The tint of a free ratchet (linear RGB).
 pub const FREE_TINT: [f32; 3] = [0.85, 0.10, 0.03];
+/// The support base's tint while the coil's arm is on its stop (§II-F), with the engagement
+/// overlay.
+pub const STOP_TINT: [f32; 3] = [1.0, 0.55, 0.0];

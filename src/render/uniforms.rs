@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3, Vec4};
 use super::background::Background;
 use super::camera::explode_offset;
 use super::canvas;
-use super::frame::{Frame, ENGAGED_TINT, FREE_TINT};
+use super::frame::{Frame, ENGAGED_TINT, FREE_TINT, STOP_TINT};
 use super::renderer::{Renderer, SHADOW_MAP_SIZE};
 use super::stage;
 use crate::geometry::{Body, Material, Part};
@@ -124,6 +124,10 @@ impl Renderer {
                 // The beams keep some amber so they stand out against the ring.
                 let a = if part == Part::Ring { 0.85 } else { 0.45 };
                 tint = [c[0], c[1], c[2], a];
+            }
+            if o.engagement && part == Part::SupportBase && s.stop_torque != 0.0 {
+                // The arm on its stop (§II-F): the base it knocks lights up.
+                tint = [STOP_TINT[0], STOP_TINT[1], STOP_TINT[2], 0.9];
             }
             if o.spring && part == Part::SteelSpring {
                 let share = (s.theta_con.to_degrees() as f32 / self.max_steel_deg.max(1e-3)).abs();

@@ -451,7 +451,7 @@ impl<'a> Run<'a> {
         let stop = &self.l.coil_stop;
         s.e_stop -=
             step.stop * turn(ROTOR) + (stop.energy(theta[ROTOR]) - stop.energy(s.theta[ROTOR]));
-        let on_stop = stop.penetration(theta[ROTOR]) > 0.0;
+        let on_stop = stop.is_present() && stop.penetration(theta[ROTOR]) > 0.0;
         // The shaft assembly's balance: what the ring gave it through the contacts and the
         // steel spring's pull on the shaft, less what it stored, was dissipated.
         let e_assembly =
@@ -525,7 +525,7 @@ impl<'a> Run<'a> {
         let theta_end = theta[ROTOR];
         s.e_stop -= step.stop * mean(ROTOR, omega) * dt
             + (stop.energy(theta_end) - stop.energy(s.theta[ROTOR]));
-        s.note_stop(stop.penetration(theta_end) > 0.0);
+        s.note_stop(stop.is_present() && stop.penetration(theta_end) > 0.0);
         // The limit's angular impulse on the shaft is −impulse (it pushes the shaft ahead of
         // the ring); its work is that times the step's mean slip speed ω_shaft − ω_ring.
         let slip = 0.5 * ((s.omega[SHAFT] - s.omega[ROTOR]) + (omega[SHAFT] - omega[ROTOR]));

@@ -82,9 +82,9 @@ impl RigidSettings {
 fn spring_modes(
     l: &Laws,
     b: &BodyInertias,
-) -> [(&'static str, f64, crate::laws::TorsionSpring); 3] {
+) -> Vec<(&'static str, f64, crate::laws::TorsionSpring)> {
     let i_shaft = b.izz[1] * b.izz[2] / (b.izz[1] + b.izz[2]);
-    [
+    let mut modes = vec![
         (
             "titanium spring on the coil rotor",
             b.izz[0],
@@ -98,7 +98,11 @@ fn spring_modes(
                 stiffness: l.titanium_spring.stiffness + l.coil_stop.stiffness,
             },
         ),
-    ]
+    ];
+    if !l.coil_stop.is_present() {
+        modes.pop();
+    }
+    modes
 }
 
 /// The step `simulation.rigid_step_us = "auto"` takes, ms: the fastest spring mode's period

@@ -133,6 +133,7 @@ pub fn scale_robot(
         &mut g.wing_hub_diameter_mm,
         &mut g.wing_hub_height_mm,
         &mut g.wing_root_radius_mm,
+        &mut g.stop_post_diameter_mm,
     ] {
         *len *= s;
     }

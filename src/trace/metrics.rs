@@ -1,4 +1,7 @@
 //! Steady-state metrics of a trace over a window of whole coil cycles, and the energy ledger.
+//!
+//! Long file: the metrics and their warnings are one pass over the same window (each warning
+//! reads the numbers computed beside it), with the ledger that closes over it.
 
 use super::{Sample, Trace};
 use crate::units::{grams_per_watt, milligrams_force_from_mn, rev_per_s_from_rad_per_ms};
@@ -372,7 +375,10 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     };
     let spun_up = f_wing > 1.0;
     let theta_abs_max = theta_max.max(theta_min.abs());
-    let coil_hits_stop = theta_abs_max > max_coil_angle_deg || stop_hits_per_s > 0.0;
+    // With a stop a hit is counted where it happens (a peak refined between samples may read a
+    // hair past the stop angle without one); without one (the paper's Eq. 10), the swing says.
+    let swings_past = stop_hits_per_s == 0.0 && theta_abs_max > max_coil_angle_deg + 0.05;
+    let coil_hits_stop = stop_hits_per_s > 0.0 || swings_past;
     let mut warnings = Vec::new();
     if t_end < period {
         warnings.push(format!(
@@ -424,17 +430,23 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
             SteadyState::MAX_SPREAD_PCT
         ));
     }
-    if coil_hits_stop {
+    if swings_past {
+        warnings.push(format!(
+            "the coil swings to {theta_abs_max:.1}°, past the {max_coil_angle_deg}° stop of §II-F \
+             (structure.max_coil_angle_deg): the real arm would hit the support base (this robot \
+             has no stop: structure.stop_stiffness = 0)"
+        ));
+    } else if coil_hits_stop {
         warnings.push(format!(
             "the coil hits its stop: the arm knocks the support base {:.0} times a second \
-             (|θ_coil| reaches {:.1}°, {}° past structure.max_coil_angle_deg = \
-             {max_coil_angle_deg}°, §II-F), and the knocks absorb {} mW; the paper tuned k_con so \
-             that it never does (lower the drive, raise steel_spring.stiffness, or retune \
+             (|θ_coil| reaches {:.3}°, {:.3}° past structure.max_coil_angle_deg = \
+             {max_coil_angle_deg}°, §II-F), and the knocks absorb {:.3} mW; the paper tuned k_con \
+             so that it never does (lower the drive, raise steel_spring.stiffness, or retune \
              titanium_spring.stiffness)",
             stop_hits_per_s,
             theta_abs_max,
-            crate::params::fmt_sig(theta_abs_max - max_coil_angle_deg),
-            crate::params::fmt_sig(e_stop / dt)
+            theta_abs_max - max_coil_angle_deg,
+            e_stop / dt
         ));
     }
     Metrics {

@@ -1,7 +1,7 @@
-//! The parts fixed to the base: the hollow support box, the magnet and its holder, the lower
-//! carbon-fibre rod.
+//! The parts fixed to the base: the hollow support box with the coil's stop posts, the magnet
+//! and its holder, the lower carbon-fibre rod.
 
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
 use super::{at, axial_cylinder, mm, tangent_frame, Builder};
 use crate::geometry::part::{Material, Part};
@@ -24,6 +24,14 @@ pub(super) fn support_base(b: &mut Builder, g: &PartGeometry) {
         Shape::bar([-s, s], [-s, s], [-w, 0.0], 1),
     ] {
         b.rigid(&shape, Material::Aluminium);
+    }
+    // The coil's stop (§II-F): a post either side of each arm, standing on the box.
+    let st = &g.base.stop;
+    for angle in st.post_angles().into_iter().filter(|_| st.present) {
+        let c = at(mm(st.radius), mm(angle), 0.0);
+        let post = axial_cylinder(mm(st.post_radius), mm(st.span.low), mm(st.span.high), 16)
+            .transformed(Mat4::from_translation(Vec3::new(c.x, c.y, 0.0)));
+        b.rigid(&post, Material::Aluminium);
     }
     b.end();
 }
