@@ -163,7 +163,12 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics, scaled: &Metrics) -> V
         "≈ 1100 µN·m".into(),
         format!("{k250:.0} µN·m/rad"),
         Verdict::PaperInconsistent,
-        "the paper's own formula gives 1026, not 1100; the calibrated robot uses 955 (see README)",
+        &format!(
+            "the paper's own formula gives 1026, not 1100; the calibrated robot uses {} at \
+             §III's {} Hz drive (see README)",
+            crate::params::fmt_value(f.titanium_spring.stiffness),
+            crate::params::fmt_value(f.drive.frequency_hz)
+        ),
     );
     let iw = f.flywheel.wing_mass_mg * 2.0 * (2.0 * f.aero.wing_length_mm).powi(2) / 12.0;
     row(
@@ -316,20 +321,59 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics, scaled: &Metrics) -> V
         "≈ ±2 %".into(),
         format!("±{:.2} %", m.ripple_pct),
         judge(2.0, m.ripple_pct, 0.1),
-        "",
+        &format!(
+            "the free flywheel slows under its own losses: {} mW of them here \
+             (losses.power_mw at 47 rev/s; the paper's model has all 6 mW there)",
+            crate::params::fmt_value(f.losses.power_mw)
+        ),
     );
-    row("engaged fraction of a cycle", "§II-F", "≈ 50 % (2 ms)".into(), format!("{:.1} % ({:.2} ms)", 100.0 * m.engaged_fraction, m.engaged_ms_per_cycle), Verdict::PaperInconsistent,
-        "the model (ours and, by DESIGN.md §7, an independent one) engages ≈ 62 %: Fig. 5's θ_con > 0 spans more than half a cycle");
+    row(
+        "engaged fraction of a cycle",
+        "§II-F",
+        "≈ 50 % (2 ms)".into(),
+        format!(
+            "{:.1} % ({:.2} ms)",
+            100.0 * m.engaged_fraction,
+            m.engaged_ms_per_cycle
+        ),
+        Verdict::PaperInconsistent,
+        &format!(
+            "the model engages {:.0} % (an independent one ≈ 62 % with the printed losses, \
+             DESIGN.md §7): Fig. 5's θ_con > 0 spans more than half a cycle",
+            100.0 * m.engaged_fraction
+        ),
+    );
     row(
         "|θ_coil,min| − θ_coil,max",
         "§II-F",
         "≈ 2°".into(),
         format!("{:.2}°", m.theta_coil_asymmetry_deg),
-        Verdict::Close,
+        judge(2.0, m.theta_coil_asymmetry_deg, 0.5),
         "the sign agrees: the coil loses spring energy while driving the ratchet",
     );
-    row("θ_coil,max", "§II-F, §III", "< 30° (≈ 26° measured)".into(), format!("{:.2}° (min {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg), Verdict::PaperInconsistent,
-        "≈ 31° of swing is needed to pass 8.9 mW through k_con = 150 at 250 Hz; 26° cannot carry it");
+    let clear = m.stop_hits_per_s == 0.0 && m.theta_coil_min_deg > -f.structure.max_coil_angle_deg;
+    row(
+        "θ_coil,max",
+        "§II-F, §III",
+        "< 30° (≈ 26° measured)".into(),
+        format!(
+            "{:.2}° (min {:.2}°; {})",
+            m.theta_coil_max_deg,
+            m.theta_coil_min_deg,
+            if clear {
+                "the stop never reached".to_string()
+            } else {
+                format!("{:.0} stop hits a second", m.stop_hits_per_s)
+            }
+        ),
+        if clear {
+            judge(26.0, m.theta_coil_max_deg, 1.5)
+        } else {
+            Verdict::Differs
+        },
+        "with all 6 mW of other losses on the flywheel ≈ 31–33° of swing is needed to pass them \
+         through k_con = 150, into the stop; the calibrated robot puts half on the coil (README)",
+    );
     row(
         "lift",
         "§III, abstract",
@@ -445,15 +489,60 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics, scaled: &Metrics) -> V
         judge(250.0, m.coil_frequency_hz, 0.05),
         "",
     );
+    let f_coil = 0.5 * f.drive.frequency_hz;
     row(
         "measured resonance",
         "§III",
         "252.5 Hz (505 Hz drive)".into(),
-        "250 Hz model drive (§II-B)".into(),
-        Verdict::Close,
-        "the robot files drive at §II-B's 500 Hz; set drive.frequency_hz=505 for §III's",
+        format!(
+            "{} Hz model drive/2 (coil at {:.3} Hz)",
+            crate::params::fmt_value(f_coil),
+            m.coil_frequency_hz
+        ),
+        judge(252.5, m.coil_frequency_hz, 0.5),
+        "the printed robot drives at §II-B's 500 Hz (2 × 250 Hz); the calibrated one at §III's \
+         505 Hz, where it was measured",
     );
     rows
+}
+
+/// The robot §III measured, as the mechanism (`--robot mechanism`: the contact ratchet on
+/// Table III's shaft, rigid model, metrics `mech`) beside the calibrated ideal clutch (reduced
+/// model, `ideal`) and the paper.
+#[must_use]
+pub fn mechanism_rows(ideal: &Metrics, mech: &Metrics, max_coil_angle_deg: f64) -> Vec<Row> {
+    let row = |q: &str, sec: &str, paper: &str, m: String, i: String, v: Verdict, note: &str| Row {
+        quantity: format!("mechanism: {q}"),
+        section: sec.into(),
+        paper: paper.into(),
+        spinwing: format!("{m} (ideal clutch: {i})"),
+        verdict: v,
+        note: note.into(),
+    };
+    let clear =
+        |m: &Metrics| m.stop_hits_per_s == 0.0 && m.theta_coil_min_deg > -max_coil_angle_deg;
+    let stop = |m: &Metrics| {
+        if clear(m) {
+            format!("{:.2}°, stop never reached", m.theta_coil_min_deg)
+        } else {
+            format!(
+                "{:.2}°, {:.0} stop hits a second",
+                m.theta_coil_min_deg, m.stop_hits_per_s
+            )
+        }
+    };
+    vec![
+        row("f_wing", "§III", "≈ 47 rev/s", format!("{:.2} rev/s", mech.f_wing_rev_s), format!("{:.2}", ideal.f_wing_rev_s), judge(47.0, mech.f_wing_rev_s, 1.0), ""),
+        row("θ_coil,max", "§III", "≈ 26°", format!("{:.2}°", mech.theta_coil_max_deg), format!("{:.2}°", ideal.theta_coil_max_deg), judge(26.0, mech.theta_coil_max_deg, 1.5), ""),
+        row("θ_coil,min", "§II-F", "> −30° (the stop)", stop(mech), stop(ideal), if clear(mech) { Verdict::Match } else { Verdict::Differs }, ""),
+        row("flywheel ripple", "§II-F", "≈ ±2 %", format!("±{:.2} %", mech.ripple_pct), format!("±{:.2} %", ideal.ripple_pct), judge(2.0, mech.ripple_pct, 0.5), ""),
+        row("engaged fraction", "§II-F", "≈ 50 %", format!("{:.1} %", 100.0 * mech.engaged_fraction), format!("{:.1} %", 100.0 * ideal.engaged_fraction), judge(50.0, 100.0 * mech.engaged_fraction, 10.0),
+            "a beam carrying load (above contact.load_threshold_unm): the catches and the drag of tips climbing the gentle faces"),
+        row("lift", "§III", "> 138 mg", format!("{:.1} mg", mech.lift_mg), format!("{:.1} mg", ideal.lift_mg), if mech.lift_mg >= 138.0 { Verdict::Match } else { Verdict::Differs }, ""),
+        row("total power", "abstract", "≈ 60 mW", format!("{:.2} mW", mech.p_net_mw), format!("{:.2} mW", ideal.p_net_mw), judge(60.0, mech.p_net_mw, 2.0), ""),
+        row("ratchet loss + other losses", "§II-B", "≈ 6 mW of other losses", format!("{:.2} + {:.2} mW", mech.p_ratchet_mw, mech.p_loss_mw), format!("{:.2} + {:.2} mW", ideal.p_ratchet_mw, ideal.p_loss_mw), judge(6.0, mech.p_ratchet_mw + mech.p_loss_mw, 0.5),
+            "the contact ratchet computes its own friction and impacts at the beam tips; the rest is losses.power_mw (and losses.coil_power_mw)"),
+    ]
 }
 
 /// Formats rows as a Markdown table.

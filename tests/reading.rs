@@ -136,7 +136,9 @@ fn engaged_has_one_definition_in_metrics_and_plots() {
 #[test]
 fn the_papers_own_arithmetic_is_labelled_and_sits_beside_the_model() {
     let dir = tempfile::tempdir().unwrap();
-    ok(spinwing().args(["paper", "--out"]).arg(dir.path()));
+    ok(spinwing()
+        .args(["paper", "--no-mechanism", "--out"])
+        .arg(dir.path()));
     let rows: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.path().join("paper.json")).unwrap()).unwrap();
     let find = |q: &str| {

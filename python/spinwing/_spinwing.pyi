@@ -127,9 +127,12 @@ def export(
     """The robot animated over ``from_``…``to`` s as binary glTF 2.0 (``spinwing export``; the
     CLI's bytes); returns the path. ``ValueError`` for a bad window, model or path."""
 
-def paper(set: Optional[Mapping[str, Value]] = None) -> List[Dict[str, str]]:
+def paper(
+    set: Optional[Mapping[str, Value]] = None, mechanism: bool = True
+) -> List[Dict[str, str]]:
     """Every number in the paper's text beside spinwing's (``spinwing paper``): exactly
-    ``paper.json``, one dict per row (quantity, section, paper, spinwing, verdict, note)."""
+    ``paper.json``, one dict per row (quantity, section, paper, spinwing, verdict, note);
+    ``mechanism=False`` leaves out the mechanism's rows (``--no-mechanism``, a minute's run)."""
 
 def save_png(image: npt.NDArray[np.uint8], path: StrPath) -> Path:
     """Writes an ``(height, width, 4)`` uint8 array as a PNG with spinwing's encoder."""

@@ -53,9 +53,11 @@ def test_paper_equals_cli(cli, tmp_path):
     """`spinwing.paper()` is paper.json, row for row, with `set` as `--set`."""
     import json
 
-    cli("paper", "--set", "drive.voltage_v=2.8", "--out", tmp_path)
+    # Without the mechanism's rows (a minute's contact run each way); they are built by the
+    # same library call either way.
+    cli("paper", "--set", "drive.voltage_v=2.8", "--no-mechanism", "--out", tmp_path)
     rows = json.loads((tmp_path / "paper.json").read_text())
-    assert spinwing.paper(set={"drive.voltage_v": 2.8}) == rows
+    assert spinwing.paper(set={"drive.voltage_v": 2.8}, mechanism=False) == rows
     assert len(rows) > 30 and {"quantity", "paper", "spinwing", "verdict"} <= set(rows[0])
     with pytest.raises(ValueError, match="drive.voltag"):
         spinwing.paper(set={"drive.voltag": 2.8})

@@ -324,8 +324,29 @@ pub fn simulate_shown(
     robot: &Robot,
     model: ModelKind,
 ) -> Result<spinwing::trace::Trace, spinwing::robot::SimError> {
+    // A contact-ratchet run costs about a minute: the demo's paper table, snapshots and contact
+    // video all ask for the same one, so the last is kept for the process (same parameters and
+    // model: the same bits, the runs being deterministic), its provenance the asker's.
+    static LAST: std::sync::Mutex<Option<(spinwing::params::RobotFile, spinwing::trace::Trace)>> =
+        std::sync::Mutex::new(None);
+    let contact = model == ModelKind::Rigid
+        && robot.file.ratchet.kind == spinwing::params::RatchetKind::Contact;
+    if contact {
+        if let Ok(last) = LAST.lock() {
+            if let Some((_, trace)) = last.as_ref().filter(|(f, _)| *f == robot.file) {
+                let mut t = trace.clone();
+                t.provenance = robot.provenance(model);
+                return Ok(t);
+            }
+        }
+    }
     let pb = progress_bar(1000, &format!("{model}"));
     let trace = robot.simulate(model, &mut |f| pb.set_position((f * 1000.0) as u64));
     pb.finish_and_clear();
+    if let (true, Ok(t)) = (contact, &trace) {
+        if let Ok(mut last) = LAST.lock() {
+            *last = Some((robot.file.clone(), t.clone()));
+        }
+    }
     trace
 }

@@ -155,9 +155,45 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         });
     }
 
-    eprintln!("[demo] snapshots like the paper's figures …");
+    // The measured robot as the mechanism (the contact ratchet on Table III's shaft, rigid
+    // model), from rest to its own steady state: the snapshots, the contact video and the paper
+    // table's mechanism rows are all drawn from this one run (kept by `simulate_shown`).
+    let mech = RobotArgs {
+        robot: "mechanism".into(),
+        set: Vec::new(),
+    };
+    let mech_run = RunArgs {
+        model: ModelArg::Rigid,
+        ..run(&mech)
+    };
+    eprintln!("[demo] simulating the mechanism (contact ratchet, rigid model; about a minute) …");
+    {
+        let robot = mech.load(Some(RunLength::duration(a.duration)), &[])?;
+        let trace = super::args::simulate_shown(&robot, ModelKind::Rigid)?;
+        let m = robot.metrics(&trace)?;
+        let dir = a.out.join("mechanism");
+        let mut set = FileSet::begin(&dir)?;
+        write_run(&mut set, "", &trace, &m)?;
+        set.commit()?;
+        let what = "the calibrated mechanism (contact ratchet on Table III's shaft), rigid model";
+        summary.push_str(&format!(
+            "### {what}\n\n{}\n\n```text\n{}```\n\n",
+            m.provenance.summary(),
+            metrics_table(&m)
+        ));
+        entries.push(Entry {
+            path: dir.join("trace.csv"),
+            what: format!("{what}: every channel, per-beam tip forces included"),
+        });
+        entries.push(Entry {
+            path: dir.join("metrics.json"),
+            what: format!("{what}: metrics, tip forces, energy ledger"),
+        });
+    }
+
+    eprintln!("[demo] snapshots like the paper's figures (the mechanism) …");
     let snaps = super::render::run_snapshots(&super::render::SnapshotsArgs {
-        run: run(&cal),
+        run: mech_run.clone(),
         out: a.out.join("snapshots"),
         image: ImageArgs::default(),
         frames: 8,
@@ -228,19 +264,9 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         ),
         (
             "contact-cycle",
-            "the contact ratchet (rigid model, beams as simulated) through its last coil cycle at 250× slow motion: close-up with tip-force arrows beside the strips, per-beam tip forces included; the contacts start 20 ms before from the ideal clutch's state",
+            "the calibrated mechanism (contact ratchet, rigid model, beams as simulated, from rest) through its last coil cycle at 250× slow motion: close-up with tip-force arrows beside the strips, per-beam tip forces included",
             VideoArgs {
-                robot: RobotArgs {
-                    robot: cal.robot.clone(),
-                    set: [
-                        cal.set.clone(),
-                        vec![
-                            "ratchet.kind=contact".into(),
-                            format!("contact.start_s={}", (end - period - 0.02).max(0.0)),
-                        ],
-                    ]
-                    .concat(),
-                },
+                robot: mech.clone(),
                 model: ModelArg::Rigid,
                 camera: CameraArg::Ratchet,
                 from: (end - period).max(0.0),
@@ -261,9 +287,16 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     }
 
     eprintln!("[demo] the paper's numbers …");
+    // A shortened demo shortens the paper's runs too (the mechanism's among them).
+    let default_s = cal.load(None, &[])?.file.simulation.duration_s;
     for p in run_paper(&PaperArgs {
-        set: Vec::new(),
+        set: if a.duration == default_s {
+            Vec::new()
+        } else {
+            vec![format!("simulation.duration_s={}", a.duration)]
+        },
         out: a.out.clone(),
+        no_mechanism: false,
     })? {
         entries.push(Entry {
             path: p,

@@ -9,6 +9,7 @@ mod compare;
 mod demo;
 mod export;
 mod keys;
+mod lockin;
 mod plot;
 mod render;
 mod simulate;
@@ -52,6 +53,10 @@ pub enum Command {
     /// paper's, tooth count and beam phasing, and what the ratchet costs; writes DIR/ratchet.md,
     /// DIR/ratchet.csv and a figure.
     Ratchet(study::RatchetArgs),
+    /// Why the contact ratchet behaves as it does: drive voltage × tooth count for the ideal
+    /// clutch, the toothed joint limit and the contact ratchet, beside the catch-lock speeds
+    /// n·p·f_coil; writes DIR/lockin.md, DIR/lockin.csv and a figure (`--robot mechanism`).
+    Lockin(lockin::LockinArgs),
     /// Scale the robot geometrically by a mass factor and compare with the paper's §IV claim.
     Scale(study::ScaleArgs),
     /// The paper's robot end to end: simulations, plots, tables (and renders) into one folder.
@@ -93,6 +98,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Calibrate(a) => study::run_calibrate(&a)?,
         Command::Scale(a) => study::run_scale(&a)?,
         Command::Ratchet(a) => study::run_ratchet(&a)?,
+        Command::Lockin(a) => lockin::run(&a)?,
         Command::Render(a) => render::run_render(&a)?,
         Command::Snapshots(a) => drop(render::run_snapshots(&a)?),
         Command::Video(a) => video::run(&a)?,

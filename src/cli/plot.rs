@@ -40,6 +40,10 @@ pub struct PaperArgs {
     /// Output folder for paper.md and paper.json.
     #[arg(long, default_value = "renders")]
     pub out: PathBuf,
+    /// Leave out the rows of the mechanism (`--robot mechanism`, the contact ratchet in the
+    /// rigid model: about a minute of work for its 2 s from rest).
+    #[arg(long)]
+    pub no_mechanism: bool,
 }
 
 /// Runs `paper`: prints the table, writes paper.md and paper.json.
@@ -55,9 +59,18 @@ pub fn run_paper(a: &PaperArgs) -> anyhow::Result<Vec<PathBuf>> {
     let printed = load("printed")?;
     check_dir(&a.out)?;
     let scaled = spinwing::study::scale::scale_robot(&cal, 2.0, 0.0)?;
-    let (rows, mc) = spinwing::paper::run(&cal, &printed, &scaled, &|r| {
+    let (mut rows, mc) = spinwing::paper::run(&cal, &printed, &scaled, &|r| {
         simulate_shown(r, ModelKind::Reduced)
     })?;
+    if !a.no_mechanism {
+        let mech = load("mechanism")?;
+        let mm = mech.metrics(&simulate_shown(&mech, ModelKind::Rigid)?)?;
+        rows.extend(spinwing::paper::mechanism_rows(
+            &mc,
+            &mm,
+            mech.file.structure.max_coil_angle_deg,
+        ));
+    }
     let header = format!(
         "# The paper's numbers beside spinwing's\n\n{} (`spinwing paper`). Verdicts: match = \
          spinwing's model or law within the paper's rounding or 2 %; close = within 10 %; \

@@ -2,6 +2,7 @@
 //! and a small multi-panel line-chart [`Figure`] other commands reuse.
 
 mod compare;
+pub mod lockin;
 mod paper_figures;
 pub mod ratchet;
 pub mod sweep;

@@ -45,7 +45,7 @@ type MetricOf = fn(&Metrics) -> Option<f64>;
 /// The metrics both models are compared on.
 #[must_use]
 pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
-    let get: [(&'static str, MetricOf); 21] = [
+    let get: [(&'static str, MetricOf); 24] = [
         ("f_wing_rev_s", |m| Some(m.f_wing_rev_s)),
         ("f_wing_min_rev_s", |m| Some(m.f_wing_min_rev_s)),
         ("f_wing_max_rev_s", |m| Some(m.f_wing_max_rev_s)),
@@ -64,6 +64,11 @@ pub fn rows(a: &Metrics, b: &Metrics) -> Vec<Row> {
         ("p_loss_mw", |m| Some(m.p_loss_mw)),
         ("lift_mn", |m| Some(m.lift_mn)),
         ("lift_to_power_g_per_w", |m| Some(m.lift_to_power_g_per_w)),
+        ("p_ratchet_mw", |m| Some(m.p_ratchet_mw)),
+        ("backswing_deg_per_cycle", |m| {
+            Some(m.backswing_deg_per_cycle)
+        }),
+        ("stop_hits_per_s", |m| Some(m.stop_hits_per_s)),
         ("t95_s", |m| m.t95_s),
         ("ledger_residual_relative", |m| {
             Some(m.ledger.residual_relative)
@@ -121,6 +126,66 @@ pub fn markdown(reduced: &Metrics, rigid: &Metrics, rows: &[Row]) -> String {
           catches. The ledger residual is already relative to the electrical energy drawn over \
           the window, a phase is circular and the window a count: their rows give the absolute \
           difference only.\n";
+    s += &beside_the_paper(reduced, rigid);
+    s
+}
+
+/// What §III measured (and §II-B, §II-F state) beside both models: the robot the mechanism is
+/// fitted to (`--robot mechanism`).
+fn beside_the_paper(reduced: &Metrics, rigid: &Metrics) -> String {
+    type Get = fn(&Metrics) -> String;
+    let rows: [(&str, &str, &str, Get); 9] = [
+        ("f_wing", "§III", "≈ 47 rev/s", |m| {
+            format!("{:.2} rev/s", m.f_wing_rev_s)
+        }),
+        ("θ_coil max", "§III", "≈ 26°", |m| {
+            format!("{:.2}°", m.theta_coil_max_deg)
+        }),
+        (
+            "θ_coil min / stop hits",
+            "§II-F",
+            "> −30° (the stop)",
+            |m| {
+                format!(
+                    "{:.2}° / {:.0} per s",
+                    m.theta_coil_min_deg, m.stop_hits_per_s
+                )
+            },
+        ),
+        ("ripple", "§II-D, §II-F", "≈ ±2 %", |m| {
+            format!("±{:.2} %", m.ripple_pct)
+        }),
+        ("engaged", "§II-F", "≈ 50 % of a cycle", |m| {
+            format!("{:.1} %", 100.0 * m.engaged_fraction)
+        }),
+        ("lift", "§III", "> 138 mg", |m| {
+            format!("{:.1} mg", m.lift_mg)
+        }),
+        ("P_net", "abstract", "≈ 60 mW", |m| {
+            format!("{:.2} mW", m.p_net_mw)
+        }),
+        ("P_mech", "§II-B", "8.8 mW", |m| {
+            format!("{:.2} mW", m.p_mech_mw)
+        }),
+        (
+            "ratchet loss / other losses",
+            "§II-B",
+            "part of ≈ 6 mW",
+            |m| format!("{:.2} / {:.2} mW", m.p_ratchet_mw, m.p_loss_mw),
+        ),
+    ];
+    let mut s = String::from(
+        "\n## Beside the paper\n\nWhat §III measured on the robot (a ±2.75 V square wave at \
+         505 Hz) and what §II states, beside both runs:\n\n| quantity | § | paper | reduced | \
+         rigid |\n|---|---|---|---:|---:|\n",
+    );
+    for (what, section, paper, get) in rows {
+        s += &format!(
+            "| {what} | {section} | {paper} | {} | {} |\n",
+            get(reduced),
+            get(rigid)
+        );
+    }
     s
 }
 

@@ -1,0 +1,113 @@
+//! `spinwing lockin`: the drive voltage and the ring's tooth count swept for the ideal clutch,
+//! the toothed joint limit and the contact ratchet ([`spinwing::study::lockin`]) → lockin.md,
+//! lockin.csv and a figure.
+
+use super::args::{check_seconds, progress_bar, BadInput, RobotArgs, RunLength};
+use spinwing::output::{check_dir, FileSet};
+use spinwing::study::lockin;
+use spinwing::study::sweep;
+use std::path::PathBuf;
+
+/// Arguments of `lockin`.
+#[derive(Debug, clap::Args)]
+pub struct LockinArgs {
+    /// The base robot (`--robot mechanism` for the calibrated mechanism, the study's subject).
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Simulated time of each point from rest, seconds (default: the robot file's
+    /// simulation.duration_s).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// Drive voltages as LO:HI:N (N evenly spaced, volts).
+    #[arg(long, default_value = "2.4:3.4:6")]
+    pub voltages: String,
+    /// Ring tooth counts for the toothed and contact ratchets, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "20,45")]
+    pub teeth: Vec<u32>,
+    /// Output folder: lockin.md, lockin.csv, lockin.png and lockin.svg.
+    #[arg(long, default_value = "renders/lockin")]
+    pub out: PathBuf,
+}
+
+/// Parses `LO:HI:N` into N voltages (one when N = 1: LO).
+fn voltages(text: &str) -> anyhow::Result<Vec<f64>> {
+    let bad = |why: &str| BadInput(format!("--voltages {text}: {why}"));
+    let parts: Vec<&str> = text.split(':').collect();
+    let [lo, hi, n] = parts[..] else {
+        anyhow::bail!(bad("expected LO:HI:N, e.g. 2.4:3.4:6"));
+    };
+    let num = |s: &str| s.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(lo), Some(hi)) = (num(lo), num(hi)) else {
+        anyhow::bail!(bad("LO and HI must be numbers"));
+    };
+    let Ok(n) = n.trim().parse::<u32>() else {
+        anyhow::bail!(bad("N must be a whole number"));
+    };
+    if !(lo > 0.0 && hi >= lo) {
+        anyhow::bail!(bad("expected 0 < LO ≤ HI"));
+    }
+    if !(1..=50).contains(&n) {
+        anyhow::bail!(bad(
+            "N must be 1 to 50 (each point is a contact run of about a minute)"
+        ));
+    }
+    Ok((0..n)
+        .map(|i| {
+            if n == 1 {
+                lo
+            } else {
+                lo + (hi - lo) * f64::from(i) / f64::from(n - 1)
+            }
+        })
+        .collect())
+}
+
+/// Runs `lockin`.
+pub fn run(a: &LockinArgs) -> anyhow::Result<()> {
+    if let Some(d) = a.duration {
+        check_seconds(
+            "--duration (simulation.duration_s)",
+            d,
+            0.0,
+            true,
+            spinwing::params::MAX_DURATION_S,
+        )?;
+    }
+    let volts = voltages(&a.voltages)?;
+    if a.teeth.is_empty() || a.teeth.contains(&0) {
+        anyhow::bail!(BadInput(
+            "--teeth: expected one or more tooth counts ≥ 1, e.g. 20,45".into()
+        ));
+    }
+    let base = a.robot.load(a.duration.map(RunLength::duration), &[])?;
+    check_dir(&a.out)?;
+    let points = lockin::points(&volts, &a.teeth, base.file.ratchet.ring_teeth);
+    let pb = progress_bar(points.len() as u64, "lock-in points");
+    let outcomes = lockin::run(&base, &points, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let provenance = base.provenance(spinwing::trace::ModelKind::Rigid).summary();
+    let md = lockin::markdown(&outcomes, &provenance);
+    let mut set = FileSet::begin(&a.out)?;
+    set.write_bytes("lockin.md", md.as_bytes())?;
+    let line = |cells: &[String]| {
+        cells
+            .iter()
+            .map(|c| sweep::csv_cell(c).into_owned())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    set.write("lockin.csv", |w| {
+        writeln!(w, "# {provenance}")?;
+        let header: Vec<String> = lockin::COLUMNS.iter().map(|c| c.to_string()).collect();
+        writeln!(w, "{}", line(&header))?;
+        for row in lockin::csv_rows(&outcomes) {
+            writeln!(w, "{}", line(&row))?;
+        }
+        Ok(())
+    })?;
+    spinwing::plot::lockin::figure(&outcomes, &provenance).write_into(&mut set, "lockin")?;
+    set.commit()?;
+    print!("{md}");
+    println!("wrote {}", a.out.join("lockin.md").display());
+    Ok(())
+}

@@ -1,0 +1,129 @@
+//! The catch-lock study's figure ([`crate::study::lockin`]): f_wing, the coil's swing, the
+//! engaged fraction and the catches per cycle against the drive voltage, one line per ratchet and
+//! tooth count, with each tooth count's lock speeds f_n = n·p·f_coil/360° drawn across.
+
+use super::{colors, Figure, Panel, Series};
+use crate::study::lockin::{Kind, Outcome};
+use crate::trace::Metrics;
+
+/// Four panels against the drive voltage.
+#[must_use]
+pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
+    // The series: (kind, teeth) in the order they first appear.
+    let mut keys: Vec<(Kind, u32)> = Vec::new();
+    for o in outcomes {
+        let k = (o.point.kind, o.point.teeth);
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    let label = |(kind, teeth): (Kind, u32)| match kind {
+        Kind::Ideal => "ideal clutch".to_string(),
+        k => format!("{}, {teeth} teeth", k.name()),
+    };
+    let color = |i: usize| colors::PALETTE[i % colors::PALETTE.len()];
+    let series = |f: &dyn Fn(&Metrics) -> f64| -> Vec<Series> {
+        keys.iter()
+            .enumerate()
+            .map(|(i, &k)| {
+                let mut points: Vec<(f64, f64)> = outcomes
+                    .iter()
+                    .filter(|o| (o.point.kind, o.point.teeth) == k)
+                    .filter_map(|o| o.result.as_ref().ok().map(|m| (o.point.voltage_v, f(m))))
+                    .collect();
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Series {
+                    label: label(k),
+                    color: color(i),
+                    points,
+                    markers: true,
+                }
+            })
+            .collect()
+    };
+    let volts: Vec<f64> = outcomes.iter().map(|o| o.point.voltage_v).collect();
+    let (v0, v1) = volts
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let speeds: Vec<f64> = outcomes
+        .iter()
+        .filter_map(|o| o.result.as_ref().ok().map(|m| m.f_wing_rev_s))
+        .collect();
+    let (f0, f1) = speeds
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let mut f_series = series(&|m| m.f_wing_rev_s);
+    // Each tooth count's locks within the speeds seen: thin grey lines across the voltages.
+    let mut seen = Vec::new();
+    for o in outcomes {
+        if o.point.kind == Kind::Ideal || o.lock_1_rev_s <= 0.0 || seen.contains(&o.point.teeth) {
+            continue;
+        }
+        seen.push(o.point.teeth);
+        let f_1 = o.lock_1_rev_s;
+        let mut first = true;
+        let n_lo = (f0 / f_1).floor().max(1.0) as u32;
+        let n_hi = (f1 / f_1).ceil() as u32;
+        for n in n_lo..=n_hi.min(n_lo + 40) {
+            let f = f64::from(n) * f_1;
+            f_series.push(Series {
+                label: if first {
+                    format!(
+                        "locks n·{:.1}°·f_coil ({} teeth)",
+                        o.pitch_deg, o.point.teeth
+                    )
+                } else {
+                    String::new()
+                },
+                color: colors::GREY,
+                points: vec![(v0, f), (v1, f)],
+                markers: false,
+            });
+            first = false;
+        }
+    }
+    let pad = 0.05 * (f1 - f0).max(1.0);
+    Figure {
+        title: "Catch locks: the ratchets against the drive voltage".into(),
+        caption: caption.into(),
+        rows: 2,
+        cols: 2,
+        panels: vec![
+            Panel {
+                title: "f_wing, with the lock speeds".into(),
+                x_label: "drive voltage (V)".into(),
+                y_label: "f_wing (rev/s)".into(),
+                series: f_series,
+                y_range: (f0.is_finite() && f1 >= f0).then(|| (f0 - pad, f1 + pad)),
+                ..Panel::default()
+            },
+            Panel {
+                title: "the coil's swing (max |θ_coil|; the stop at 30°)".into(),
+                x_label: "drive voltage (V)".into(),
+                y_label: "max |θ_coil| (°)".into(),
+                series: series(&|m| m.theta_coil_max_deg.max(-m.theta_coil_min_deg)),
+                ..Panel::default()
+            },
+            Panel {
+                title: "engaged fraction of a cycle".into(),
+                x_label: "drive voltage (V)".into(),
+                y_label: "engaged".into(),
+                series: series(&|m| m.engaged_fraction),
+                ..Panel::default()
+            },
+            Panel {
+                title: "catches (engagements) per coil cycle".into(),
+                x_label: "drive voltage (V)".into(),
+                y_label: "catches per cycle".into(),
+                series: series(&|m| m.engagements_per_cycle),
+                ..Panel::default()
+            },
+        ],
+        width: 1200,
+        height: 820,
+    }
+}
