@@ -2,7 +2,7 @@
 //! limits it must approach, its torque and energy balances, and its guards.
 
 use spinwing::robot::Robot;
-use spinwing::trace::Metrics;
+use spinwing::trace::{Metrics, ModelKind};
 use std::sync::OnceLock;
 
 fn robot(overrides: &[&str]) -> Robot {
@@ -227,7 +227,6 @@ fn many_shallow_teeth_approach_the_toothed_limit_of_the_same_catch_pitch() {
 /// or an early frame.
 #[test]
 fn a_late_picture_from_rest_says_how_to_warm_start() {
-    use spinwing::trace::ModelKind;
     let r = robot(&["ratchet.kind=contact"]);
     let note = r
         .contact_window_note(ModelKind::Rigid, 1.9)
@@ -304,5 +303,42 @@ fn no_beam_is_drawn_through_a_tooth() {
     assert!(
         d >= -tip,
         "a beam posed by clear_deflection is drawn {d} mm into a tooth"
+    );
+}
+
+#[test]
+fn the_calibrated_mechanism_is_the_robot_section_iii_measured() {
+    //! The shipped mechanism (`--robot mechanism`: the contact ratchet on Table III's shaft, the
+    //! coil's stop in place, §III's ±2.75 V at 505 Hz), 2 s from rest: θ_coil,max 26 ± 1.5°,
+    //! f_wing 47 ± 1 rev/s, lift ≥ 138 mg, engaged 40–60 % of a cycle, the coil never on its
+    //! stop, steady, no tip tunnelling, and the ledger closed to 0.2 % (the contact ratchet's
+    //! own accounting, README). Its speed is a catch lock: 17 pitches of 4° a coil cycle.
+    let r = Robot::load("mechanism", &[]).unwrap();
+    let m = r
+        .metrics(&r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
+        .unwrap();
+    println!(
+        "mechanism: f_wing {:.3}, θ {:.2}/{:.2}, engaged {:.3}, lift {:.1} mg, stop hits {}, \
+         ratchet {:.3} mW",
+        m.f_wing_rev_s,
+        m.theta_coil_max_deg,
+        m.theta_coil_min_deg,
+        m.engaged_fraction,
+        m.lift_mg,
+        m.stop_hits_per_s,
+        m.p_ratchet_mw
+    );
+    assert!((m.theta_coil_max_deg - 26.0).abs() <= 1.5, "θ_max");
+    assert!((m.f_wing_rev_s - 47.0).abs() <= 1.0, "f_wing");
+    assert!(m.lift_mg >= 138.0, "lift");
+    assert!((0.40..=0.60).contains(&m.engaged_fraction), "engaged");
+    assert!(!m.coil_hits_stop && m.theta_coil_min_deg > -30.0, "stop");
+    assert!(m.steady_state.steady);
+    assert_eq!(m.contact.tunnelling_events, Some(0));
+    assert!(m.ledger.residual_relative < 2e-3, "{:?}", m.ledger);
+    let f_1 = 4.0 / 360.0 * 0.5 * r.file.drive.frequency_hz;
+    assert_eq!(
+        spinwing::study::lockin::lock_ratio(m.f_wing_rev_s / f_1),
+        Some((17, 1))
     );
 }

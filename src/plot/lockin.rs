@@ -50,6 +50,7 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
     let speeds: Vec<f64> = outcomes
         .iter()
         .filter_map(|o| o.result.as_ref().ok().map(|m| m.f_wing_rev_s))
+        .filter(|f| *f > 1.0)
         .collect();
     let (f0, f1) = speeds
         .iter()
@@ -57,7 +58,8 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
             (a.min(v), b.max(v))
         });
     let mut f_series = series(&|m| m.f_wing_rev_s);
-    // Each tooth count's locks within the speeds seen: thin grey lines across the voltages.
+    // Each tooth count's locks nearest its points' speeds (the whole numbers of pitches either
+    // side of each spinning point): thin grey lines across the voltages.
     let mut seen = Vec::new();
     for o in outcomes {
         if o.point.kind == Kind::Ideal || o.lock_1_rev_s <= 0.0 || seen.contains(&o.point.teeth) {
@@ -65,17 +67,23 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
         }
         seen.push(o.point.teeth);
         let f_1 = o.lock_1_rev_s;
-        let mut first = true;
-        let n_lo = (f0 / f_1).floor().max(1.0) as u32;
-        let n_hi = (f1 / f_1).ceil() as u32;
-        for n in n_lo..=n_hi.min(n_lo + 40) {
+        let mut ns: Vec<u32> = outcomes
+            .iter()
+            .filter(|x| x.point.teeth == o.point.teeth && x.point.kind != Kind::Ideal)
+            .filter_map(|x| x.result.as_ref().ok())
+            .filter(|m| m.f_wing_rev_s > 1.0)
+            .flat_map(|m| {
+                let n = m.f_wing_rev_s / f_1;
+                [n.floor().max(1.0) as u32, n.ceil().max(1.0) as u32]
+            })
+            .collect();
+        ns.sort_unstable();
+        ns.dedup();
+        for (k, n) in ns.into_iter().enumerate() {
             let f = f64::from(n) * f_1;
             f_series.push(Series {
-                label: if first {
-                    format!(
-                        "locks n·{:.1}°·f_coil ({} teeth)",
-                        o.pitch_deg, o.point.teeth
-                    )
+                label: if k == 0 {
+                    format!("locks n·{:.0}°·f_coil ({} teeth)", o.pitch_deg, o.point.teeth)
                 } else {
                     String::new()
                 },
@@ -83,9 +91,13 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
                 points: vec![(v0, f), (v1, f)],
                 markers: false,
             });
-            first = false;
         }
     }
+    // The range holds every point drawn, the stalled ones and the locks too.
+    let (f0, f1) = f_series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .fold((f0, f1), |(a, b), v| (a.min(v), b.max(v)));
     let pad = 0.05 * (f1 - f0).max(1.0);
     Figure {
         title: "Catch locks: the ratchets against the drive voltage".into(),
@@ -98,7 +110,7 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
                 x_label: "drive voltage (V)".into(),
                 y_label: "f_wing (rev/s)".into(),
                 series: f_series,
-                y_range: (f0.is_finite() && f1 >= f0).then(|| (f0 - pad, f1 + pad)),
+                y_range: (f0.is_finite() && f1 >= f0).then_some((f0 - pad, f1 + pad)),
                 ..Panel::default()
             },
             Panel {

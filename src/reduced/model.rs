@@ -244,6 +244,15 @@ fn active_events(l: &Laws, mode: Mode) -> ([Event; 4], usize) {
     (ev, n)
 }
 
+/// What a sample counts since t = 0: the ratchet's engaged time (ms) and engagements, the coil's
+/// hits on its stop.
+#[derive(Debug, Clone, Copy, Default)]
+struct Counts {
+    t_engaged: f64,
+    engagements: u64,
+    stop_hits: u64,
+}
+
 /// Builds the trace sample for state `y` at time `t` (inlined into the run loop, for its
 /// instruction set).
 #[inline(always)]
@@ -253,9 +262,7 @@ fn sample(
     v_s: f64,
     t: f64,
     y: &[f64; N],
-    t_engaged: f64,
-    engagements: u64,
-    stop_hits: u64,
+    counts: Counts,
 ) -> Sample {
     let engaged = mode.ratchet == RatchetState::Engaged;
     let ww = if mode.stuck { 0.0 } else { y[WW] };
@@ -280,10 +287,10 @@ fn sample(
         e_aero: y[EAERO],
         e_loss: y[ELOSS],
         e_kinetic: 0.5 * l.i_coil * y[WC] * y[WC] + 0.5 * l.i_wing * ww * ww,
-        t_engaged,
-        engagements: engagements as f64,
+        t_engaged: counts.t_engaged,
+        engagements: counts.engagements as f64,
         e_stop: y[ESTOP],
-        stop_hits: stop_hits as f64,
+        stop_hits: counts.stop_hits as f64,
         ..Sample::default()
     })
 }
@@ -349,7 +356,7 @@ fn run(
     let n_samples = set.clock.count(t_end) as usize;
     // Capacity capped: the count is bounded by the caller's checks, and a larger one grows.
     let mut samples = Vec::with_capacity(n_samples.min(1 << 20));
-    samples.push(sample(l, mode, v_s, 0.0, &y, 0.0, 0, 0));
+    samples.push(sample(l, mode, v_s, 0.0, &y, Counts::default()));
     // Engaged time accumulates exactly, step by step (mode switches end steps).
     let mut t_engaged = 0.0;
     let mut engagements = 0u64;
@@ -460,16 +467,12 @@ fn run(
             } else {
                 0.0
             };
-            samples.push(sample(
-                l,
-                mode,
-                v_s,
-                ts,
-                &z,
-                t_engaged + eng,
+            let counts = Counts {
+                t_engaged: t_engaged + eng,
                 engagements,
                 stop_hits,
-            ));
+            };
+            samples.push(sample(l, mode, v_s, ts, &z, counts));
             next_sample += 1;
         }
         if mode.ratchet == RatchetState::Engaged {

@@ -281,6 +281,10 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// Relative residual below which every target counts as reached and the search stops (a tenth
+/// of `calibrate`'s default `--tolerance`, 1e-3).
+pub const CLOSE_ENOUGH: f64 = 1e-4;
+
 /// Fits `params` so the model's metrics reach `targets`; `grid` points per parameter for the
 /// initial scan (capped so the scan stays under ~400 runs); `tick` is called after each run.
 pub fn calibrate(
@@ -363,6 +367,11 @@ pub fn calibrate(
     let h = 1e-4;
     let mut jac = vec![vec![0.0; n]; r.len()];
     for _ in 0..40 {
+        // Close enough: every target within a tenth of the default --tolerance (a run of a
+        // contact ratchet costs a minute; refining a lock's plateau further buys nothing).
+        if r.iter().all(|x| x.abs() < CLOSE_ENOUGH) {
+            break;
+        }
         // Forward-difference Jacobian in normalised coordinates (backward at the upper bound).
         let cols: Vec<Vec<f64>> = (0..n)
             .into_par_iter()
@@ -380,6 +389,11 @@ pub fn calibrate(
             for (i, v) in col.iter().enumerate() {
                 jac[i][j] = *v;
             }
+        }
+        // No target moves with any parameter here (a catch lock holds f_wing on a plateau, or
+        // the wings are at rest): no direction to step in.
+        if jac.iter().flatten().all(|v| *v == 0.0) {
+            break;
         }
         let jtj = normal_matrix(&jac, n);
         let jtr: Vec<f64> = (0..n)
