@@ -159,11 +159,23 @@ fn the_coil_stop_refuses_what_is_no_stop() {
     //! A stop angle outside (0°, 90°), a negative stiffness or a restitution outside [0, 1] is
     //! refused naming the key (0 stiffness is allowed: no stop, the paper's Eq. 10).
     for (set, key) in [
-        ("structure.max_coil_angle_deg=0", "structure.max_coil_angle_deg"),
-        ("structure.max_coil_angle_deg=90", "structure.max_coil_angle_deg"),
+        (
+            "structure.max_coil_angle_deg=0",
+            "structure.max_coil_angle_deg",
+        ),
+        (
+            "structure.max_coil_angle_deg=90",
+            "structure.max_coil_angle_deg",
+        ),
         ("structure.stop_stiffness=-1", "structure.stop_stiffness"),
-        ("structure.stop_restitution=1.5", "structure.stop_restitution"),
-        ("structure.stop_restitution=-0.1", "structure.stop_restitution"),
+        (
+            "structure.stop_restitution=1.5",
+            "structure.stop_restitution",
+        ),
+        (
+            "structure.stop_restitution=-0.1",
+            "structure.stop_restitution",
+        ),
     ] {
         let e = err(CALIBRATED_TOML, &[set]);
         assert!(e.contains(key), "{set}: {e}");

@@ -295,7 +295,7 @@ pub struct StopGeometry {
     /// Polar angle of the posts' axes: the +θ post of the arm at 0 (the others at −, and at
     /// π ±), rad.
     pub post_angle: f64,
-    /// Heights of the posts: from the base's top to the arms' top.
+    /// Heights of the posts: from the base's top to above the arms.
     pub span: Span,
 }
 

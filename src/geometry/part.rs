@@ -108,11 +108,13 @@ pub enum Part {
     WingHub = 16,
     /// The two aluminium wings.
     Wings = 17,
+    /// The posts on the support base the arms meet at the coil's stop (§II-F).
+    StopPosts = 18,
 }
 
 impl Part {
     /// Number of parts.
-    pub const COUNT: usize = 18;
+    pub const COUNT: usize = 19;
 
     /// Every part, in index order.
     pub const ALL: [Part; Self::COUNT] = [
@@ -134,6 +136,7 @@ impl Part {
         Part::UpperRod,
         Part::WingHub,
         Part::Wings,
+        Part::StopPosts,
     ];
 
     /// The bodies this part spans: (start, end). A part on one body has start = end; a spring is
@@ -142,7 +145,11 @@ impl Part {
     pub fn bodies(self) -> (Body, Body) {
         use Body::*;
         match self {
-            Part::SupportBase | Part::MagnetHolder | Part::Magnet | Part::LowerRod => (Base, Base),
+            Part::SupportBase
+            | Part::MagnetHolder
+            | Part::Magnet
+            | Part::LowerRod
+            | Part::StopPosts => (Base, Base),
             Part::TitaniumSpring => (Base, CoilRotor),
             Part::Coil | Part::DeadCoil | Part::Arms | Part::Ring => (CoilRotor, CoilRotor),
             Part::LowerTube | Part::Shaft | Part::KaptonBeams | Part::UpperTube => (Shaft, Shaft),
@@ -173,6 +180,7 @@ impl Part {
             Part::UpperRod => "CF rod",
             Part::WingHub => "wing hub",
             Part::Wings => "wings",
+            Part::StopPosts => "coil stop posts",
         }
     }
 }

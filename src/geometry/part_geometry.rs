@@ -178,9 +178,11 @@ impl PartGeometry {
                         post_radius,
                         radius,
                         post_angle: angle + reach.asin(),
+                        // From the box up past the arms (by two arm thicknesses, so a view
+                        // from above shows them beside the arms).
                         span: Span {
                             low: base_span.high,
-                            high: ring_middle + 0.5 * g.arm_thickness_mm,
+                            high: ring_middle + 2.5 * g.arm_thickness_mm,
                         },
                     }
                 },

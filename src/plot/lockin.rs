@@ -83,7 +83,10 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
             let f = f64::from(n) * f_1;
             f_series.push(Series {
                 label: if k == 0 {
-                    format!("locks n·{:.0}°·f_coil ({} teeth)", o.pitch_deg, o.point.teeth)
+                    format!(
+                        "locks n·{:.0}°·f_coil ({} teeth)",
+                        o.pitch_deg, o.point.teeth
+                    )
                 } else {
                     String::new()
                 },

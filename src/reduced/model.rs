@@ -256,14 +256,7 @@ struct Counts {
 /// Builds the trace sample for state `y` at time `t` (inlined into the run loop, for its
 /// instruction set).
 #[inline(always)]
-fn sample(
-    l: &Laws,
-    mode: Mode,
-    v_s: f64,
-    t: f64,
-    y: &[f64; N],
-    counts: Counts,
-) -> Sample {
+fn sample(l: &Laws, mode: Mode, v_s: f64, t: f64, y: &[f64; N], counts: Counts) -> Sample {
     let engaged = mode.ratchet == RatchetState::Engaged;
     let ww = if mode.stuck { 0.0 } else { y[WW] };
     let theta_con = if engaged { y[TCON].max(0.0) } else { 0.0 };

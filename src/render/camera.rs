@@ -370,7 +370,7 @@ pub struct View {
 pub fn explode_offset(part: Part) -> f32 {
     match part {
         Part::LowerRod => -5.5,
-        Part::SupportBase | Part::MagnetHolder | Part::Magnet => 0.0,
+        Part::SupportBase | Part::MagnetHolder | Part::Magnet | Part::StopPosts => 0.0,
         Part::TitaniumSpring => 3.0,
         Part::Coil | Part::DeadCoil | Part::Arms => 6.0,
         Part::Ring => 7.5,

@@ -30,7 +30,8 @@ impl Default for RenderOptions {
 /// Debug overlays of one frame.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Overlay {
-    /// Tint the ring and Kapton beams green when the ratchet is engaged, red when free.
+    /// Tint the ring and Kapton beams green when the ratchet is engaged, red when free, and the
+    /// support base with its stop posts orange while the coil's arm is on its stop (§II-F).
     pub engagement: bool,
     /// Colour the steel spring by θ_con (blue relaxed → red at its rotation limit).
     pub spring: bool,
@@ -130,4 +131,4 @@ pub const ENGAGED_TINT: [f32; 3] = [0.02, 0.80, 0.08];
 pub const FREE_TINT: [f32; 3] = [0.85, 0.10, 0.03];
 /// The support base's tint while the coil's arm is on its stop (§II-F), with the engagement
 /// overlay.
-pub const STOP_TINT: [f32; 3] = [1.0, 0.55, 0.0];
+pub const STOP_TINT: [f32; 3] = [1.0, 0.3, 0.0];

@@ -125,7 +125,10 @@ impl Renderer {
                 let a = if part == Part::Ring { 0.85 } else { 0.45 };
                 tint = [c[0], c[1], c[2], a];
             }
-            if o.engagement && part == Part::SupportBase && s.stop_torque != 0.0 {
+            if o.engagement
+                && matches!(part, Part::SupportBase | Part::StopPosts)
+                && s.stop_torque != 0.0
+            {
                 // The arm on its stop (§II-F): the base it knocks lights up.
                 tint = [STOP_TINT[0], STOP_TINT[1], STOP_TINT[2], 0.9];
             }

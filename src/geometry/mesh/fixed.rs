@@ -1,5 +1,5 @@
-//! The parts fixed to the base: the hollow support box with the coil's stop posts, the magnet
-//! and its holder, the lower carbon-fibre rod.
+//! The parts fixed to the base: the hollow support box, the magnet and its holder, the lower
+//! carbon-fibre rod, the coil's stop posts.
 
 use glam::{Mat4, Vec3};
 
@@ -25,7 +25,13 @@ pub(super) fn support_base(b: &mut Builder, g: &PartGeometry) {
     ] {
         b.rigid(&shape, Material::Aluminium);
     }
-    // The coil's stop (§II-F): a post either side of each arm, standing on the box.
+    b.end();
+}
+
+/// The coil's stop (§II-F): a post either side of each arm, standing on the box (none when the
+/// robot has no stop).
+pub(super) fn stop_posts(b: &mut Builder, g: &PartGeometry) {
+    b.begin(Part::StopPosts);
     let st = &g.base.stop;
     for angle in st.post_angles().into_iter().filter(|_| st.present) {
         let c = at(mm(st.radius), mm(angle), 0.0);

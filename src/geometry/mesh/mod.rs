@@ -169,6 +169,7 @@ impl RobotMesh {
         wings::upper_rod(&mut b, g);
         wings::hub(&mut b, g);
         wings::wings(&mut b, g);
+        fixed::stop_posts(&mut b, g);
         Self {
             vertices: b.vertices,
             part_ranges: b.ranges,
