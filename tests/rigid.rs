@@ -509,3 +509,40 @@ fn a_toothed_ratchet_locks_the_wings_to_whole_catch_pitches_per_coil_cycle() {
     );
     assert!(m.steady_state.steady);
 }
+
+#[test]
+fn a_run_that_never_reaches_the_stop_is_the_run_without_one() {
+    //! The coil's stop acts only past ±30°: a drive too weak to swing the coil there (2.2 V,
+    //! θ_coil within ±26°) gives every channel bit for bit as with no stop at all
+    //! (`structure.stop_stiffness = 0`), in both models (the stop's events are located but never
+    //! fire; its rigid mode does not shorten the step).
+    for model in [
+        spinwing::trace::ModelKind::Reduced,
+        spinwing::trace::ModelKind::Rigid,
+    ] {
+        let run = |stop: &str| {
+            let r = Robot::load(
+                "calibrated",
+                &[
+                    "drive.voltage_v=2.2".into(),
+                    "simulation.duration_s=1".into(),
+                    format!("structure.stop_stiffness={stop}"),
+                ],
+            )
+            .unwrap();
+            r.simulate(model, &mut |_| {}).unwrap()
+        };
+        let (with, without) = (run("4e5"), run("0"));
+        assert!(with
+            .samples
+            .iter()
+            .all(|s| s.stop_torque == 0.0 && s.stop_hits == 0.0));
+        let m = metrics(&Robot::load("calibrated", &[]).unwrap(), &with);
+        assert!(
+            m.theta_coil_min_deg > -28.0,
+            "{model:?}: θ_min {}",
+            m.theta_coil_min_deg
+        );
+        assert!(with.samples == without.samples, "{model:?}");
+    }
+}

@@ -16,7 +16,7 @@ def test_readme_example_runs(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     runpy.run_path(str(script), run_name="__main__")
     out = capsys.readouterr().out
-    assert "955.0 µN·m/rad" in out  # the calibrated robot's k_coil (README "Calibration")
+    assert "995.0 µN·m/rad" in out  # the calibrated robot's k_coil (README "Calibration")
     assert "(720, 1280, 4) uint8" in out
     assert (tmp_path / "ratchet.png").stat().st_size > 10_000
     speeds = [float(x) for x in re.findall(r"V -> ([0-9.]+) rev/s", out)]

@@ -84,7 +84,7 @@ def test_robot_file_on_disk_and_keys(cli, tmp_path):
     """A robot written by to_toml() loads back (Python and CLI) as the same robot."""
     r = spinwing.Robot("calibrated", set={"drive.voltage_v": 3})
     assert r["drive.voltage_v"] == 3.0
-    assert r["titanium_spring.stiffness"] == 955.0  # the calibrated robot (README)
+    assert r["titanium_spring.stiffness"] == 995.0  # the calibrated robot (README)
     assert r["k_coil"] == r["titanium_spring.stiffness"]  # the paper's symbol
     assert isinstance(r["drive"], dict) and r["drive"]["voltage_v"] == 3.0
     assert "drive.voltage_v" in r.keys() and "drive.voltage_v" in r

@@ -247,12 +247,10 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
             s,
             "\nThe contact ratchet spins the wings {drop:.1} % slower than the ideal clutch of the \
              reduced model's Eq. (13): its own loss ({:.2} mW) is {:.0} % of the paper's 6 mW of \
-             other losses, and its backlash and backswing cost more stroke than that. The shipped \
-             calibration (titanium_spring.stiffness, fitted with the ideal clutch) would have to \
-             be redone with the contact ratchet to reach 47 rev/s: `spinwing calibrate --model \
-             rigid --set ratchet.kind=contact --fit drive.voltage_v=2.75:3.6 --target \
-             f_wing_rev_s=47.3` does not converge (README \"The contact ratchet\" has the voltage \
-             sweep that shows why).",
+             other losses, and its backlash and backswing cost more stroke than that: a ratchet \
+             that catches every pitch locks the wings to whole pitches a coil cycle (`spinwing \
+             lockin`). `--robot mechanism` is this ratchet fitted to §III's robot (README \"The \
+             calibrated mechanism\").",
             p.p_ratchet_mw,
             100.0 * p.p_ratchet_mw / 6.0,
         );
