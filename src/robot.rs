@@ -273,10 +273,11 @@ impl Robot {
             let start = first_s - 0.02;
             let cycles = 20.0 * self.file.drive.frequency_hz / 2000.0;
             format!(
-                "NOTE: the contact ratchet runs from rest to {first_s} s here (seconds of work per \
-                 simulated second); `--set contact.start_s={start:.3}` starts its contacts 20 ms \
-                 ({cycles:.0} coil cycles) before, from the ideal clutch's state, which spins the wings \
-                 faster than the contact ratchet's own steady state"
+                "NOTE: the contact ratchet runs from rest to {first_s:.3} s here (seconds of work \
+                 per simulated second); for a quicker look `--set contact.start_s={start:.3}` starts \
+                 its contacts 20 ms ({cycles:.0} coil cycles) before, from the ideal clutch's state: \
+                 its flywheel then starts at the ideal clutch's speed, not the contact ratchet's \
+                 own"
             )
         })
     }

@@ -1,12 +1,13 @@
 //! The catch-lock study's figure ([`crate::study::lockin`]): f_wing, the coil's swing, the
-//! engaged fraction and the catches per cycle against the drive voltage, one line per ratchet and
-//! tooth count, with each tooth count's lock speeds f_n = n·p·f_coil/360° drawn across.
+//! engaged fraction, the catches and the shaft's backswing per cycle and the stop's hits against
+//! the drive voltage, one line per ratchet and tooth count, with each tooth count's lock speeds
+//! f_n = n·p·f_coil/360° drawn across.
 
 use super::{colors, Figure, Panel, Series};
 use crate::study::lockin::{Kind, Outcome};
 use crate::trace::Metrics;
 
-/// Four panels against the drive voltage.
+/// Six panels against the drive voltage.
 #[must_use]
 pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
     // The series: (kind, teeth) in the order they first appear.
@@ -105,7 +106,7 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
     Figure {
         title: "Catch locks: the ratchets against the drive voltage".into(),
         caption: caption.into(),
-        rows: 2,
+        rows: 3,
         cols: 2,
         panels: vec![
             Panel {
@@ -137,8 +138,22 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
                 series: series(&|m| m.engagements_per_cycle),
                 ..Panel::default()
             },
+            Panel {
+                title: "the shaft's backswing per coil cycle".into(),
+                x_label: "drive voltage (V)".into(),
+                y_label: "backswing (°)".into(),
+                series: series(&|m| m.backswing_deg_per_cycle),
+                ..Panel::default()
+            },
+            Panel {
+                title: "the coil's hits on its stop".into(),
+                x_label: "drive voltage (V)".into(),
+                y_label: "hits per second".into(),
+                series: series(&|m| m.stop_hits_per_s),
+                ..Panel::default()
+            },
         ],
         width: 1200,
-        height: 820,
+        height: 1180,
     }
 }
