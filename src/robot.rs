@@ -509,6 +509,40 @@ impl Robot {
         Ok(run)
     }
 
+    /// Warns of what the robot file says the parts cannot take or the mechanism must not do:
+    /// either torsion spring twisted past its rotation limit (Tables I and II), the wings
+    /// turning backwards (§II: they only ever turn anticlockwise).
+    fn spring_and_sense_warnings(&self, m: &mut Metrics) {
+        let f = &self.file;
+        let steel = f.steel_spring.max_rotation_deg;
+        if m.theta_con_max_deg > steel {
+            m.warnings.push(format!(
+                "the steel spring twists to θ_con = {:.1}°, past its {}° limit before failure \
+                 (steel_spring.max_rotation_deg, Table II): the real spring would break; lower the \
+                 drive or stiffen steel_spring.stiffness",
+                m.theta_con_max_deg,
+                crate::params::fmt_value(steel)
+            ));
+        }
+        let ti = f.titanium_spring.max_rotation_deg;
+        let swing = m.theta_coil_max_deg.max(-m.theta_coil_min_deg);
+        if swing > ti {
+            m.warnings.push(format!(
+                "the titanium spring twists to |θ_coil| = {swing:.1}°, past its {}° limit before \
+                 failure (titanium_spring.max_rotation_deg, Table I)",
+                crate::params::fmt_value(ti)
+            ));
+        }
+        if m.f_wing_rev_s < -0.01 {
+            m.warnings.push(format!(
+                "the wings turn backwards (f_wing {:.3} rev/s): the ratchet drives them clockwise \
+                 seen from below, against the sense it is built for (§II); a slipping or \
+                 wrong-way ratchet (ratchet.beam_lean_deg, the ring's faces) does this",
+                m.f_wing_rev_s
+            ));
+        }
+    }
+
     /// Computes the steady-state metrics of a trace of this robot (window and coil stop from the
     /// robot file), with the warnings that need the robot's laws to explain (wings that do not
     /// spin: where the coil resonates against where the drive pushes it; a ratchet kind the
@@ -551,6 +585,21 @@ impl Robot {
             let l = &self.laws;
             let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
             let k = l.titanium_spring.stiffness;
+            let shipped = crate::params::RobotFile::from_toml(
+                "calibrated",
+                crate::params::CALIBRATED_TOML,
+                &[],
+            )
+            .map_or_else(
+                |_| String::new(),
+                |f| {
+                    format!(
+                        " (the calibrated robot's is {} µN·m/rad at a {} Hz drive)",
+                        crate::params::fmt_value(f.titanium_spring.stiffness),
+                        crate::params::fmt_value(f.drive.frequency_hz)
+                    )
+                },
+            );
             m.warnings.insert(
                 0,
                 format!(
@@ -558,8 +607,7 @@ impl Robot {
                      (its resonance is {:.1} Hz alone, {:.1} Hz against the steel spring) but \
                      the drive pushes it at {:.1} Hz, and an open-loop square wave cannot pull a \
                      resonance that far (README \"Calibration\"); tune \
-                     titanium_spring.stiffness (the calibrated robot's is 955) or \
-                     drive.frequency_hz (2·f_coil)",
+                     titanium_spring.stiffness{shipped} or drive.frequency_hz (2·f_coil)",
                     m.f_wing_rev_s,
                     m.coil_frequency_hz,
                     hz(k),
@@ -568,6 +616,7 @@ impl Robot {
                 ),
             );
         }
+        self.spring_and_sense_warnings(&mut m);
         for w in &mut m.warnings {
             *w = crate::units::tidy_negative_zeros(w);
         }

@@ -411,3 +411,27 @@ fn a_robot_that_does_not_spin_says_why() {
         "{line}"
     );
 }
+
+#[test]
+fn a_spring_past_its_limit_is_a_warning() {
+    //! A soft steel spring (30 µN·m/rad) twists past Table II's 48° before failure: the run
+    //! says so, naming the key of the limit; the calibrated robot's spring stays well inside.
+    let warned = |set: &[&str]| {
+        let o: Vec<String> = set.iter().map(|s| s.to_string()).collect();
+        let r = Robot::load("calibrated", &o).unwrap();
+        let m = r
+            .metrics(&r.simulate(ModelKind::Reduced, &mut |_| {}).unwrap())
+            .unwrap();
+        (m.theta_con_max_deg, m.warnings)
+    };
+    let (theta, w) = warned(&["steel_spring.stiffness=30"]);
+    assert!(theta > 48.0, "θ_con {theta}");
+    assert!(
+        w.iter()
+            .any(|x| x.contains("steel_spring.max_rotation_deg") && x.contains("48°")),
+        "{w:?}"
+    );
+    let (theta, w) = warned(&[]);
+    assert!(theta < 48.0);
+    assert!(!w.iter().any(|x| x.contains("max_rotation_deg")), "{w:?}");
+}
