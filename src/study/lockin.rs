@@ -343,9 +343,9 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
         .count();
     let _ = writeln!(
         s,
-        "\n{locked} of the {ratchets} toothed and contact points are locked to a whole number of \
-         catch pitches a cycle; {unsteady_unlocked} of their {unsteady} unsteady points are \
-         unlocked ones."
+        "\n{locked} of the {ratchets} toothed and contact points are locked (a whole number of \
+         catch pitches a cycle, or p pitches in q cycles); {unsteady_unlocked} of their \
+         {unsteady} unsteady points are unlocked ones."
     );
     s
 }
