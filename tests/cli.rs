@@ -180,3 +180,57 @@ fn paper_and_plot_commands_write_their_files() {
     let img = image::open(dir.path().join("fig5-dynamics.png")).unwrap();
     assert_eq!((img.width(), img.height()), (1400, 1000));
 }
+
+#[test]
+fn lockin_writes_its_table_figure_and_refuses_bad_sweeps() {
+    //! `spinwing lockin` end to end on a small sweep (one voltage, the 10-tooth toothed joint
+    //! limit and contact ratchet and the ideal clutch, 1.2 s from rest): lockin.md, lockin.csv
+    //! with a row per point and the lock columns, and the figure; the toothed point sits at its
+    //! lock (one 36° pitch a cycle at 252.5 Hz: 25.25 rev/s). Bad sweeps exit 2 and write nothing.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("lk");
+    let o = spinwing()
+        .args([
+            "lockin",
+            "--voltages",
+            "2.75:2.75:1",
+            "--teeth",
+            "10",
+            "--duration",
+            "1.2",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["lockin.md", "lockin.csv", "lockin.png", "lockin.svg"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("lockin.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(rows[0]
+        .starts_with("kind,teeth,voltage_v,pitch_deg,lock_1_rev_s,f_wing_rev_s,lock_n,locked"));
+    assert_eq!(rows.len(), 1 + 3, "{csv}");
+    let toothed = rows.iter().find(|r| r.starts_with("toothed,")).unwrap();
+    let cells: Vec<&str> = toothed.split(',').collect();
+    assert_eq!(cells[7], "true", "{toothed}");
+    let f: f64 = cells[5].parse().unwrap();
+    assert!((f - 25.25).abs() < 0.01, "{toothed}");
+    for bad in [
+        vec!["--voltages", "3:2:4"],
+        vec!["--voltages", "2:3"],
+        vec!["--teeth", "0"],
+    ] {
+        let out = dir.path().join("bad");
+        let o = spinwing()
+            .arg("lockin")
+            .args(&bad)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{bad:?}");
+        assert!(!out.exists(), "{bad:?} wrote {}", out.display());
+    }
+}
