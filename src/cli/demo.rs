@@ -53,6 +53,40 @@ fn rel(out: &Path, p: &Path) -> String {
     p.strip_prefix(out).unwrap_or(p).display().to_string()
 }
 
+/// Simulates `args` with `model` over the demo's run length into `out/name` (trace.csv and
+/// metrics.json, described by `details`); returns the index entries and the metrics' section of
+/// the summary.
+fn record_run(
+    a: &DemoArgs,
+    args: &RobotArgs,
+    model: ModelKind,
+    name: &str,
+    what: &str,
+    details: [&str; 2],
+) -> anyhow::Result<(Vec<Entry>, String)> {
+    let robot = args.load(Some(RunLength::duration(a.duration)), &[])?;
+    let trace = simulate(&robot, model)?;
+    let m = robot.metrics(&trace)?;
+    let dir = a.out.join(name);
+    let mut set = FileSet::begin(&dir)?;
+    write_run(&mut set, "", &trace, &m)?;
+    set.commit()?;
+    let summary = format!(
+        "### {what}\n\n{}\n\n```text\n{}```\n\n",
+        m.provenance.summary(),
+        metrics_table(&m)
+    );
+    let entries = ["trace.csv", "metrics.json"]
+        .iter()
+        .zip(details)
+        .map(|(file, detail)| Entry {
+            path: dir.join(file),
+            what: format!("{what}: {detail}"),
+        })
+        .collect();
+    Ok((entries, summary))
+}
+
 /// Runs the demo.
 pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
@@ -84,26 +118,13 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         ),
     ] {
         eprintln!("[demo] simulating the {what} …");
-        let robot = args.load(Some(RunLength::duration(a.duration)), &[])?;
-        let trace = simulate(&robot, ModelKind::Reduced)?;
-        let m = robot.metrics(&trace)?;
-        let dir = a.out.join(name);
-        let mut set = FileSet::begin(&dir)?;
-        write_run(&mut set, "", &trace, &m)?;
-        set.commit()?;
-        summary.push_str(&format!(
-            "### {what}\n\n{}\n\n```text\n{}```\n\n",
-            m.provenance.summary(),
-            metrics_table(&m)
-        ));
-        entries.push(Entry {
-            path: dir.join("trace.csv"),
-            what: format!("{what}: every channel at 10 kHz"),
-        });
-        entries.push(Entry {
-            path: dir.join("metrics.json"),
-            what: format!("{what}: steady-state metrics and energy ledger"),
-        });
+        let details = [
+            "every channel at 10 kHz",
+            "steady-state metrics and energy ledger",
+        ];
+        let (e, s) = record_run(a, args, ModelKind::Reduced, name, what, details)?;
+        entries.extend(e);
+        summary.push_str(&s);
     }
 
     eprintln!("[demo] rigid-body model (rapier) against the reduced model …");
@@ -167,29 +188,19 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         ..run(&mech)
     };
     eprintln!("[demo] simulating the mechanism (contact ratchet, rigid model; about a minute) …");
-    {
-        let robot = mech.load(Some(RunLength::duration(a.duration)), &[])?;
-        let trace = super::args::simulate_shown(&robot, ModelKind::Rigid)?;
-        let m = robot.metrics(&trace)?;
-        let dir = a.out.join("mechanism");
-        let mut set = FileSet::begin(&dir)?;
-        write_run(&mut set, "", &trace, &m)?;
-        set.commit()?;
-        let what = "the calibrated mechanism (contact ratchet on Table III's shaft), rigid model";
-        summary.push_str(&format!(
-            "### {what}\n\n{}\n\n```text\n{}```\n\n",
-            m.provenance.summary(),
-            metrics_table(&m)
-        ));
-        entries.push(Entry {
-            path: dir.join("trace.csv"),
-            what: format!("{what}: every channel, per-beam tip forces included"),
-        });
-        entries.push(Entry {
-            path: dir.join("metrics.json"),
-            what: format!("{what}: metrics, tip forces, energy ledger"),
-        });
-    }
+    let (e, s) = record_run(
+        a,
+        &mech,
+        ModelKind::Rigid,
+        "mechanism",
+        "the calibrated mechanism (contact ratchet on Table III's shaft), rigid model",
+        [
+            "every channel, per-beam tip forces included",
+            "metrics, tip forces, energy ledger",
+        ],
+    )?;
+    entries.extend(e);
+    summary.push_str(&s);
 
     eprintln!("[demo] snapshots like the paper's figures (the mechanism) …");
     let snaps = super::render::run_snapshots(&super::render::SnapshotsArgs {

@@ -2,7 +2,7 @@
 //! the toothed joint limit and the contact ratchet ([`spinwing::study::lockin`]) → lockin.md,
 //! lockin.csv and a figure.
 
-use super::args::{check_seconds, progress_bar, BadInput, RobotArgs, RunLength};
+use super::args::{progress_bar, BadInput, ModelArg, RobotArgs, RunArgs};
 use spinwing::output::{check_dir, FileSet};
 use spinwing::study::lockin;
 use spinwing::study::sweep;
@@ -64,22 +64,18 @@ fn voltages(text: &str) -> anyhow::Result<Vec<f64>> {
 
 /// Runs `lockin`.
 pub fn run(a: &LockinArgs) -> anyhow::Result<()> {
-    if let Some(d) = a.duration {
-        check_seconds(
-            "--duration (simulation.duration_s)",
-            d,
-            0.0,
-            true,
-            spinwing::params::MAX_DURATION_S,
-        )?;
-    }
     let volts = voltages(&a.voltages)?;
     if a.teeth.is_empty() || a.teeth.contains(&0) {
         anyhow::bail!(BadInput(
             "--teeth: expected one or more tooth counts ≥ 1, e.g. 20,45".into()
         ));
     }
-    let base = a.robot.load(a.duration.map(RunLength::duration), &[])?;
+    let base = RunArgs {
+        robot: a.robot.clone(),
+        model: ModelArg::Rigid,
+        duration: a.duration,
+    }
+    .load(&[])?;
     check_dir(&a.out)?;
     let points = lockin::points(&volts, &a.teeth, base.file.ratchet.ring_teeth);
     let pb = progress_bar(points.len() as u64, "lock-in points");
@@ -89,13 +85,7 @@ pub fn run(a: &LockinArgs) -> anyhow::Result<()> {
     let md = lockin::markdown(&outcomes, &provenance);
     let mut set = FileSet::begin(&a.out)?;
     set.write_bytes("lockin.md", md.as_bytes())?;
-    let line = |cells: &[String]| {
-        cells
-            .iter()
-            .map(|c| sweep::csv_cell(c).into_owned())
-            .collect::<Vec<_>>()
-            .join(",")
-    };
+    let line = sweep::csv_line;
     set.write("lockin.csv", |w| {
         writeln!(w, "# {provenance}")?;
         let header: Vec<String> = lockin::COLUMNS.iter().map(|c| c.to_string()).collect();

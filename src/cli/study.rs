@@ -480,13 +480,7 @@ pub fn run_ratchet(a: &RatchetArgs) -> anyhow::Result<()> {
     let md = ratchet::markdown(&outcomes, &provenance);
     let mut set = FileSet::begin(&a.out)?;
     set.write_bytes("ratchet.md", md.as_bytes())?;
-    let line = |cells: &[String]| {
-        cells
-            .iter()
-            .map(|c| sweep::csv_cell(c).into_owned())
-            .collect::<Vec<_>>()
-            .join(",")
-    };
+    let line = sweep::csv_line;
     set.write("ratchet.csv", |w| {
         let columns: Vec<String> = outcomes
             .iter()

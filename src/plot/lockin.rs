@@ -4,7 +4,8 @@
 //! f_n = n·p·f_coil/360° drawn across.
 
 use super::{colors, Figure, Panel, Series};
-use crate::study::lockin::{Kind, Outcome};
+use crate::params::RatchetKind as Kind;
+use crate::study::lockin::Outcome;
 use crate::trace::Metrics;
 
 /// Six panels against the drive voltage.

@@ -15,32 +15,10 @@
 //! point's `lock_n` is f_wing / f_1 and `locked` says whether it sits within 0.05 % of p/q,
 //! q ≤ 5.
 
+use crate::params::RatchetKind as Kind;
 use crate::robot::{Robot, SimError};
 use crate::trace::{Metrics, ModelKind};
 use rayon::prelude::*;
-
-/// The ratchet of one sweep point.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// Eq. (13)'s clutch (no catch pitch).
-    Ideal,
-    /// The joint limit that catches every pitch.
-    Toothed,
-    /// The beams on the ring's teeth (rapier contacts).
-    Contact,
-}
-
-impl Kind {
-    /// The `ratchet.kind` value.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Ideal => "ideal",
-            Self::Toothed => "toothed",
-            Self::Contact => "contact",
-        }
-    }
-}
 
 /// One point of the sweep.
 #[derive(Debug, Clone, PartialEq)]

@@ -361,6 +361,16 @@ pub fn csv_cell(text: &str) -> std::borrow::Cow<'_, str> {
     }
 }
 
+/// Joins cells into one CSV line, each quoted as [`csv_cell`] does.
+#[must_use]
+pub fn csv_line(cells: &[String]) -> String {
+    cells
+        .iter()
+        .map(|c| csv_cell(c).into_owned())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 /// Splits one CSV line into cells (RFC 4180 quoting).
 #[must_use]
 pub fn csv_cells(line: &str) -> Vec<String> {
