@@ -435,3 +435,18 @@ fn a_spring_past_its_limit_is_a_warning() {
     assert!(theta < 48.0);
     assert!(!w.iter().any(|x| x.contains("max_rotation_deg")), "{w:?}");
 }
+
+#[test]
+fn keys_print_ranges_as_rules_not_as_failures() {
+    //! `keys` prints each key's accepted range: for a robot whose every value is in range, no
+    //! range may read as a refusal ("exceeds the limit"), as the work bounds once did.
+    for robot in ["printed", "calibrated", "mechanism"] {
+        let out = ok(spinwing().args(["keys", "--robot", robot]));
+        for line in out.lines().filter(|l| l.trim_start().starts_with("range:")) {
+            assert!(
+                !line.contains("exceeds") && !line.contains("is out of range"),
+                "{robot}: {line}"
+            );
+        }
+    }
+}

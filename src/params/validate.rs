@@ -361,8 +361,8 @@ fn check_simulation(c: &mut Checker, f: &RobotFile) {
         "simulation.output_rate_hz",
         || fmt_value(sim.output_rate_hz),
         &format!(
-            "at most {} samples in all: simulation.duration_s × simulation.output_rate_hz \
-             (here {} s × {} Hz = {} samples, {:.1} GB) exceeds the limit; lower either",
+            "at most {} samples in all, simulation.duration_s × simulation.output_rate_hz \
+             (here {} s × {} Hz = {} samples, {:.1} GB); above it, lower either",
             fmt_value(MAX_TRACE_SAMPLES),
             fmt_value(sim.duration_s),
             fmt_value(sim.output_rate_hz),
@@ -392,8 +392,8 @@ fn check_simulation(c: &mut Checker, f: &RobotFile) {
         "drive.frequency_hz",
         || fmt_value(f.drive.frequency_hz),
         &format!(
-            "at most {} square-wave half-periods in a run: 2 × drive.frequency_hz × \
-             simulation.duration_s (here {}) exceeds the limit; lower either",
+            "at most {} square-wave half-periods in a run, 2 × drive.frequency_hz × \
+             simulation.duration_s (here {}); above it, lower either",
             fmt_value(MAX_DRIVE_HALF_PERIODS),
             fmt_value(half_periods)
         ),
