@@ -33,7 +33,8 @@ fn calibrate_error(e: &CalibrateError) -> PyErr {
 /// not reached within ``tolerance`` (relative), as the CLI then writes nothing.
 #[pyfunction]
 #[pyo3(signature = (robot, fit, target, model = "reduced", grid = Int(Some(21)),
-    tolerance = 1e-3))]
+    tolerance = 1e-3),
+    text_signature = "(robot, fit, target, model='reduced', grid=21, tolerance=0.001)")]
 pub fn calibrate_fit<'py>(
     py: Python<'py>,
     robot: &PyRobot,

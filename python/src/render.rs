@@ -74,7 +74,8 @@ fn check_png_path(out: &std::path::Path) -> PyResult<()> {
 /// shutter sees into a motion blur: 1000 shows the wings as a blurred sector.
 #[pyfunction]
 #[pyo3(signature = (robot, trace = None, at = 1.9, camera = "hero", width = Int(Some(1280)),
-    height = Int(Some(720)), overlay = false, model = "reduced", backend = "auto", out = None, exposure_us = 0.0))]
+    height = Int(Some(720)), overlay = false, model = "reduced", backend = "auto", out = None, exposure_us = 0.0),
+    text_signature = "(robot, trace=None, at=1.9, camera='hero', width=1280, height=720, overlay=False, model='reduced', backend='auto', out=None, exposure_us=0.0)")]
 #[allow(clippy::too_many_arguments)]
 pub fn render<'py>(
     py: Python<'py>,

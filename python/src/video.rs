@@ -57,7 +57,8 @@ fn video_error(e: &VideoJobError) -> PyErr {
 #[pyfunction]
 #[pyo3(signature = (robot, out, model = "reduced", camera = "hero", from_ = 1.9, to = 1.912,
     fps = 30.0, slowmo = 200.0, strobe = None, debug = false, overlay = false, format = "auto",
-    width = Int(Some(1280)), height = Int(Some(720)), backend = "auto", exposure_us = 0.0))]
+    width = Int(Some(1280)), height = Int(Some(720)), backend = "auto", exposure_us = 0.0),
+    text_signature = "(robot, out, model='reduced', camera='hero', from_=1.9, to=1.912, fps=30.0, slowmo=200.0, strobe=None, debug=False, overlay=False, format='auto', width=1280, height=720, backend='auto', exposure_us=0.0)")]
 #[allow(clippy::too_many_arguments)]
 pub fn video(
     py: Python<'_>,

@@ -82,3 +82,17 @@ def test_exposure_equals_cli(cli, tmp_path):
     with pytest.raises(ValueError, match="exposure"):
         spinwing.video(robot, tmp_path / "long", from_=0.1, to=0.101, slowmo=100, fps=30,
                        width=64, height=64, format="png", exposure_us=5000)
+
+
+def test_signatures_show_their_defaults():
+    """`inspect.signature` shows every default as a value (no `Ellipsis` for the ones the
+    extension converts itself, such as sizes)."""
+    import inspect
+
+    for name in ("render", "video", "calibrate", "export", "sweep", "compare", "paper"):
+        sig = inspect.signature(getattr(spinwing, name))
+        for p in sig.parameters.values():
+            assert p.default is not Ellipsis, f"{name}({p.name}=...)"
+    assert inspect.signature(spinwing.render).parameters["width"].default == 1280
+    assert inspect.signature(spinwing.video).parameters["height"].default == 720
+    assert inspect.signature(spinwing.calibrate).parameters["grid"].default == 21
