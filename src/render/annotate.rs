@@ -81,8 +81,13 @@ impl Renderer {
     /// bottom right above `bottom` (pixels).
     fn draw_spring_legend(&self, img: &mut RgbaImage, px: f32, bottom: f32) {
         let w = img.width() as f32;
-        let (bar_w, bar_h) = ((w * 0.22).clamp(120.0, 320.0), px * 0.7);
-        let x0 = w - bar_w - px;
+        let title = "steel spring colour: θ_con";
+        // At least as wide as its title, so the key is never cut at a narrow view's edge (the
+        // debug video's half-width view cut it to "θ_c").
+        let title_w = canvas::text_width(title, px * 0.8);
+        let bar_w = (w * 0.22).clamp(120.0, 320.0).max(title_w);
+        let bar_h = px * 0.7;
+        let x0 = (w - bar_w - px).max(px * 0.5);
         let y0 = bottom - px * 3.2;
         canvas::fill_rect(
             img,
@@ -98,7 +103,7 @@ impl Renderer {
             y0 - px * 1.4,
             px * 0.8,
             [255, 255, 255, 255],
-            "steel spring colour: θ_con",
+            title,
         );
         let n = bar_w as i32;
         for i in 0..n {

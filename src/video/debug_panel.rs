@@ -106,7 +106,7 @@ fn strips(trace: &Trace, t0: f64, t1: f64) -> (Vec<Strip>, Vec<(f64, f64)>) {
             })
             .collect();
         out.push(Strip {
-            name: format!("tip force × {n} (mN)"),
+            name: format!("tip force, each of the {n} beams (mN)"),
             curves,
         });
     }
