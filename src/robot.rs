@@ -509,6 +509,88 @@ impl Robot {
         Ok(run)
     }
 
+    /// Why wings at rest do not spin, from the model's numbers: where the drive sits between the
+    /// coil's resonance alone and with the steel spring engaged (the load the ratchet adds each
+    /// cycle), against where the calibrated robot's sits, and the titanium stiffness that would
+    /// put it there.
+    fn no_spin_warning(&self, m: &Metrics) -> String {
+        let l = &self.laws;
+        let k_con = l.steel_spring.stiffness;
+        let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
+        let k = l.titanium_spring.stiffness;
+        let drive = m.drive_coil_frequency_hz;
+        let (alone, loaded) = (hz(k), hz(k + k_con));
+        // Where the drive sits from the resonance alone (0) to the loaded one (1).
+        let share = |k: f64| (drive - hz(k)) / (hz(k + k_con) - hz(k));
+        let here = share(k);
+        let (place, fix) = if here < 0.0 {
+            (
+                "below even the coil's resonance alone",
+                "lower titanium_spring.stiffness or raise drive.frequency_hz (2·f_coil)",
+            )
+        } else if here > 1.0 {
+            (
+                "above even its loaded resonance",
+                "raise titanium_spring.stiffness or lower drive.frequency_hz (2·f_coil)",
+            )
+        } else if here < 0.5 {
+            (
+                "just above the coil's resonance alone",
+                "lower titanium_spring.stiffness or raise drive.frequency_hz (2·f_coil)",
+            )
+        } else {
+            (
+                "just below its loaded resonance",
+                "raise titanium_spring.stiffness or lower drive.frequency_hz (2·f_coil)",
+            )
+        };
+        // The calibrated robot's drive share, and the k_coil that gives this robot the same.
+        let suggestion =
+            crate::params::RobotFile::from_toml("calibrated", crate::params::CALIBRATED_TOML, &[])
+                .ok()
+                .and_then(|f| {
+                    let c = Self::from_file("calibrated", f).ok()?;
+                    let cl = &c.laws;
+                    let chz = |k: f64| {
+                        1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(cl.i_coil)
+                    };
+                    let ck = cl.titanium_spring.stiffness;
+                    let cd = 0.5 * c.file.drive.frequency_hz;
+                    let target = (cd - chz(ck)) / (chz(ck + cl.steel_spring.stiffness) - chz(ck));
+                    // share(k) falls as k rises: bisect for share(k) = target.
+                    let (mut lo, mut hi) = (1e-3 * k, 1e3 * k);
+                    for _ in 0..200 {
+                        let mid = (lo * hi).sqrt();
+                        if share(mid) > target {
+                            lo = mid;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    Some(format!(
+                "; the calibrated robot's drive sits {:.0} % of the way from its alone to its \
+                 loaded resonance ({:.1} → {:.1} Hz, driven at {:.1} Hz): here that takes \
+                 titanium_spring.stiffness ≈ {:.0} µN·m/rad",
+                100.0 * target,
+                chz(ck),
+                chz(ck + cl.steel_spring.stiffness),
+                cd,
+                hi
+            ))
+                })
+                .unwrap_or_default();
+        format!(
+            "the wings do not spin up (f_wing {:.3} rev/s): the drive pushes the coil at {:.2} Hz, \
+             {place} — {:.2} Hz alone and {:.2} Hz with the steel spring engaged — and an \
+             open-loop square wave cannot pump a swing there (README \"Calibration\"); \
+             {fix}{suggestion}",
+            m.f_wing_rev_s,
+            drive,
+            alone,
+            loaded,
+        )
+    }
+
     /// Warns of what the robot file says the parts cannot take or the mechanism must not do:
     /// either torsion spring twisted past its rotation limit (Tables I and II), the wings
     /// turning backwards (§II: they only ever turn anticlockwise).
@@ -582,39 +664,7 @@ impl Robot {
             .tunnelling_events
             .is_some_and(|n| n > u64::from(self.file.contact.max_tunnelling_events));
         if !m.spun_up && long_enough && !slipped {
-            let l = &self.laws;
-            let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
-            let k = l.titanium_spring.stiffness;
-            let shipped = crate::params::RobotFile::from_toml(
-                "calibrated",
-                crate::params::CALIBRATED_TOML,
-                &[],
-            )
-            .map_or_else(
-                |_| String::new(),
-                |f| {
-                    format!(
-                        " (the calibrated robot's is {} µN·m/rad at a {} Hz drive)",
-                        crate::params::fmt_value(f.titanium_spring.stiffness),
-                        crate::params::fmt_value(f.drive.frequency_hz)
-                    )
-                },
-            );
-            m.warnings.insert(
-                0,
-                format!(
-                    "the wings do not spin up (f_wing {:.3} rev/s): the coil rings at {:.1} Hz \
-                     (its resonance is {:.1} Hz alone, {:.1} Hz against the steel spring) but \
-                     the drive pushes it at {:.1} Hz, and an open-loop square wave cannot pull a \
-                     resonance that far (README \"Calibration\"); tune \
-                     titanium_spring.stiffness{shipped} or drive.frequency_hz (2·f_coil)",
-                    m.f_wing_rev_s,
-                    m.coil_frequency_hz,
-                    hz(k),
-                    hz(k + l.steel_spring.stiffness),
-                    m.drive_coil_frequency_hz
-                ),
-            );
+            m.warnings.insert(0, self.no_spin_warning(&m));
         }
         self.spring_and_sense_warnings(&mut m);
         for w in &mut m.warnings {

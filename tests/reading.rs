@@ -407,9 +407,39 @@ fn a_robot_that_does_not_spin_says_why() {
         .find(|l| l.contains("do not spin up"))
         .expect(&out);
     assert!(
-        line.contains("resonance") && line.contains("250.0 Hz"),
+        line.contains("resonance") && line.contains("250.00 Hz"),
         "{line}"
     );
+}
+
+#[test]
+fn the_no_spin_warning_sets_different_numbers_against_each_other() {
+    //! With k_coil = 1026 at 500 Hz the coil's resonance alone (249.95 Hz) all but equals the
+    //! drive (250 Hz), while the steel spring lifts the loaded one to 267.6 Hz: the warning
+    //! must print the two it compares with the digits that tell them apart, say where the
+    //! drive sits, and suggest a stiffness the model computes (below 1026: the loaded
+    //! resonance must come down towards the drive).
+    let r = Robot::load("printed", &["titanium_spring.stiffness=1026".into()]).unwrap();
+    let m = r
+        .metrics(&r.simulate(ModelKind::Reduced, &mut |_| {}).unwrap())
+        .unwrap();
+    let w = m
+        .warnings
+        .iter()
+        .find(|w| w.contains("do not spin up"))
+        .expect("the warning");
+    assert!(
+        w.contains("250.00 Hz") && w.contains("249.95 Hz") && w.contains("267.59 Hz"),
+        "{w}"
+    );
+    assert!(w.contains("just above the coil's resonance alone"), "{w}");
+    let k: f64 = w
+        .split("titanium_spring.stiffness ≈ ")
+        .nth(1)
+        .and_then(|x| x.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .expect(w);
+    assert!(k < 1026.0 && k > 900.0, "{w}");
 }
 
 #[test]
