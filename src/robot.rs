@@ -516,12 +516,10 @@ impl Robot {
     fn no_spin_warning(&self, m: &Metrics) -> String {
         let l = &self.laws;
         let k_con = l.steel_spring.stiffness;
-        let hz = |k: f64| 1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil);
         let k = l.titanium_spring.stiffness;
         let drive = m.drive_coil_frequency_hz;
-        let (alone, loaded) = (hz(k), hz(k + k_con));
-        // Where the drive sits from the resonance alone (0) to the loaded one (1).
-        let share = |k: f64| (drive - hz(k)) / (hz(k + k_con) - hz(k));
+        let (alone, loaded) = (resonance_hz(l, k), resonance_hz(l, k + k_con));
+        let share = |k: f64| drive_share(l, drive, k);
         let here = share(k);
         let (place, fix) = if here < 0.0 {
             (
@@ -551,12 +549,10 @@ impl Robot {
                 .and_then(|f| {
                     let c = Self::from_file("calibrated", f).ok()?;
                     let cl = &c.laws;
-                    let chz = |k: f64| {
-                        1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(cl.i_coil)
-                    };
+                    let chz = |k: f64| resonance_hz(cl, k);
                     let ck = cl.titanium_spring.stiffness;
                     let cd = 0.5 * c.file.drive.frequency_hz;
-                    let target = (cd - chz(ck)) / (chz(ck + cl.steel_spring.stiffness) - chz(ck));
+                    let target = drive_share(cl, cd, ck);
                     // share(k) falls as k rises: bisect for share(k) = target.
                     let (mut lo, mut hi) = (1e-3 * k, 1e3 * k);
                     for _ in 0..200 {
@@ -672,4 +668,16 @@ impl Robot {
         }
         Ok(m)
     }
+}
+
+/// The coil rotor's resonance on a spring of stiffness `k` (µN·m/rad) with the laws' I_coil, Hz.
+fn resonance_hz(l: &Laws, k: f64) -> f64 {
+    1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil)
+}
+
+/// Where a coil drive of `drive_hz` sits between the rotor's resonance on the titanium spring
+/// `k` alone (0) and with the steel spring engaged beside it (1).
+fn drive_share(l: &Laws, drive_hz: f64, k: f64) -> f64 {
+    let alone = resonance_hz(l, k);
+    (drive_hz - alone) / (resonance_hz(l, k + l.steel_spring.stiffness) - alone)
 }

@@ -216,6 +216,8 @@ fn lockin_writes_its_table_figure_and_refuses_bad_sweeps() {
     let cells: Vec<&str> = toothed.split(',').collect();
     assert_eq!(cells[7], "true", "{toothed}");
     let f: f64 = cells[5].parse().unwrap();
+    // 4e-4 of the lock: a locked mean is exact to the window's edge samples (2e-4 over 100
+    // cycles, tests/rigid.rs); this 1.2 s run's window is 75 cycles.
     assert!((f - 25.25).abs() < 0.01, "{toothed}");
     for bad in [
         vec!["--voltages", "3:2:4"],

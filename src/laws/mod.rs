@@ -19,7 +19,7 @@ pub use self::field::{CouplingTable, WindingGeometry};
 pub use self::losses::Losses;
 pub use self::ratchet::RatchetState;
 pub use self::spring::TorsionSpring;
-pub use self::stop::{damping_ratio, CoilStop};
+pub use self::stop::CoilStop;
 
 use crate::params::{BScale, RobotFile};
 use crate::units::{per_ms_from_hz, rad_per_ms_from_rev_per_s};

@@ -49,15 +49,22 @@ impl CoilStop {
         theta.abs() - self.angle
     }
 
+    /// The penetration past the stop while the arm is on it, rad (`None` while clear, or with
+    /// no stop).
+    #[inline]
+    fn depth(&self, theta: f64) -> Option<f64> {
+        let d = self.penetration(theta);
+        (d > 0.0 && self.is_present()).then_some(d)
+    }
+
     /// Computes the stop's torque on the coil rotor at angle `theta` (rad) and speed `omega`
     /// (rad/ms), µN·m: 0 while clear, else −sign(θ)·max(0, k·d + c·ḋ).
     #[inline]
     #[must_use]
     pub fn torque(&self, theta: f64, omega: f64) -> f64 {
-        let d = self.penetration(theta);
-        if d <= 0.0 || !self.is_present() {
+        let Some(d) = self.depth(theta) else {
             return 0.0;
-        }
+        };
         let s = theta.signum();
         -s * (self.stiffness * d + self.damping * s * omega).max(0.0)
     }
@@ -66,12 +73,8 @@ impl CoilStop {
     #[inline]
     #[must_use]
     pub fn energy(&self, theta: f64) -> f64 {
-        let d = self.penetration(theta);
-        if d <= 0.0 || !self.is_present() {
-            0.0
-        } else {
-            0.5 * self.stiffness * d * d
-        }
+        self.depth(theta)
+            .map_or(0.0, |d| 0.5 * self.stiffness * d * d)
     }
 
     /// Computes the power the contact dissipates, mW: the work the rotor does on it less the
@@ -80,25 +83,17 @@ impl CoilStop {
     #[inline]
     #[must_use]
     pub fn dissipation(&self, theta: f64, omega: f64) -> f64 {
-        let d = self.penetration(theta);
-        if d <= 0.0 || !self.is_present() {
+        let Some(d) = self.depth(theta) else {
             return 0.0;
-        }
+        };
         let d_rate = theta.signum() * omega;
         -self.torque(theta, omega) * omega - self.stiffness * d * d_rate
-    }
-
-    /// The natural frequency of a rotor of inertia `inertia` pressed into the stop while the
-    /// spring `k_spring` also holds it, rad/ms (the mode the rigid step must resolve).
-    #[must_use]
-    pub fn omega_n(&self, inertia: f64, k_spring: f64) -> f64 {
-        ((self.stiffness + k_spring) / inertia).sqrt()
     }
 }
 
 /// The damping ratio ζ of a linear spring–damper whose free rebound has restitution `e`.
 #[must_use]
-pub fn damping_ratio(e: f64) -> f64 {
+fn damping_ratio(e: f64) -> f64 {
     if e <= 0.0 {
         // Critically damped: the fastest stop without a rebound.
         return 1.0;

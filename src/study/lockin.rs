@@ -17,7 +17,7 @@
 
 use crate::params::RatchetKind as Kind;
 use crate::robot::{Robot, SimError};
-use crate::trace::{Metrics, ModelKind};
+use crate::trace::Metrics;
 use rayon::prelude::*;
 
 /// One point of the sweep.
@@ -79,12 +79,6 @@ pub fn lock_ratio(n: f64) -> Option<(u32, u32)> {
     })
 }
 
-/// Whether `n` catch pitches a cycle is a lock ([`lock_ratio`]).
-#[must_use]
-pub fn is_lock(n: f64) -> bool {
-    lock_ratio(n).is_some()
-}
-
 /// The sweep: every voltage for the ideal clutch, and every voltage × tooth count for the
 /// toothed and the contact ratchet. The ideal and toothed points take a 10 µs rigid step (the
 /// automatic one follows only the springs, and Table III's shaft needs it fine).
@@ -132,14 +126,7 @@ pub fn run(
     points: &[Point],
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Outcome>, SimError> {
-    // Every point's robot first, so a bad override fails before any work.
-    let robots: Vec<Robot> = points
-        .iter()
-        .map(|p| base.with_overrides(&p.overrides))
-        .collect::<Result<_, _>>()?;
-    for r in &robots {
-        r.check(ModelKind::Rigid)?;
-    }
+    let robots = super::rigid_robots(base, points.iter().map(|p| p.overrides.as_slice()))?;
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by_key(|&i| points[i].kind != Kind::Contact);
     let mut done: Vec<(usize, Outcome)> = order
@@ -152,10 +139,7 @@ pub fn run(
                 360.0 / f64::from(r.geometry.catches_per_turn().max(1))
             };
             let f_coil = 0.5 * r.file.drive.frequency_hz;
-            let result = r
-                .simulate(ModelKind::Rigid, &mut |_| {})
-                .and_then(|t| r.metrics(&t))
-                .map_err(|e| e.to_string());
+            let result = super::rigid_metrics(r);
             tick();
             (
                 i,
@@ -307,18 +291,15 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
         .filter(|o| o.point.kind != Kind::Ideal && o.result.is_ok())
         .count();
     let locked = outcomes.iter().filter(|o| o.locked() == Some(true)).count();
+    let unsteady = |o: &&Outcome| {
+        o.point.kind != Kind::Ideal && o.result.as_ref().is_ok_and(|m| !m.steady_state.steady)
+    };
     let unsteady_unlocked = outcomes
         .iter()
-        .filter(|o| {
-            o.locked() == Some(false) && o.result.as_ref().is_ok_and(|m| !m.steady_state.steady)
-        })
+        .filter(unsteady)
+        .filter(|o| o.locked() == Some(false))
         .count();
-    let unsteady = outcomes
-        .iter()
-        .filter(|o| {
-            o.point.kind != Kind::Ideal && o.result.as_ref().is_ok_and(|m| !m.steady_state.steady)
-        })
-        .count();
+    let unsteady = outcomes.iter().filter(unsteady).count();
     let _ = writeln!(
         s,
         "\n{locked} of the {ratchets} toothed and contact points are locked (a whole number of \
@@ -349,7 +330,7 @@ mod tests {
         assert_eq!(lock_ratio(37.875 / f1), Some((3, 1)));
         // 40 teeth (9°): 46.29 rev/s is 22 pitches in 3 cycles.
         assert_eq!(lock_ratio(46.2917 / (9.0 / 360.0 * 252.5)), Some((22, 3)));
-        assert!(!is_lock(40.6 / f1));
-        assert!(!is_lock(0.1));
+        assert_eq!(lock_ratio(40.6 / f1), None);
+        assert_eq!(lock_ratio(0.1), None);
     }
 }

@@ -16,6 +16,30 @@ use crate::trace::{Metrics, Sample, Trace};
 /// Runs one model on one robot (the CLI passes the reduced or the rigid model).
 pub type Runner<'a> = dyn Fn(&Robot) -> Result<Trace, SimError> + Sync + 'a;
 
+/// The robots of a study's cases (`base` with each case's overrides), all checked for the rigid
+/// model before any run, so a bad override fails before any work.
+pub(crate) fn rigid_robots<'a>(
+    base: &Robot,
+    overrides: impl Iterator<Item = &'a [String]>,
+) -> Result<Vec<Robot>, SimError> {
+    let robots: Vec<Robot> = overrides
+        .map(|o| base.with_overrides(o))
+        .collect::<Result<_, _>>()?;
+    for r in &robots {
+        r.check(crate::trace::ModelKind::Rigid)?;
+    }
+    Ok(robots)
+}
+
+/// One rigid run of a study's case: its metrics, or why it failed (a study reports a failed case
+/// and goes on).
+pub(crate) fn rigid_metrics(robot: &Robot) -> Result<Metrics, String> {
+    robot
+        .simulate(crate::trace::ModelKind::Rigid, &mut |_| {})
+        .and_then(|t| robot.metrics(&t))
+        .map_err(|e| e.to_string())
+}
+
 /// Flattens metrics into `(column, value)` pairs: nested fields as `ledger.e_in_uj`, values as
 /// JSON text (numbers in their shortest round-trip form, `null` for none), lists (the warnings)
 /// as their items joined by `; `. Columns are in alphabetical order, the same for every run. The

@@ -12,7 +12,7 @@
 //! by default), run from rest with the rigid model; they run in parallel.
 
 use crate::robot::{Robot, SimError};
-use crate::trace::{Metrics, ModelKind};
+use crate::trace::Metrics;
 use rayon::prelude::*;
 
 /// One run of a study.
@@ -90,22 +90,12 @@ pub fn run(
     cases: &[Case],
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Outcome>, SimError> {
-    // Every case's robot first, so a bad override fails before any work.
-    let robots: Vec<Robot> = cases
-        .iter()
-        .map(|c| base.with_overrides(&c.overrides))
-        .collect::<Result<_, _>>()?;
-    for r in &robots {
-        r.check(ModelKind::Rigid)?;
-    }
+    let robots = super::rigid_robots(base, cases.iter().map(|c| c.overrides.as_slice()))?;
     Ok(cases
         .par_iter()
         .zip(robots.par_iter())
         .map(|(case, robot)| {
-            let result = robot
-                .simulate(ModelKind::Rigid, &mut |_| {})
-                .and_then(|t| robot.metrics(&t))
-                .map_err(|e| e.to_string());
+            let result = super::rigid_metrics(robot);
             tick();
             Outcome {
                 case: case.clone(),
