@@ -37,6 +37,9 @@ pub enum RobotError {
     /// The laws cannot be built from the numbers.
     #[error(transparent)]
     Law(#[from] LawError),
+    /// The compliant-pawl law cannot represent the ratchet's geometry.
+    #[error(transparent)]
+    Pawl(#[from] crate::laws::pawl::PawlError),
 }
 
 /// Why a model would not run, or stopped.
@@ -103,6 +106,7 @@ impl crate::InputError for RobotError {
         match self {
             Self::Param(e) => e.is_input_error(),
             Self::Law(e) => e.is_input_error(),
+            Self::Pawl(_) => true,
         }
     }
 }
@@ -132,6 +136,10 @@ pub struct Robot {
     pub laws: Arc<Laws>,
     /// Every part's dimensions and placement: what the rigid bodies and the meshes are built from.
     pub geometry: Arc<PartGeometry>,
+    /// The compliant-pawl law tabulated from the geometry, for a `compliant` or `contact`
+    /// ratchet (the reduced model's counterpart of the contact ratchet, the rigid model's
+    /// `compliant` one).
+    pub pawl: Option<Arc<crate::laws::pawl::PawlLaw>>,
 }
 
 impl Robot {
@@ -154,12 +162,18 @@ impl Robot {
         file.validate()?;
         let laws = Laws::new(&file)?;
         let geometry = PartGeometry::new(&file);
+        let pawl = if file.ratchet.kind.is_mechanism() {
+            Some(Arc::new(crate::laws::pawl::PawlLaw::new(&file, &geometry)?))
+        } else {
+            None
+        };
         Ok(Self {
             file,
             origin: origin.to_string(),
             overrides: Vec::new(),
             laws: Arc::new(laws),
             geometry: Arc::new(geometry),
+            pawl,
         })
     }
 
@@ -486,13 +500,46 @@ impl Robot {
         }
     }
 
+    /// The inner shaft's spin inertia, mg·mm²: `rigid.shaft_inertia_mg_mm2`, or with a negative
+    /// value the shaft's own Table III mass on its drawn cylinder (½·m·r²).
+    #[must_use]
+    pub fn shaft_inertia(&self) -> f64 {
+        let i = self.file.rigid.shaft_inertia_mg_mm2;
+        if i < 0.0 {
+            let r = self.geometry.shaft.radius;
+            0.5 * self.file.ratchet.shaft_mass_mg * r * r
+        } else {
+            i
+        }
+    }
+
+    /// The shaft the reduced model carries as a body of its own, or `None` for the paper's
+    /// two-body Eq. (10)–(13) (a massless shaft): it carries it with the compliant-pawl law
+    /// (`ratchet.kind = "compliant"` or `"contact"`) and with Table III's shaft
+    /// (`rigid.shaft_inertia_mg_mm2 < 0`).
+    #[must_use]
+    pub fn reduced_shaft(&self) -> Option<crate::reduced::shafted::Shaft<'_>> {
+        let law = self.pawl.as_deref();
+        (law.is_some() || self.file.rigid.shaft_inertia_mg_mm2 < 0.0).then(|| {
+            crate::reduced::shafted::Shaft {
+                inertia: self.shaft_inertia(),
+                law,
+            }
+        })
+    }
+
     /// Runs the reduced model with explicit settings.
     pub fn run_reduced(
         &self,
         settings: &ReducedSettings,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trace, ReducedError> {
-        let mut trace = crate::reduced::simulate(&self.laws, settings, progress)?;
+        let mut trace = match self.reduced_shaft() {
+            Some(shaft) => {
+                crate::reduced::shafted::simulate(&self.laws, &shaft, settings, progress)?
+            }
+            None => crate::reduced::simulate(&self.laws, settings, progress)?,
+        };
         trace.provenance = self.provenance(ModelKind::Reduced);
         Ok(trace)
     }
@@ -638,13 +685,14 @@ impl Robot {
             });
         }
         if trace.model == ModelKind::Reduced
-            && self.file.ratchet.kind != crate::params::RatchetKind::Ideal
+            && self.file.ratchet.kind == crate::params::RatchetKind::Toothed
         {
-            m.warnings.push(format!(
-                "ratchet.kind = {} applies to the rigid model only: the reduced model always uses \
-                 the ideal clutch of Eq. (13)",
-                self.file.ratchet.kind.name()
-            ));
+            m.warnings.push(
+                "ratchet.kind = toothed applies to the rigid model only: the reduced model uses \
+                 the ideal clutch of Eq. (13) for it (the compliant law, ratchet.kind = \
+                 \"compliant\", is the toothed mechanism both models share)"
+                    .to_string(),
+            );
         }
         if trace.contact.is_some() {
             self.contact_warnings(&mut m);

@@ -9,6 +9,7 @@ mod aero;
 pub mod field;
 mod field_presets;
 mod losses;
+pub mod pawl;
 mod ratchet;
 mod spring;
 mod stop;

@@ -225,6 +225,9 @@ pub enum RatchetKind {
     /// The mechanism itself: the Kapton beams' tips meeting the ring's teeth through rapier
     /// contacts (rigid model only; [`ContactParams`]).
     Contact,
+    /// The compliant-pawl law ([`crate::laws::pawl::PawlLaw`]): the same beams and teeth,
+    /// quasi-static, as a torque law of the ring–shaft angle that both models share.
+    Compliant,
 }
 
 impl RatchetKind {
@@ -235,7 +238,14 @@ impl RatchetKind {
             Self::Ideal => "ideal",
             Self::Toothed => "toothed",
             Self::Contact => "contact",
+            Self::Compliant => "compliant",
         }
+    }
+
+    /// The kinds that model the beams and teeth themselves (`contact`, `compliant`).
+    #[must_use]
+    pub fn is_mechanism(self) -> bool {
+        matches!(self, Self::Contact | Self::Compliant)
     }
 }
 
@@ -245,7 +255,7 @@ impl RatchetKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RatchetParams {
-    /// `ideal`, `toothed` or `contact`.
+    /// `ideal`, `toothed`, `contact` or `compliant`.
     pub kind: RatchetKind,
     /// Elastic Kapton beams glued into slots on the shaft's circumference (§II-E: 10).
     pub beams: u32,

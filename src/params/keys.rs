@@ -80,7 +80,7 @@ fn unit_of(key: &str) -> &'static str {
     }
     match last {
         "stiffness" | "designed_stiffness" => "µN·m/rad",
-        "kind" => "ideal | toothed | contact",
+        "kind" => "ideal | toothed | contact | compliant",
         "b_scale" => "factor, or \"fit\"",
         "name" | "grade" => "text",
         "beams" | "glued_beams" | "turns_axial" | "turns_radial" | "wing_count" | "ring_teeth"

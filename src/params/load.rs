@@ -289,7 +289,7 @@ fn plain_message(key: &str, message: &str) -> String {
     let expected = match key {
         "field_fit.b_scale" => Some("a number (the factor on the geometric B(y)) or \"fit\""),
         "simulation.rigid_step_us" => Some("a number of µs, or \"auto\""),
-        "ratchet.kind" => Some("one of \"ideal\", \"toothed\", \"contact\""),
+        "ratchet.kind" => Some("one of \"ideal\", \"toothed\", \"contact\", \"compliant\""),
         _ => None,
     };
     let found = message

@@ -547,7 +547,7 @@ fn run(
 /// least h_max/h by far more than its rounding, so the result is `h_max` exactly as the full
 /// formula would give it, and the power (on the critical path between steps) is skipped.
 #[inline]
-fn next_step(h: f64, err: f64, h_max: f64) -> f64 {
+pub(super) fn next_step(h: f64, err: f64, h_max: f64) -> f64 {
     if err > 0.0 && h * 5.0 >= h_max {
         let q = 0.9 * h / h_max * (1.0 - 1e-9);
         if err <= q * q * q * q * q {
@@ -566,7 +566,7 @@ fn next_step(h: f64, err: f64, h_max: f64) -> f64 {
 /// for [`locate`]. A trait with always-inlined methods rather than a closure, so that it is
 /// compiled into the run loop, for the loop's instruction set (a closure called from two places
 /// stays a function of its own, compiled for the baseline set).
-trait Crossing {
+pub(super) trait Crossing {
     /// The event function `s` along the step.
     fn g(&self, s: f64) -> f64;
 }
@@ -629,7 +629,7 @@ impl Crossing for Retaken<'_> {
 /// variant of regula falsi; returns the bracket's upper end (where g > 0), so the switch happens
 /// on the far side of the crossing.
 #[inline(always)]
-fn locate(g: &impl Crossing, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+pub(super) fn locate(g: &impl Crossing, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
     let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
     let tol = 1e-13 * (1.0 + b);
     let mut side = 0;

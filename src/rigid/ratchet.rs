@@ -9,6 +9,7 @@
 //! upper limit `lo + π` never binds; the joint's offset is 0 (a positive offset makes the shaft
 //! creep ahead and injects energy, DESIGN §7).
 
+use crate::laws::pawl::PawlLaw;
 use crate::params::RatchetKind;
 use std::f64::consts::{PI, TAU};
 
@@ -28,7 +29,9 @@ impl RatchetLimit {
     pub fn new(kind: RatchetKind, catches_per_turn: u32, phi0: f64) -> Self {
         let pitch = match kind {
             RatchetKind::Ideal => 0.0,
-            RatchetKind::Toothed | RatchetKind::Contact => TAU / f64::from(catches_per_turn.max(1)),
+            RatchetKind::Toothed | RatchetKind::Contact | RatchetKind::Compliant => {
+                TAU / f64::from(catches_per_turn.max(1))
+            }
         };
         Self { pitch, lo: phi0 }
     }
@@ -44,6 +47,29 @@ impl RatchetLimit {
             phi
         };
         self.lo = self.lo.max(catch);
+        self.lo
+    }
+
+    /// A compliant-pawl ratchet ([`PawlLaw`]) at relative angle `phi0` (rad): the ring may
+    /// advance up to the law's next lock, `φ ≥ −next_lock(−φ)`.
+    #[must_use]
+    pub fn with_law(law: &PawlLaw, phi0: f64) -> Self {
+        let mut r = Self {
+            pitch: 0.0,
+            lo: f64::NEG_INFINITY,
+        };
+        r.update_law(law, phi0);
+        r
+    }
+
+    /// Follows the shaft up to relative angle `phi` (rad) under the compliant-pawl law: the
+    /// limit is the law's next lock ahead of the ring (a law that never locks keeps the limit
+    /// 0.9π behind, so it never binds). Returns the new lower limit.
+    pub fn update_law(&mut self, law: &PawlLaw, phi: f64) -> f64 {
+        match law.next_lock(-phi) {
+            Some(at) => self.lo = self.lo.max(-at),
+            None => self.lo = phi - 0.9 * PI,
+        }
         self.lo
     }
 

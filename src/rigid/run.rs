@@ -38,6 +38,7 @@ use super::settings::{check, RigidError, RigidSettings};
 use super::state::{beam_sample, blend_beams, sample, spin_increment, ContactRun, State};
 use super::{ROTOR, SHAFT, WINGS};
 use crate::geometry::PartGeometry;
+use crate::laws::pawl::PawlLaw;
 use crate::laws::Laws;
 use crate::params::{RatchetKind, RobotFile};
 use crate::trace::{BeamSample, ContactChannels, ContactSample, ModelKind, Sample, Trace};
@@ -144,6 +145,9 @@ struct Run<'a> {
     /// The contact ratchet runs after the warm start.
     contact: bool,
     ratchet: RatchetLimit,
+    /// The compliant-pawl law (`ratchet.kind = "compliant"`): the limit follows its locks and
+    /// its torque acts between ring and shaft.
+    pawl: Option<PawlLaw>,
     world: RapierScene,
     /// Steps: all at `dt1`; or, with contacts, `n1` at `dt1` (the warm start) then the rest at
     /// `dt2`.
@@ -183,6 +187,9 @@ struct StepInputs {
     /// The coil's damping torque (`losses.coil_power_mw`; part of `torques[ROTOR]`).
     coil_loss: f64,
     torques: [f64; 3],
+    /// The compliant-pawl law's torque on the shaft (the ring feels its opposite; not in
+    /// `torques`, so the limit's energy check stays the ratchet's).
+    pawl: f64,
 }
 
 impl<'a> Run<'a> {
@@ -203,7 +210,19 @@ impl<'a> Run<'a> {
         } else {
             f.ratchet.kind
         };
-        let ratchet = RatchetLimit::new(limit_kind, g.catches_per_turn(), -theta0);
+        let pawl = if set.ratchet && f.ratchet.kind == RatchetKind::Compliant {
+            Some(PawlLaw::new(f, g).map_err(|e| RigidError::Invalid {
+                key: e.key,
+                value: e.value,
+                reason: e.reason,
+            })?)
+        } else {
+            None
+        };
+        let ratchet = match &pawl {
+            Some(law) => RatchetLimit::with_law(law, -theta0),
+            None => RatchetLimit::new(limit_kind, g.catches_per_turn(), -theta0),
+        };
         let world = RapierScene::new(&inertias, set, &ratchet);
         let (n1, dt2, n2) = if contact {
             let n1 = (f.contact.start_s * 1000.0 / dt1).round() as u64;
@@ -220,6 +239,9 @@ impl<'a> Run<'a> {
         let s = State {
             theta: [theta0, 0.0, 0.0],
             v_s: l.actuator.supply(0.5 * dt1),
+            beam_spring: pawl
+                .as_ref()
+                .map_or(0.0, |law| law.energy(theta0) - law.energy(0.0)),
             ..State::default()
         };
         let bodies = &world.world.bodies;
@@ -247,6 +269,7 @@ impl<'a> Run<'a> {
             izz,
             contact,
             ratchet,
+            pawl,
             world,
             n1,
             n_steps: n1 + n2,
@@ -327,7 +350,11 @@ impl<'a> Run<'a> {
             let before = self.ratchet.lower();
             // Touch the joint only when its limit moves. (rapier re-lays out its joints after
             // any change to a jointed body, which the torques below make every step anyway.)
-            if self.ratchet.update(ts - tc) != before {
+            let lo = match &self.pawl {
+                Some(law) => self.ratchet.update_law(law, ts - tc),
+                None => self.ratchet.update(ts - tc),
+            };
+            if lo != before {
                 if let Some(joint) = scene.world.impulse_joints.get_mut(j, false) {
                     joint
                         .data
@@ -364,10 +391,30 @@ impl<'a> Run<'a> {
             -tau_con,
             applied + friction,
         ];
+        // The compliant pawls' torque on the shaft (the ring feels its opposite): Coulomb
+        // friction solved implicitly, as a time-stepping solver does — the torque that would
+        // bring ring and shaft to one speed by the step's end, clamped to the band the tips can
+        // give sliding back and sliding on, [τ(φ, −1), τ(φ, +1)]; the ring advancing onto a
+        // lock is the limit joint's.
+        let pawl = self.pawl.as_ref().map_or(0.0, |law| {
+            let (i_c, i_s) = (self.izz[ROTOR], self.izz[SHAFT]);
+            let phi = tc - ts;
+            let rel_acc = torques[ROTOR] / i_c - torques[SHAFT] / i_s;
+            let need = ((wc - ws) / dt + rel_acc) / (1.0 / i_c + 1.0 / i_s);
+            let back = law.torque(phi, -1.0);
+            let on = law.torque(phi, 1.0);
+            let on = if law.locked(phi) { on.max(back) } else { on };
+            need.clamp(back, on.max(back))
+        });
         for (i, torque) in torques.iter().enumerate() {
             if let Some(rb) = scene.world.bodies.get_mut(scene.bodies[i]) {
+                let extra = match i {
+                    ROTOR => -pawl,
+                    SHAFT => pawl,
+                    _ => 0.0,
+                };
                 rb.reset_torques(false);
-                rb.add_torque(DVec3::new(0.0, 0.0, *torque), false);
+                rb.add_torque(DVec3::new(0.0, 0.0, *torque + extra), false);
             }
         }
         if let Some(c) = &mut self.contact_run {
@@ -384,6 +431,7 @@ impl<'a> Run<'a> {
             stop,
             coil_loss,
             torques,
+            pawl,
         }
     }
 
@@ -530,8 +578,19 @@ impl<'a> Run<'a> {
         // the ring); its work is that times the step's mean slip speed ω_shaft − ω_ring.
         let slip = 0.5 * ((s.omega[SHAFT] - s.omega[ROTOR]) + (omega[SHAFT] - omega[ROTOR]));
         s.e_ratchet += impulse * slip;
+        // The compliant pawls: the work the bodies did on them (−τ·slip), less what their
+        // beams store; the limit's energy check gets it too (their torque is not in
+        // `torques`).
+        if let Some(law) = &self.pawl {
+            let phi = |th: &[f64; 3]| th[ROTOR] - th[SHAFT];
+            let beams = law.energy(phi(theta)) - law.energy(0.0);
+            let absorbed = -step.pawl * slip * dt - (beams - s.beam_spring);
+            s.e_ratchet += absorbed;
+            self.diag.e_ratchet_uj -= beams - s.beam_spring;
+            s.beam_spring = beams;
+        }
         s.note_engagement(impulse < 0.0, dt);
-        s.ratchet_torque = -impulse / dt;
+        s.ratchet_torque = -impulse / dt + step.pawl;
     }
 
     /// The trace samples that fall in the step from `prev` to the current state: continuous
