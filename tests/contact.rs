@@ -16,6 +16,17 @@ fn rigid(r: &Robot) -> (Metrics, spinwing::rigid::RigidRun) {
     (m, run)
 }
 
+/// The shipped mechanism (`--robot mechanism`, the contact ratchet) 2 s from rest, run once for
+/// the tests that read it.
+fn mechanism_contact() -> &'static Metrics {
+    static RUN: OnceLock<Metrics> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let r = Robot::load("mechanism", &[]).unwrap();
+        r.metrics(&r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
+            .unwrap()
+    })
+}
+
 /// 0.5 s of the calibrated robot with the contact ratchet from rest, at the shipped settings.
 fn from_rest() -> &'static (Metrics, spinwing::rigid::RigidRun) {
     static RUN: OnceLock<(Metrics, spinwing::rigid::RigidRun)> = OnceLock::new();
@@ -314,9 +325,7 @@ fn the_calibrated_mechanism_is_the_robot_section_iii_measured() {
     //! stop, steady, no tip tunnelling, and the ledger closed to 0.2 % (the contact ratchet's
     //! own accounting, README). Its speed is a catch lock: 17 pitches of 4° a coil cycle.
     let r = Robot::load("mechanism", &[]).unwrap();
-    let m = r
-        .metrics(&r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
-        .unwrap();
+    let m = mechanism_contact();
     println!(
         "mechanism: f_wing {:.3}, θ {:.2}/{:.2}, engaged {:.3}, lift {:.1} mg, stop hits {}, \
          ratchet {:.3} mW",
@@ -341,4 +350,81 @@ fn the_calibrated_mechanism_is_the_robot_section_iii_measured() {
         spinwing::study::lockin::lock_ratio(m.f_wing_rev_s / f_1),
         Some((17, 1))
     );
+}
+
+#[test]
+fn the_regression_triangle_compliant_law_in_both_models_and_the_contacts() {
+    //! The mechanism's three models, 2 s from rest: the compliant-pawl law in the reduced model
+    //! and in the rigid model (10 µs step) agree to 0.2 % in f_wing, 0.1° in θ_coil and 1 point
+    //! of engaged fraction; both agree with the contact ratchet to 2 % in f_wing and 1.5° in
+    //! θ_coil,max. The engaged fraction is held to 10 points, not the issue's 5: the contact
+    //! ratchet's tips bounce after each catch (≈ 5.7 engagements a cycle against 1), and its
+    //! engaged share counts those gaps out (0.59 against the law's 0.68), which a quasi-static,
+    //! inelastic law cannot have; the engagements per cycle are its own row in `compare`.
+    let law = Robot::load("mechanism", &["ratchet.kind=compliant".into()]).unwrap();
+    let reduced = law
+        .metrics(&law.simulate(ModelKind::Reduced, &mut |_| {}).unwrap())
+        .unwrap();
+    let fixed = law
+        .with_overrides(&["simulation.rigid_step_us=10".into()])
+        .unwrap();
+    let rigid = fixed
+        .metrics(&fixed.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
+        .unwrap();
+    let contact = mechanism_contact();
+    for (name, m) in [
+        ("reduced", &reduced),
+        ("rigid", &rigid),
+        ("contact", contact),
+    ] {
+        println!(
+            "{name}: f_wing {:.4}, θ {:.3}/{:.3}, engaged {:.4}, ledger {:.1e}",
+            m.f_wing_rev_s,
+            m.theta_coil_max_deg,
+            m.theta_coil_min_deg,
+            m.engaged_fraction,
+            m.ledger.residual_relative
+        );
+    }
+    let rel = |a: &Metrics, b: &Metrics| (a.f_wing_rev_s - b.f_wing_rev_s).abs() / b.f_wing_rev_s;
+    assert!(rel(&rigid, &reduced) < 2e-3, "rigid vs reduced f_wing");
+    assert!((rigid.theta_coil_max_deg - reduced.theta_coil_max_deg).abs() < 0.1);
+    assert!((rigid.theta_coil_min_deg - reduced.theta_coil_min_deg).abs() < 0.1);
+    assert!((rigid.engaged_fraction - reduced.engaged_fraction).abs() < 0.01);
+    for m in [&reduced, &rigid] {
+        assert!(rel(m, contact) < 0.02, "f_wing against the contacts");
+        assert!((m.theta_coil_max_deg - contact.theta_coil_max_deg).abs() < 1.5);
+        assert!((m.engaged_fraction - contact.engaged_fraction).abs() < 0.10);
+        assert!(m.ledger.residual_relative.abs() < 1e-3, "{:?}", m.ledger);
+    }
+}
+
+#[test]
+fn the_reduced_model_carries_table_iii_s_shaft_as_the_rigid_one_does() {
+    //! With the shaft's own 7 mg (`rigid.shaft_inertia_mg_mm2 = -1`) and the ideal clutch, the
+    //! reduced model (the shaft a third body) and the rigid model at a 5 µs step agree to
+    //! 0.2 % in f_wing (measured 0.14 %; the rigid model's error is first order in its step,
+    //! 10 µs gives twice it), as they do for the massless shaft.
+    let r = Robot::load(
+        "calibrated",
+        &[
+            "rigid.shaft_inertia_mg_mm2=-1".into(),
+            "simulation.rigid_step_us=5".into(),
+            "simulation.duration_s=1.5".into(),
+        ],
+    )
+    .unwrap();
+    let reduced = r
+        .metrics(&r.simulate(ModelKind::Reduced, &mut |_| {}).unwrap())
+        .unwrap();
+    let rigid = r
+        .metrics(&r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
+        .unwrap();
+    println!(
+        "Table III shaft: reduced {:.4}, rigid {:.4} rev/s",
+        reduced.f_wing_rev_s, rigid.f_wing_rev_s
+    );
+    let rel = (rigid.f_wing_rev_s - reduced.f_wing_rev_s).abs() / reduced.f_wing_rev_s;
+    assert!(rel < 2e-3, "{rel}");
+    assert!((rigid.engaged_fraction - reduced.engaged_fraction).abs() < 0.01);
 }

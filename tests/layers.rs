@@ -9,8 +9,10 @@ use std::path::Path;
 const LAYERS: &[&[&str]] = &[
     &["units", "font", "output"],
     &["params", "trace"],
-    &["laws"],
+    // The part geometry below the laws: the compliant-pawl law (laws/pawl.rs) is computed from
+    // the very profile and beams the contact ratchet's colliders are built from.
     &["geometry"],
+    &["laws"],
     &["reduced", "rigid"],
     &["robot"],
     &["study", "paper"],

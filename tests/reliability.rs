@@ -342,7 +342,7 @@ fn meaningless_numbers_are_flagged_or_refused() {
             "--set",
             "ratchet.kind=toothed",
         ],
-        "the reduced model always uses the ideal clutch",
+        "the reduced model uses the ideal clutch",
     );
     // The table never prints a negative zero.
     let o = run(&[

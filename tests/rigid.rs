@@ -228,7 +228,7 @@ fn rigid_matches_reduced_at_a_second_design_point() {
 }
 
 #[test]
-fn rigid_table_iii_shaft_is_slower() {
+fn table_iii_shaft_is_slower_than_the_massless_one() {
     //! With the Table III shaft (7 mg, a Ø2.8 mm cylinder: ½·7·1.4² = 6.86 mg·mm²) the shaft on
     //! the steel spring rings at 1/(2π√(6.86/150)) ≈ 745 Hz, only 3× f_coil, where §II-F requires
     //! ≫ 250 Hz for the spring to act quasi-statically. At each release the shaft leaves the ring
@@ -236,7 +236,9 @@ fn rigid_table_iii_shaft_is_slower() {
     //! swing: the ring then catches it early, on its backswing, and the steel spring's stroke and
     //! the wing's share of each cycle's work shrink. Measured: f_wing ≈ 9 % below the reduced
     //! model (43.4 vs 47.6 rev/s; 20 % with the earlier calibration's 6 mW on the flywheel), the
-    //! coil's stroke ≈ 2° shorter.
+    //! coil's stroke ≈ 2° shorter. The reduced model set beside it is the paper's Eq. (13) with
+    //! its massless shaft; carrying the same shaft, the reduced model agrees with the rigid one
+    //! (tests/contact.rs, the reduced model carries Table III's shaft).
     // Its slow steel-spring mode allows the 10 µs step.
     let robot = Robot::load(
         "calibrated",
@@ -250,16 +252,17 @@ fn rigid_table_iii_shaft_is_slower() {
         .run_rigid(&robot.rigid_settings(), &mut |_| {})
         .unwrap();
     assert!((run.diagnostics.izz[1] - 6.86).abs() < 1e-9);
+    let massless = Robot::load("calibrated", &[]).unwrap();
     let reduced = metrics(
-        &robot,
-        &robot
+        &massless,
+        &massless
             .simulate(spinwing::trace::ModelKind::Reduced, &mut |_| {})
             .unwrap(),
     );
     let m = metrics(&robot, &run.trace);
     let drop = 1.0 - m.f_wing_rev_s / reduced.f_wing_rev_s;
     println!(
-        "Table III shaft: f_wing {:.3} vs reduced {:.3} rev/s ({:.1} % lower); θ_max {:.2}° vs {:.2}°",
+        "Table III shaft: f_wing {:.3} vs massless (reduced) {:.3} rev/s ({:.1} % lower); θ_max {:.2}° vs {:.2}°",
         m.f_wing_rev_s,
         reduced.f_wing_rev_s,
         100.0 * drop,

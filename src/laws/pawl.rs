@@ -114,6 +114,55 @@ pub fn beam_stiffness(f: &RobotFile, g: &PartGeometry) -> (f64, f64) {
     )
 }
 
+/// Checks that the beams' tips fit the ring's teeth as both the law and the contact ratchet
+/// need: the tip ball at most a quarter of the tooth depth, resting in a valley corner clear of
+/// both faces, on a link longer than itself; each failure names its key.
+pub fn check_fit(f: &RobotFile, g: &PartGeometry) -> Result<(), PawlError> {
+    let c = &f.contact;
+    let p = g.ring.profile;
+    let b = &g.beams;
+    let invalid = |key: &str, value: f64, reason: String| PawlError {
+        key: key.into(),
+        value: fmt_value(value),
+        reason,
+    };
+    let depth = p.r_valley - p.r_hill;
+    if c.tip_radius_mm > 0.25 * depth {
+        return Err(invalid(
+            "contact.tip_radius_mm",
+            c.tip_radius_mm,
+            format!(
+                "at most a quarter of the tooth depth ({} mm, ratchet.ring_tooth_root − \
+                     tip diameters / 2), or the tip ball cannot reach the valley corner",
+                crate::params::fmt_sig(depth)
+            ),
+        ));
+    }
+    let d = c.tip_radius_mm + c.tip_clearance_mm;
+    match p.seat(d) {
+        Some((r, a)) if r > p.r_hill + d && a > 0.0 && a < p.pitch() => {}
+        _ => {
+            return Err(invalid(
+                "contact.tip_radius_mm",
+                c.tip_radius_mm,
+                "with contact.tip_clearance_mm the tip ball does not fit in the valley corner"
+                    .into(),
+            ))
+        }
+    }
+    if b.link_length() <= 2.0 * c.tip_radius_mm {
+        return Err(invalid(
+            "contact.prbm_gamma",
+            c.prbm_gamma,
+            format!(
+                "the link (γ × beam length {} mm) is shorter than the tip ball",
+                fmt_value(b.length)
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The nearest point of the profile to ring-frame point `p`, and the face it is on.
 fn nearest(profile: &RatchetProfile, p: DVec2) -> (DVec2, Face) {
     let pitch = profile.pitch();
@@ -166,7 +215,7 @@ impl PawlLaw {
                 "the compliant ratchet needs beams (at least 1)".into(),
             ));
         }
-        if !(p.r_valley > p.r_hill) {
+        if p.r_valley <= p.r_hill || !p.r_valley.is_finite() {
             return Err(invalid(
                 "ratchet.ring_tooth_root_diameter_mm",
                 f.ratchet.ring_tooth_root_diameter_mm,
@@ -175,7 +224,7 @@ impl PawlLaw {
                     .into(),
             ));
         }
-        if !(p.steep > 0.0 && p.steep < 1.0) {
+        if p.steep <= 0.0 || p.steep >= 1.0 || p.steep.is_nan() {
             return Err(invalid(
                 "ratchet.ring_steep_fraction",
                 f.ratchet.ring_steep_fraction,
@@ -191,6 +240,7 @@ impl PawlLaw {
                     .into(),
             ));
         }
+        check_fit(f, g)?;
         let (k_beam, buckling_mn) = beam_stiffness(f, g);
         let c = &f.contact;
         let mut law = Self {
@@ -523,43 +573,5 @@ impl RotateInverse for DVec2 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::params::read_robot;
-
-    fn law(name: &str) -> PawlLaw {
-        let (origin, text) = read_robot(name).unwrap();
-        let f = RobotFile::from_toml(&origin, &text, &[]).unwrap();
-        PawlLaw::new(&f, &PartGeometry::new(&f)).unwrap()
-    }
-
-    #[test]
-    fn print_mechanism_table() {
-        let l = law("mechanism");
-        eprintln!(
-            "period {:.4}° lock share {:.4} k_beam {}",
-            l.period.to_degrees(),
-            l.lock_share(),
-            l.k_beam
-        );
-        for j in (0..GRID).step_by(64) {
-            let phi = l.grid_angle(j);
-            let b0 = l.beam(0, phi, 1.0).unwrap();
-            let b1 = l.beam(1, phi, 1.0).unwrap();
-            eprintln!(
-                "{:7.3}° tau-={:9.4} tau+={:9.4} E={:8.5} lock={} b0 δ={:8.5} {:?} N={:8.3} | b1 δ={:8.5} {:?} N={:8.3}",
-                phi.to_degrees(),
-                l.torque[0][j],
-                l.torque[1][j],
-                l.energy[j],
-                l.lock[j],
-                b0.deflection,
-                b0.face,
-                b0.normal_force_mn,
-                b1.deflection,
-                b1.face,
-                b1.normal_force_mn
-            );
-        }
-    }
-}
+#[path = "pawl_tests.rs"]
+mod tests;

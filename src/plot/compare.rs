@@ -188,7 +188,13 @@ pub fn compare_overlay_png(
                     );
                 }
                 let Some(drawn) = drawn else { continue };
-                drawn.label(tr.model.to_string()).legend(move |(x, y)| {
+                // Two runs of one model (a mechanism robot's third run) go by their ratchets.
+                let label = if traces.iter().filter(|t| t.model == tr.model).count() > 1 {
+                    tr.provenance.model.clone()
+                } else {
+                    tr.model.to_string()
+                };
+                drawn.label(label).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
             }

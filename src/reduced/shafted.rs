@@ -29,6 +29,10 @@
 //! honest to its tolerance at the cost of re-taken steps at each.
 //!
 //! Units: mm, mg, ms, rad (µN·m, µJ, mW).
+//!
+//! Long file: the three-body model's right-hand side, its modes and events and their location,
+//! and its run loop, which share the state layout and must change together (as the two-body
+//! model's do).
 
 use super::dopri;
 use super::model::{locate, next_step, Crossing, ReducedError, ReducedSettings};
@@ -402,9 +406,9 @@ pub fn simulate(
         let sys = Sys { l, s, mode, v_s };
         let st = dopri::step(&sys, t, &y, &f, h_try);
         let mut err = 0.0_f64;
-        for i in 0..MECH {
-            let tol = set.rtol * (1.0 + y[i].abs().max(st.y[i].abs()));
-            err = err.max(st.err[i].abs() / tol);
+        for ((y0, y1), e) in y.iter().zip(&st.y).zip(&st.err).take(MECH) {
+            let tol = set.rtol * (1.0 + y0.abs().max(y1.abs()));
+            err = err.max(e.abs() / tol);
         }
         if !err.is_finite() || err > 1.0 {
             h = h_try

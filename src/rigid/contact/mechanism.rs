@@ -60,7 +60,6 @@ impl Mechanism {
             value: fmt_value(value),
             reason,
         };
-        let p = g.ring.profile;
         let b = &g.beams;
         if b.lean >= 0.0 {
             return Err(invalid(
@@ -72,41 +71,12 @@ impl Mechanism {
                     .into(),
             ));
         }
-        let depth = p.r_valley - p.r_hill;
-        if c.tip_radius_mm > 0.25 * depth {
-            return Err(invalid(
-                "contact.tip_radius_mm",
-                c.tip_radius_mm,
-                format!(
-                    "at most a quarter of the tooth depth ({} mm, ratchet.ring_tooth_root − \
-                     tip diameters / 2), or the tip ball cannot reach the valley corner",
-                    fmt_value(depth)
-                ),
-            ));
-        }
-        let d = c.tip_radius_mm + c.tip_clearance_mm;
-        match p.seat(d) {
-            Some((r, a)) if r > p.r_hill + d && a > 0.0 && a < p.pitch() => {}
-            _ => {
-                return Err(invalid(
-                    "contact.tip_radius_mm",
-                    c.tip_radius_mm,
-                    "with contact.tip_clearance_mm the tip ball does not fit in the valley corner"
-                        .into(),
-                ))
-            }
-        }
+        crate::laws::pawl::check_fit(f, g).map_err(|e| RigidError::Invalid {
+            key: e.key,
+            value: e.value,
+            reason: e.reason,
+        })?;
         let link = b.link_length();
-        if link <= 2.0 * c.tip_radius_mm {
-            return Err(invalid(
-                "contact.prbm_gamma",
-                c.prbm_gamma,
-                format!(
-                    "the link (γ × beam length {} mm) is shorter than the tip ball",
-                    fmt_value(b.length)
-                ),
-            ));
-        }
         let e = c.youngs_modulus_gpa * 1e6; // GPa → mN/mm²
         let second_moment = b.height * b.thickness.powi(3) / 12.0;
         let ei = e * second_moment;

@@ -30,6 +30,8 @@
 
 mod measure;
 mod mechanism;
+#[cfg(test)]
+mod quasi_static_tests;
 
 pub use self::mechanism::{
     check_settings, integration_parameters, Mechanism, HEAVY_SHAFT_MAX_SUBSTEP_US,
