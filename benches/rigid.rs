@@ -9,6 +9,10 @@
 //! contact-resolved motion from rest (goal ≤ 3 s), and `contact_window_50ms`, 50 ms of contacts
 //! at t = 1.9 s after the ideal clutch's warm start from 0 to 1.9 s (goal ≤ 1.5 s, warm start
 //! included).
+//!
+//! `compliant_1s_mechanism`: 1 s of the mechanism preset from rest with the compliant-pawl law
+//! (`ratchet.kind = "compliant"`, no beam bodies) at its auto step. Target ≥ 3× real time
+//! (≤ 0.33 s).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
@@ -57,6 +61,21 @@ fn rigid_one_second(c: &mut Criterion) {
                 scene.world.step();
             }
             scene
+        })
+    });
+    let compliant = Robot::load(
+        "mechanism",
+        &[
+            "simulation.duration_s=1".into(),
+            "ratchet.kind=compliant".into(),
+        ],
+    )
+    .expect("the mechanism preset loads");
+    g.bench_function("compliant_1s_mechanism", |b| {
+        b.iter(|| {
+            compliant
+                .simulate(ModelKind::Rigid, &mut |_| {})
+                .expect("the compliant ratchet runs")
         })
     });
     g.finish();

@@ -35,6 +35,12 @@ pub struct SweepArgs {
     /// Output folder: sweep.csv (or sweep-shard-i-of-n.csv) and plots.
     #[arg(long, default_value = "renders/sweep")]
     pub out: PathBuf,
+    /// Run N chosen points again with the rigid model and the contact ratchet (the best N by
+    /// `--best` among those meeting `--where`, or the first N meeting it) and print and write
+    /// (contact-check.csv) each beside the sweep's numbers: a sweep on the compliant law,
+    /// checked where it matters with full contacts (tens of seconds a point).
+    #[arg(long, value_name = "N")]
+    pub contact_check: Option<usize>,
 }
 
 /// Runs `sweep`.
@@ -56,6 +62,19 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         .map(|c| Condition::parse(c))
         .collect::<Result<_, _>>()?;
     let goal = a.best.as_deref().map(Goal::parse).transpose()?;
+    if a.contact_check == Some(0) || a.contact_check.is_some_and(|n| n > 20) {
+        anyhow::bail!(super::BadInput(
+            "--contact-check: 1 to 20 points (each runs the contact ratchet: tens of seconds)"
+                .into()
+        ));
+    }
+    if a.contact_check.is_some() && shard.count != 1 {
+        anyhow::bail!(super::BadInput(
+            "--contact-check needs the whole grid: drop --shard, or check the merged sweep's \
+             points with `simulate --model rigid --set ratchet.kind=contact`"
+                .into()
+        ));
+    }
     sweep::check_grid(&varies)?;
     let base = a.run.load(&[])?;
     let model = a.run.model();
@@ -109,6 +128,21 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
             rows[0].status
         )));
     }
+    let checked = match a.contact_check {
+        Some(n) => {
+            let picked = spinwing::study::contact_check::pick(&rows, &sel, goal.as_ref(), n);
+            let pb = progress_bar(picked.len() as u64, "contact check");
+            let checked =
+                spinwing::study::contact_check::run(&base, model, &rows, &picked, &mut || {
+                    pb.inc(1)
+                })?;
+            pb.finish_and_clear();
+            let text = spinwing::study::contact_check::csv(&checked);
+            written.push(set.write_bytes("contact-check.csv", text.as_bytes())?);
+            Some(checked)
+        }
+        None => None,
+    };
     set.commit()?;
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     println!(
@@ -157,6 +191,13 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
                 }
             }
             None => println!("best: no point meets the constraints"),
+        }
+    }
+    if let Some(c) = &checked {
+        if c.is_empty() {
+            println!("contact check: no finished point meets the constraints");
+        } else {
+            print!("{}", spinwing::study::contact_check::table(c));
         }
     }
     for p in &written {

@@ -277,6 +277,7 @@ struct Counts {
     e_impact: f64,
 }
 
+#[inline(always)]
 fn sample(l: &Laws, s: &Shaft, mode: Mode, v_s: f64, t: f64, y: &[f64; N], c: Counts) -> Sample {
     let ww = if mode.stuck { 0.0 } else { y[WW] };
     let phi = y[TC] - y[TS];
@@ -322,6 +323,7 @@ struct Interpolated<'a> {
 }
 
 impl Crossing for Interpolated<'_> {
+    #[inline(always)]
     fn g(&self, s: f64) -> f64 {
         let u = s / self.h;
         let mut z = *self.y;
@@ -349,6 +351,7 @@ struct Retaken<'a> {
 }
 
 impl Crossing for Retaken<'_> {
+    #[inline(always)]
     fn g(&self, s: f64) -> f64 {
         let st = dopri::step(self.sys, self.t, self.y, self.f, s);
         let g = event_value(self.sys, self.ev, &st.y);
@@ -359,8 +362,38 @@ impl Crossing for Retaken<'_> {
     }
 }
 
-/// Simulates the laws `l` with the shaft `s` as a body of its own (see the module).
+/// Simulates the laws `l` with the shaft `s` as a body of its own (see the module). On an x86-64
+/// processor with AVX2 the loop is compiled for it (chosen at run time), as the two-body
+/// model's is: the same operations, so the same bits.
 pub fn simulate(
+    l: &Laws,
+    s: &Shaft,
+    set: &ReducedSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trace, ReducedError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, checked just above.
+        return unsafe { simulate_avx2(l, s, set, progress) };
+    }
+    run(l, s, set, progress)
+}
+
+/// [`run`] compiled for AVX2: call only where the processor has it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn simulate_avx2(
+    l: &Laws,
+    s: &Shaft,
+    set: &ReducedSettings,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Trace, ReducedError> {
+    run(l, s, set, progress)
+}
+
+/// The run loop, inlined into each caller for its instruction set.
+#[inline(always)]
+fn run(
     l: &Laws,
     s: &Shaft,
     set: &ReducedSettings,
@@ -557,10 +590,8 @@ pub fn simulate(
         }
         if !mode.locked {
             if let Some(w) = s.law {
-                let next = w.next_lock(y[TC] - y[TS]).unwrap_or(f64::INFINITY);
-                if next != mode.lock_at {
-                    mode.lock_at = next;
-                }
+                let phi = y[TC] - y[TS];
+                mode.lock_at = w.next_lock(phi).unwrap_or(f64::INFINITY);
             }
         }
         if event.is_none() && hits_stop && t_stop == t_edge {

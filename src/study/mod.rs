@@ -4,6 +4,7 @@
 
 pub mod calibrate;
 pub mod compare;
+pub mod contact_check;
 pub mod lockin;
 pub mod ratchet;
 pub mod scale;
