@@ -236,3 +236,117 @@ fn lockin_writes_its_table_figure_and_refuses_bad_sweeps() {
         assert!(!out.exists(), "{bad:?} wrote {}", out.display());
     }
 }
+
+#[test]
+fn a_ratchet_profile_the_compliant_law_cannot_represent_is_refused_with_its_key() {
+    //! The compliant-pawl law refuses what it cannot represent — a tip ball too big for the
+    //! teeth, a ring without teeth, faces that do not meet — naming the key, exit 2, nothing
+    //! written; a design that only fails to work (tips leading their roots) runs and warns.
+    let dir = tempfile::tempdir().unwrap();
+    for (set, key) in [
+        ("contact.tip_radius_mm=0.04", "contact.tip_radius_mm"),
+        ("ratchet.ring_teeth=0", "ratchet.ring_teeth"),
+        (
+            "ratchet.ring_tooth_root_diameter_mm=3.3",
+            "ratchet.ring_tooth_root_diameter_mm",
+        ),
+    ] {
+        let out = dir.path().join("refused");
+        let o = spinwing()
+            .args([
+                "simulate",
+                "--robot",
+                "mechanism",
+                "--set",
+                "ratchet.kind=compliant",
+                "--set",
+                set,
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{set}: {err}");
+        assert!(err.contains(key), "{set}: {err}");
+        assert!(!out.exists(), "{set}: wrote {}", out.display());
+    }
+    let out = dir.path().join("leading");
+    let o = spinwing()
+        .args([
+            "simulate",
+            "--robot",
+            "mechanism",
+            "--set",
+            "ratchet.kind=compliant",
+            "--set",
+            "ratchet.beam_lean_deg=55",
+            "--duration",
+            "0.1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("never locks"), "{stdout}");
+}
+
+#[test]
+fn sweep_contact_check_reruns_the_best_point_with_contacts() {
+    //! `sweep --contact-check 1` on the mechanism (its reduced model: the compliant law) runs
+    //! the best point again with the contact ratchet, prints both side by side and writes
+    //! contact-check.csv with one row, under the sweep's provenance; 0 points is refused.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let o = spinwing()
+        .args([
+            "sweep",
+            "--robot",
+            "mechanism",
+            "--vary",
+            "drive.voltage_v=2.6,2.8",
+            "--duration",
+            "0.1",
+            "--best",
+            "lift_mg",
+            "--contact-check",
+            "1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("contact check"), "{stdout}");
+    assert!(stdout.contains("point 1 (drive.voltage_v=2.8)"), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("contact-check.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert!(csv.starts_with("# "), "{csv}");
+    assert_eq!(rows.len(), 2, "{csv}");
+    assert!(rows[0].starts_with("index,point,f_wing_rev_s_law,f_wing_rev_s_contact"));
+    let cells: Vec<&str> = rows[1].split(',').collect();
+    let (law, contact): (f64, f64) = (cells[2].parse().unwrap(), cells[3].parse().unwrap());
+    assert!(
+        law > 0.0 && contact > 0.0 && law != contact,
+        "{law} {contact}"
+    );
+    let o = spinwing()
+        .args([
+            "sweep",
+            "--robot",
+            "mechanism",
+            "--vary",
+            "drive.voltage_v=2.6,2.8",
+            "--contact-check",
+            "0",
+            "--out",
+        ])
+        .arg(dir.path().join("zero"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--contact-check"));
+}

@@ -358,9 +358,11 @@ fn the_regression_triangle_compliant_law_in_both_models_and_the_contacts() {
     //! and in the rigid model (10 µs step) agree to 0.2 % in f_wing, 0.1° in θ_coil and 1 point
     //! of engaged fraction; both agree with the contact ratchet to 2 % in f_wing and 1.5° in
     //! θ_coil,max. The engaged fraction is held to 10 points, not the 5: the contact
-    //! ratchet's tips bounce after each catch (≈ 5.7 engagements a cycle against 1), and its
-    //! engaged share counts those gaps out (0.59 against the law's 0.68), which a quasi-static,
-    //! inelastic law cannot have; the engagements per cycle are its own row in `compare`.
+    //! ratchet engages ≈ 0.3 ms less of each 4 ms cycle (0.59 against the law's 0.68) — its
+    //! catch comes ≈ 0.1 ms later (its tips close their 5 µm clearance through soft contacts)
+    //! and its tips bounce after it (≈ 5.7 engagements a cycle against 1, the gaps counted
+    //! out) — which a quasi-static, inelastic law cannot have; the engagements per cycle are
+    //! their own row in `compare`.
     let law = Robot::load("mechanism", &["ratchet.kind=compliant".into()]).unwrap();
     let reduced = law
         .metrics(&law.simulate(ModelKind::Reduced, &mut |_| {}).unwrap())

@@ -37,6 +37,9 @@ def test_gil_released_during_rigid_run():
 def _interrupted_within(seconds, work):
     """Sends this process SIGINT (Ctrl-C) 0.3 s into `work`, which must then raise
     KeyboardInterrupt, all within `seconds`."""
+    # Python's own Ctrl-C handler, whatever this process inherited: a shell's background job
+    # (`cargo test &`) starts with SIGINT ignored, and Python then installs none.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     t0 = time.perf_counter()
     timer.start()
@@ -44,6 +47,7 @@ def _interrupted_within(seconds, work):
         work()
     elapsed = time.perf_counter() - t0
     timer.join()
+    signal.signal(signal.SIGINT, previous)
     assert elapsed < seconds, elapsed
 
 

@@ -137,7 +137,7 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
                     pb.inc(1)
                 })?;
             pb.finish_and_clear();
-            let text = spinwing::study::contact_check::csv(&checked);
+            let text = spinwing::study::contact_check::csv(&comment, &checked);
             written.push(set.write_bytes("contact-check.csv", text.as_bytes())?);
             Some(checked)
         }

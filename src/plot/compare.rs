@@ -78,7 +78,12 @@ const CHANNELS: [Channel; 4] = [
 ];
 
 /// Colours of the traces, in order (reduced first).
-const COLOURS: [RGBColor; 2] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40)];
+/// One colour per run (matplotlib's tab10: blue, red, then green for a mechanism's third run).
+const COLOURS: [RGBColor; 3] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+];
 
 /// Renders the overlay of `traces` (labelled by their model) as PNG bytes.
 pub fn compare_overlay_png(

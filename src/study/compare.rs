@@ -210,9 +210,10 @@ pub fn markdown3(
         "\nNotes: differences are from the reduced model. The reduced model carries the ratchet's \
          shaft as a body of its own and the compliant-pawl law (README \"The compliant-pawl \
          ratchet\"); the rigid model runs the same law on rapier bodies, the contact ratchet \
-         resolves every beam and tooth as rapier contacts. The contact ratchet's tips bounce \
-         after each catch (`engagements_per_cycle`), which the quasi-static law, inelastic by \
-         construction, does not: its `engaged_fraction` counts the gaps out. The ledger \
+         resolves every beam and tooth as rapier contacts. The contact ratchet's catch comes a \
+         little later each cycle (its tips close their clearance through soft contacts) and \
+         its tips bounce after it (`engagements_per_cycle`), which the quasi-static law, \
+         inelastic by construction, does not: its `engaged_fraction` is the lower. The ledger \
          residual is already relative to the electrical energy drawn over the window, a phase \
          is circular and the window a count: their rows give the absolute difference only.\n"
     } else {

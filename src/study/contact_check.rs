@@ -88,11 +88,11 @@ pub fn run(
     Ok(out)
 }
 
-/// The check as CSV: a row per point, each metric's law and contact values and their
-/// difference (contact − law).
+/// The check as CSV under `comment` (the sweep's provenance as `#` lines): a row per point, each
+/// metric's law and contact values and their difference (contact − law).
 #[must_use]
-pub fn csv(checked: &[Checked]) -> String {
-    let mut s = String::from("index,point");
+pub fn csv(comment: &str, checked: &[Checked]) -> String {
+    let mut s = format!("{comment}index,point");
     for (name, _) in CHECKED {
         s += &format!(",{name}_law,{name}_contact,{name}_difference");
     }
