@@ -97,6 +97,7 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         },
     )?;
     pb.finish_and_clear();
+    let swept_s = started.elapsed().as_secs_f64();
     let name = if shard.count == 1 {
         "sweep.csv".to_string()
     } else {
@@ -150,7 +151,7 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         rows.len(),
         if rows.len() == 1 { "" } else { "s" },
         failed,
-        started.elapsed().as_secs_f64(),
+        swept_s,
         rayon::current_num_threads()
     );
     if !conditions.is_empty() {

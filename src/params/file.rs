@@ -223,7 +223,8 @@ pub enum RatchetKind {
     /// Engages only at tooth positions: backlash up to one tooth pitch.
     Toothed,
     /// The mechanism itself: the Kapton beams' tips meeting the ring's teeth through rapier
-    /// contacts (rigid model only; [`ContactParams`]).
+    /// contacts (rigid model; [`ContactParams`]); the reduced model runs it as the
+    /// compliant-pawl law.
     Contact,
     /// The compliant-pawl law ([`crate::laws::pawl::PawlLaw`]): the same beams and teeth,
     /// quasi-static, as a torque law of the ring–shaft angle that both models share.
