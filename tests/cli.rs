@@ -290,7 +290,7 @@ fn a_ratchet_profile_the_compliant_law_cannot_represent_is_refused_with_its_key(
         .unwrap();
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(stdout.contains("never locks"), "{stdout}");
+    assert!(stdout.contains("never lock"), "{stdout}");
 }
 
 #[test]

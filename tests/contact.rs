@@ -430,3 +430,28 @@ fn the_reduced_model_carries_table_iii_s_shaft_as_the_rigid_one_does() {
     assert!(rel < 2e-3, "{rel}");
     assert!((rigid.engaged_fraction - reduced.engaged_fraction).abs() < 0.01);
 }
+
+#[test]
+fn tips_leading_their_roots_run_and_say_why_they_cannot_lock() {
+    //! The design the README explains as the one that fails — tips ahead of their roots
+    //! (`ratchet.beam_lean_deg = 55`) — runs with the contact ratchet instead of being refused,
+    //! and its warnings say what fails: the geometry never locks (the compliant law's analysis),
+    //! the tips slip over the steep faces (tunnelling), and the wings are dragged backwards.
+    let r = Robot::load(
+        "mechanism",
+        &[
+            "ratchet.beam_lean_deg=55".into(),
+            "simulation.duration_s=0.15".into(),
+        ],
+    )
+    .unwrap();
+    let m = r
+        .metrics(&r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap())
+        .unwrap();
+    let all = m.warnings.join("\n");
+    println!("f_wing {:.2} rev/s\n{all}", m.f_wing_rev_s);
+    assert!(all.contains("never lock"), "{all}");
+    assert!(all.contains("tunnelling"), "{all}");
+    assert!(m.contact.tunnelling_events.unwrap_or(0) > 100);
+    assert!(m.f_wing_rev_s < 0.0 && all.contains("backwards"), "{all}");
+}

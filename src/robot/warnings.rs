@@ -191,17 +191,17 @@ impl Robot {
         if trace.contact.is_some() {
             self.contact_warnings(&mut m);
         }
-        let law_ran = trace.model == ModelKind::Reduced
-            || self.file.ratchet.kind == crate::params::RatchetKind::Compliant;
-        if let (Some(law), true) = (&self.pawl, law_ran) {
+        // The law is the geometry's own analysis: a contact run of the same beams and teeth
+        // cannot lock where the law finds no wedge either.
+        if let Some(law) = &self.pawl {
             if law.next_lock(0.0).is_none() {
                 m.warnings.push(format!(
-                    "the compliant-pawl ratchet never locks: at no ring–shaft angle is a tip \
-                     wedged on a steep face (ratchet.beam_lean_deg = {}: tips leading their roots \
-                     are pulled off the face; or faces too far from radial for \
-                     contact.friction_steep = {}), so the ring drives the shaft only through the \
-                     tips' friction drag; lean the beams back (the shipped −70°) for a one-way \
-                     ratchet",
+                    "the ratchet's beams and teeth never lock: at no ring–shaft angle is a tip \
+                     wedged on a steep face (the compliant-pawl law's analysis of the drawn \
+                     profile; ratchet.beam_lean_deg = {}: tips leading their roots are pulled off \
+                     the face; or faces too far from radial for contact.friction_steep = {}), so \
+                     the ring drives the shaft only through the tips' friction drag; lean the beams \
+                     back (the shipped −70°) for a one-way ratchet",
                     crate::params::fmt_value(self.file.ratchet.beam_lean_deg),
                     crate::params::fmt_value(self.file.contact.friction_steep)
                 ));

@@ -55,22 +55,7 @@ impl Mechanism {
     /// trailing tips), each failure naming its key.
     pub fn new(f: &RobotFile, g: &PartGeometry) -> Result<Self, RigidError> {
         let c = &f.contact;
-        let invalid = |key: &str, value: f64, reason: String| RigidError::Invalid {
-            key: key.into(),
-            value: fmt_value(value),
-            reason,
-        };
         let b = &g.beams;
-        if b.lean >= 0.0 {
-            return Err(invalid(
-                "ratchet.beam_lean_deg",
-                f.ratchet.beam_lean_deg,
-                "the contact ratchet needs trailing tips (< 0): a tip ahead of its root is pulled \
-                 off the steep face (22° from radial) and cannot lock without μ ≳ 3 (DESIGN §7, \
-                 contact spike: every tip slipped every stroke); use −55"
-                    .into(),
-            ));
-        }
         crate::laws::pawl::check_fit(f, g).map_err(|e| RigidError::Invalid {
             key: e.key,
             value: e.value,
