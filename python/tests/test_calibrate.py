@@ -87,3 +87,20 @@ def test_compare_equals_cli(cli, tmp_path):
     for model in ("reduced", "rigid"):
         csv = result[model].to_csv(tmp_path / f"{model}.csv")
         assert csv.read_bytes() == (out / model / "trace.csv").read_bytes()
+
+
+def test_compare_of_the_mechanism_has_its_third_run(cli, tmp_path):
+    """A mechanism robot's comparison carries the third run the CLI makes (the rigid model on
+    the compliant-pawl law beside the contact ratchet), as compare.csv's `third*` columns."""
+    out = tmp_path / "cli"
+    cli("compare", "--robot", "mechanism", "--duration", 0.05, "--out", out)
+    lines = [l for l in (out / "compare.csv").read_text().splitlines() if not l.startswith("#")]
+    assert lines[0].endswith(",third,third_difference,third_relative")
+    result = spinwing.compare(spinwing.Robot("mechanism"), duration=0.05)
+    assert result["third"].model == "rigid"
+    for row, line in zip(result["rows"], lines[1:]):
+        cells = line.split(",")
+        assert row["metric"] == cells[0]
+        assert row["third"] == (float(cells[5]) if cells[5] else None), cells[0]
+        assert row["third_difference"] == (float(cells[6]) if cells[6] else None), cells[0]
+    assert result["markdown"] == (out / "compare.md").read_text()
