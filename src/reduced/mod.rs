@@ -2,6 +2,7 @@
 //! its three-body form with the ratchet's shaft as a body ([`shafted`]).
 
 mod dopri;
+mod events;
 mod model;
 pub mod shafted;
 

@@ -20,7 +20,7 @@
 //! Long file: the reduced model's right-hand side, its ratchet events and their location, and its
 //! run loop, which share the state layout and must change together.
 
-use super::dopri;
+use super::{dopri, events};
 use crate::laws::{CoilOutOfRange, Laws, RatchetState};
 use crate::params::RobotFile;
 use crate::trace::{ModelKind, Sample, SampleClock, Trace};
@@ -177,6 +177,14 @@ impl dopri::System<N> for Sys<'_> {
     #[inline(always)]
     fn rhs(&self, _t: f64, y: &[f64; N]) -> [f64; N] {
         rhs(self.l, self.mode, self.v_s, y)
+    }
+}
+
+impl events::Switches<N> for Sys<'_> {
+    type Event = Event;
+    #[inline(always)]
+    fn value(&self, ev: Event, y: &[f64; N]) -> f64 {
+        event_value(self.l, self.mode, ev, y)
     }
 }
 
@@ -387,50 +395,7 @@ fn run(
         }
         // Earliest event inside the accepted step.
         let (events, n_ev) = active_events(l, mode);
-        // (where, which, the step to there when it has already been taken).
-        let mut first: Option<(f64, Event, Option<dopri::Step<N>>)> = None;
-        for &ev in &events[..n_ev] {
-            let g0 = event_value(l, mode, ev, &y);
-            let g1 = event_value(l, mode, ev, &st.y);
-            if g0 <= 0.0 && g1 > 0.0 {
-                // Locate the crossing on the step's Hermite interpolant (cheap: every event
-                // function is linear in the state), then on the true step from there.
-                let dense = Interpolated {
-                    l,
-                    mode,
-                    ev,
-                    y: &y,
-                    f: &f,
-                    end: &st,
-                    h: h_try,
-                };
-                let guess = locate(&dense, 0.0, g0, h_try, g1);
-                // The latest true step that ended past the crossing: `locate` returns where it
-                // ended (its bracket's upper end only ever moves to such a point), so the step
-                // to the event is not taken again.
-                let exact = Retaken {
-                    sys: &sys,
-                    ev,
-                    t,
-                    y: &y,
-                    f: &f,
-                    past: std::cell::Cell::new(None),
-                };
-                // The interpolant's root is within O(h⁵) of the true one: accept it if the true
-                // step there is past the crossing, else bracket the rest of the step.
-                let g_guess = exact.g(guess);
-                let s = if g_guess > 0.0 {
-                    guess
-                } else {
-                    locate(&exact, guess, g_guess, h_try, g1)
-                };
-                let past = exact.past;
-                let taken = past.take().and_then(|(sp, st_s)| (sp == s).then_some(st_s));
-                if first.is_none_or(|(fs, _, _)| s < fs) {
-                    first = Some((s, ev, taken));
-                }
-            }
-        }
+        let first = events::first(&sys, &events[..n_ev], t, &y, &f, &st, h_try, 5);
         let (h_taken, y1, f1, event) = match first {
             Some((s, ev, taken)) if s < h_try => {
                 let st2 = taken.unwrap_or_else(|| dopri::step(&sys, t, &y, &f, s));
@@ -560,107 +525,6 @@ pub(super) fn next_step(h: f64, err: f64, h_max: f64) -> f64 {
         5.0
     };
     (h * grow).min(h_max)
-}
-
-/// An event function along the step from `t`, as a function of the distance `s` from `t`,
-/// for [`locate`]. A trait with always-inlined methods rather than a closure, so that it is
-/// compiled into the run loop, for the loop's instruction set (a closure called from two places
-/// stays a function of its own, compiled for the baseline set).
-pub(super) trait Crossing {
-    /// The event function `s` along the step.
-    fn g(&self, s: f64) -> f64;
-}
-
-/// An event function on the cubic Hermite interpolant of a step (cheap: every event function
-/// is linear in the state).
-struct Interpolated<'a> {
-    l: &'a Laws,
-    mode: Mode,
-    ev: Event,
-    y: &'a [f64; N],
-    f: &'a [f64; N],
-    end: &'a dopri::Step<N>,
-    h: f64,
-}
-
-impl Crossing for Interpolated<'_> {
-    #[inline(always)]
-    fn g(&self, s: f64) -> f64 {
-        let u = s / self.h;
-        let mut z = [0.0; N];
-        for (i, zi) in z.iter_mut().enumerate().take(5) {
-            *zi = dopri::hermite(
-                self.y[i],
-                self.f[i],
-                self.end.y[i],
-                self.end.f[i],
-                self.h,
-                u,
-            );
-        }
-        event_value(self.l, self.mode, self.ev, &z)
-    }
-}
-
-/// An event function at the end of the step of size `s` taken again from `(t, y)`; remembers
-/// the latest such step that ended past the crossing.
-struct Retaken<'a> {
-    sys: &'a Sys<'a>,
-    ev: Event,
-    t: f64,
-    y: &'a [f64; N],
-    f: &'a [f64; N],
-    past: std::cell::Cell<Option<(f64, dopri::Step<N>)>>,
-}
-
-impl Crossing for Retaken<'_> {
-    #[inline(always)]
-    fn g(&self, s: f64) -> f64 {
-        let st = dopri::step(self.sys, self.t, self.y, self.f, s);
-        let g = event_value(self.sys.l, self.sys.mode, self.ev, &st.y);
-        if g > 0.0 {
-            self.past.set(Some((s, st)));
-        }
-        g
-    }
-}
-
-/// Finds where `g` crosses zero upward in the bracket [a, b] (g(a) ≤ 0 < g(b)) by the Illinois
-/// variant of regula falsi; returns the bracket's upper end (where g > 0), so the switch happens
-/// on the far side of the crossing.
-#[inline(always)]
-pub(super) fn locate(g: &impl Crossing, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
-    let (mut a, mut fa, mut b, mut fb) = (a, fa, b, fb);
-    let tol = 1e-13 * (1.0 + b);
-    let mut side = 0;
-    for _ in 0..100 {
-        if b - a <= tol {
-            break;
-        }
-        let c = if fb != fa {
-            b - fb * (b - a) / (fb - fa)
-        } else {
-            0.5 * (a + b)
-        };
-        let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
-        let fc = g.g(c);
-        if fc > 0.0 {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    b
 }
 
 #[cfg(test)]

@@ -34,8 +34,8 @@
 //! and its run loop, which share the state layout and must change together (as the two-body
 //! model's do).
 
-use super::dopri;
-use super::model::{locate, next_step, Crossing, ReducedError, ReducedSettings};
+use super::model::{next_step, ReducedError, ReducedSettings};
+use super::{dopri, events};
 use crate::laws::pawl::PawlLaw;
 use crate::laws::Laws;
 use crate::trace::{ModelKind, Sample, Trace};
@@ -161,6 +161,14 @@ impl dopri::System<N> for Sys<'_> {
     #[inline(always)]
     fn rhs(&self, _t: f64, y: &[f64; N]) -> [f64; N] {
         rhs(self.l, self.s, self.mode, self.v_s, y)
+    }
+}
+
+impl events::Switches<N> for Sys<'_> {
+    type Event = Event;
+    #[inline(always)]
+    fn value(&self, ev: Event, y: &[f64; N]) -> f64 {
+        event_value(self, ev, y)
     }
 }
 
@@ -313,55 +321,6 @@ fn sample(l: &Laws, s: &Shaft, mode: Mode, v_s: f64, t: f64, y: &[f64; N], c: Co
     out
 }
 
-struct Interpolated<'a> {
-    sys: &'a Sys<'a>,
-    ev: Event,
-    y: &'a [f64; N],
-    f: &'a [f64; N],
-    end: &'a dopri::Step<N>,
-    h: f64,
-}
-
-impl Crossing for Interpolated<'_> {
-    #[inline(always)]
-    fn g(&self, s: f64) -> f64 {
-        let u = s / self.h;
-        let mut z = *self.y;
-        for (i, zi) in z.iter_mut().enumerate().take(MECH) {
-            *zi = dopri::hermite(
-                self.y[i],
-                self.f[i],
-                self.end.y[i],
-                self.end.f[i],
-                self.h,
-                u,
-            );
-        }
-        event_value(self.sys, self.ev, &z)
-    }
-}
-
-struct Retaken<'a> {
-    sys: &'a Sys<'a>,
-    ev: Event,
-    t: f64,
-    y: &'a [f64; N],
-    f: &'a [f64; N],
-    past: std::cell::Cell<Option<(f64, dopri::Step<N>)>>,
-}
-
-impl Crossing for Retaken<'_> {
-    #[inline(always)]
-    fn g(&self, s: f64) -> f64 {
-        let st = dopri::step(self.sys, self.t, self.y, self.f, s);
-        let g = event_value(self.sys, self.ev, &st.y);
-        if g > 0.0 {
-            self.past.set(Some((s, st)));
-        }
-        g
-    }
-}
-
 /// Simulates the laws `l` with the shaft `s` as a body of its own (see the module). On an x86-64
 /// processor with AVX2 the loop is compiled for it (chosen at run time), as the two-body
 /// model's is: the same operations, so the same bits.
@@ -456,43 +415,7 @@ fn run(
             continue;
         }
         let (events, n_ev) = active_events(l, s, mode);
-        let mut first: Option<(f64, Event, Option<dopri::Step<N>>)> = None;
-        for &ev in &events[..n_ev] {
-            let g0 = event_value(&sys, ev, &y);
-            let g1 = event_value(&sys, ev, &st.y);
-            if g0 <= 0.0 && g1 > 0.0 {
-                let dense = Interpolated {
-                    sys: &sys,
-                    ev,
-                    y: &y,
-                    f: &f,
-                    end: &st,
-                    h: h_try,
-                };
-                let guess = locate(&dense, 0.0, g0, h_try, g1);
-                let exact = Retaken {
-                    sys: &sys,
-                    ev,
-                    t,
-                    y: &y,
-                    f: &f,
-                    past: std::cell::Cell::new(None),
-                };
-                let g_guess = exact.g(guess);
-                let at = if g_guess > 0.0 {
-                    guess
-                } else {
-                    locate(&exact, guess, g_guess, h_try, g1)
-                };
-                let taken = exact
-                    .past
-                    .take()
-                    .and_then(|(sp, st_s)| (sp == at).then_some(st_s));
-                if first.is_none_or(|(fs, _, _)| at < fs) {
-                    first = Some((at, ev, taken));
-                }
-            }
-        }
+        let first = events::first(&sys, &events[..n_ev], t, &y, &f, &st, h_try, MECH);
         let (h_taken, y1, f1, event) = match first {
             Some((at, ev, taken)) if at < h_try => {
                 let st2 = taken.unwrap_or_else(|| dopri::step(&sys, t, &y, &f, at));
