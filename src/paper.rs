@@ -264,7 +264,7 @@ pub fn table(cal: &Robot, m: &Metrics, printed: &Metrics, scaled: &Metrics) -> V
     );
     row("coupling κ = B·l·n peak", "§II-B", "(FEA, not printed)".into(), format!("{:.3} N/A at |y| = {:.2} mm (geometric)", l.geometric_peak.1, l.geometric_peak.0), Verdict::Match,
         "the paper's l_coil = 2π·2.2 mm exceeds the mean turn π·2.175 mm; the fitted scale absorbs it");
-    let swing = m.theta_coil_max_deg.max(m.theta_coil_min_deg.abs());
+    let swing = m.theta_coil_abs_max_deg;
     row(
         "titanium spring: max rotation before failure",
         "Table I",

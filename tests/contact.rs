@@ -3,6 +3,7 @@
 
 use spinwing::robot::Robot;
 use spinwing::trace::{Metrics, ModelKind};
+use spinwing::trace::events::EventKind;
 use std::sync::OnceLock;
 
 fn robot(overrides: &[&str]) -> Robot {
@@ -56,6 +57,12 @@ fn the_shaft_never_slips_back_past_a_steep_face() {
         .any(|w| w.contains("tunnelling") || w.contains("sank")));
     assert!(m.f_wing_rev_s > 15.0, "{}", m.f_wing_rev_s);
     assert!(c.mean_tip_force_mn.unwrap() > 0.5);
+    // Its events: catches and releases only, each catch of a beam ended by its release.
+    let e = &c.events;
+    assert_eq!((e.slip, e.tunnel, e.overlap), (Some(0), Some(0), Some(0)), "{e:?}");
+    let (catch, release) = (e.catch.unwrap(), e.release.unwrap());
+    assert!(catch > 100 && catch.abs_diff(release) <= 10, "{e:?}");
+    assert!(e.catches_per_cycle.unwrap() >= m.engagements_per_cycle, "{e:?}");
 }
 
 #[test]
@@ -71,15 +78,52 @@ fn a_locking_face_far_from_radial_without_friction_slips_and_the_guard_says_so()
         "contact.friction_steep=0",
         "contact.friction_gentle=0",
     ]);
-    let (m, _) = rigid(&r);
+    let (m, run) = rigid(&r);
+    let trace = &run.trace;
     let n = m.contact.tunnelling_events.unwrap();
     println!("tunnelling {n}, f_wing {:.3}", m.f_wing_rev_s);
     assert!(n > 0, "no tunnelling counted");
     assert!(
-        m.warnings.iter().any(|w| w.contains("tunnelling events")),
+        m.warnings
+            .iter()
+            .any(|w| w.contains("went back over the steep face")),
         "{:?}",
         m.warnings
     );
+    // Each crossing is an event with its time and beam, slip or tunnel, and the counter's
+    // steps are exactly those events: the trace's tunnelling column rises across each.
+    let e = &m.contact.events;
+    assert_eq!(e.slips_and_tunnels(), n, "{e:?}");
+    let c = trace.contact.as_ref().unwrap();
+    let crossings: Vec<_> = c
+        .events
+        .events
+        .iter()
+        .filter(|x| matches!(x.kind, EventKind::Slip | EventKind::Tunnel))
+        .collect();
+    assert_eq!(crossings.len() as u64, n);
+    for x in crossings.iter().take(50) {
+        assert!(x.beam.is_some_and(|b| b < 10), "{x:?}");
+        let s = &trace.samples;
+        let after = s.partition_point(|y| y.t < x.t_ms).min(s.len() - 1);
+        let before = s.partition_point(|y| y.t < x.t_ms - 0.2).saturating_sub(1);
+        assert!(
+            c.samples[after].tunnelling > c.samples[before].tunnelling,
+            "{x:?}: counter {} → {}",
+            c.samples[before].tunnelling,
+            c.samples[after].tunnelling
+        );
+    }
+    // A catch starts each beam's load and a release ends it, alternately.
+    for b in 0..10 {
+        let mut last = None;
+        for x in c.events.events.iter().filter(|x| x.beam == Some(b)) {
+            if matches!(x.kind, EventKind::Catch | EventKind::Release) {
+                assert_ne!(last, Some(x.kind), "beam {b}: two {:?} in a row", x.kind);
+                last = Some(x.kind);
+            }
+        }
+    }
     assert!(
         !m.warnings.iter().any(|w| w.contains("resonance")),
         "{:?}",
@@ -451,7 +495,11 @@ fn tips_leading_their_roots_run_and_say_why_they_cannot_lock() {
     let all = m.warnings.join("\n");
     println!("f_wing {:.2} rev/s\n{all}", m.f_wing_rev_s);
     assert!(all.contains("never lock"), "{all}");
-    assert!(all.contains("tunnelling"), "{all}");
+    assert!(all.contains("the design lets go"), "{all}");
     assert!(m.contact.tunnelling_events.unwrap_or(0) > 100);
+    // The tips ride over the crests (slips), not through the teeth (tunnelling), every beam.
+    let e = &m.contact.events;
+    assert!(e.slip > e.tunnel, "{e:?}");
+    assert_eq!(e.beams_slipped.as_ref().map(Vec::len), Some(10), "{e:?}");
     assert!(m.f_wing_rev_s < 0.0 && all.contains("backwards"), "{all}");
 }

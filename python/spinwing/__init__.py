@@ -48,6 +48,7 @@ _runtime_dir()
 from ._spinwing import (  # noqa: E402 (after the environment is set for Mesa)
     SPINWING_VERSION,
     Robot,
+    SpinwingWarning,
     calibrate_fit as _calibrate_fit,
     compare_models as compare,
     export,
@@ -62,6 +63,7 @@ from ._spinwing import (  # noqa: E402 (after the environment is set for Mesa)
 
 __all__ = [
     "Robot",
+    "SpinwingWarning",
     "Trace",
     "calibrate",
     "compare",

@@ -17,6 +17,9 @@ VideoFormat = Literal["auto", "mp4", "gif", "png"]
 Value = Union[float, int, str, bool]
 StrPath = Union[str, PathLike[str]]
 
+class SpinwingWarning(UserWarning):
+    """A warning about a run: the text the command line prints as ``WARNING: ...``."""
+
 class Robot:
     """A robot ready to simulate: ``Robot("calibrated" | "printed" | path, set={key: value})``.
 

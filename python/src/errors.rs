@@ -134,6 +134,24 @@ impl std::fmt::Display for Int {
     }
 }
 
+pyo3::create_exception!(
+    spinwing,
+    SpinwingWarning,
+    pyo3::exceptions::PyUserWarning,
+    "A warning about a spinwing run: the same text the command line prints as `WARNING: …` \
+     (a coil past its stop, a ratchet that slips, wings turning backwards, …)."
+);
+
+/// Says each of a run's warnings (what the CLI prints as `WARNING: …`) as a Python
+/// `spinwing.SpinwingWarning`, in order.
+pub fn warn_all(py: pyo3::Python<'_>, warnings: &[String]) -> pyo3::PyResult<()> {
+    for w in warnings {
+        let text = std::ffi::CString::new(w.as_str()).unwrap_or_default();
+        PyErr::warn(py, &py.get_type::<SpinwingWarning>(), &text, 1)?;
+    }
+    Ok(())
+}
+
 /// Says a note the CLI prints on stderr (the contact window's, say) as a Python `UserWarning`.
 pub fn warn_note(py: pyo3::Python<'_>, note: String) -> pyo3::PyResult<()> {
     let text = std::ffi::CString::new(note).unwrap_or_default();

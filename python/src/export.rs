@@ -50,6 +50,7 @@ pub fn export(
         errors::warn_note(py, note)?;
     }
     let trace = PyTrace::run(py, run_robot.clone(), model)?;
+    errors::warn_all(py, &run_robot.run_warnings(&trace.trace))?;
     let bytes = write_glb(&run_robot.geometry, &trace.trace, &window).map_err(|e| {
         use spinwing::InputError;
         let text = errors::error_text(&e);

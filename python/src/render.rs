@@ -146,6 +146,7 @@ pub fn render<'py>(
             let from = spinwing::params::run_flags("at", at, "exposure_us", exposure_us);
             let with_duration = robot.with_extra(&[run_override(&from, duration_s)?])?;
             owned = PyTrace::run(py, with_duration.clone(), model)?;
+            errors::warn_all(py, &with_duration.run_warnings(&owned.trace))?;
             (with_duration, owned.trace.clone())
         }
     };

@@ -294,7 +294,12 @@ impl PyRobot {
             )?);
         }
         let robot = self.with_extra(&extra)?;
-        PyTrace::run(py, robot, model)
+        let trace = PyTrace::run(py, robot, model)?;
+        // As `spinwing simulate` prints them above its table: every warning of the metrics.
+        if let Ok(m) = trace.metrics_checked() {
+            crate::errors::warn_all(py, &m.warnings)?;
+        }
+        Ok(trace)
     }
 
     fn __repr__(&self) -> String {

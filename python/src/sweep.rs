@@ -97,6 +97,7 @@ pub fn sweep_table(
             rows[0].status
         )));
     }
+    errors::warn_all(py, &spinwing::study::select::point_warnings(&rows))?;
     let comment = sweep::csv_header_comment(&base.provenance(model), &varies, Shard::all());
     let mut text = Vec::new();
     sweep::write_csv(&comment, &varies, &rows, &mut text)

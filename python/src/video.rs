@@ -120,5 +120,6 @@ pub fn video(
         })
     })?
     .map_err(|e| video_error(&e))?;
+    errors::warn_all(py, &written.warnings)?;
     Ok(written.path)
 }

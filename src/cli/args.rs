@@ -314,6 +314,14 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     pb
 }
 
+/// Prints a run's warnings on stderr, one `WARNING: …` line each (what `simulate` puts at the
+/// top of its table), before a command reports its files.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("WARNING: {w}");
+    }
+}
+
 /// Runs `model` on `robot` with a progress bar.
 pub fn simulate(robot: &Robot, model: ModelKind) -> anyhow::Result<spinwing::trace::Trace> {
     Ok(simulate_shown(robot, model)?)

@@ -58,6 +58,7 @@ pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
         eprintln!("{note}");
     }
     let trace = simulate(&robot, model)?;
+    super::args::print_warnings(&robot.run_warnings(&trace));
     let bytes = write_glb(&robot.geometry, &trace, &window)?;
     ensure_parent(&a.out)?;
     write_bytes(&a.out, &bytes)?;

@@ -115,6 +115,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         eprintln!("{note}");
     }
     let trace = simulate(&robot, model)?;
+    super::args::print_warnings(&robot.run_warnings(&trace));
     let t = a.at * 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let overlay = if a.overlay {
@@ -218,6 +219,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         eprintln!("{note}");
     }
     let trace = simulate(&robot, a.run.model())?;
+    super::args::print_warnings(&robot.run_warnings(&trace));
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let layout = robot.geometry.clone();
     let shutter = renderer.shutter();

@@ -13,6 +13,68 @@ pub struct SimulateArgs {
     /// Output folder.
     #[arg(long, default_value = "renders/simulate")]
     pub out: PathBuf,
+    /// Print the contact ratchet's events (catches, slips, tunnelling, …: events.csv, written
+    /// beside trace.csv for every contact run) counted, with the first slips; refused for a run
+    /// without beams (another model or ratchet kind).
+    #[arg(long)]
+    pub events: bool,
+}
+
+/// Refuses `--events` for a run that has no beams to have events.
+pub fn check_events_flag(robot: &spinwing::robot::Robot, model: spinwing::trace::ModelKind) -> anyhow::Result<()> {
+    let contact = model == spinwing::trace::ModelKind::Rigid
+        && robot.file.ratchet.kind == spinwing::params::RatchetKind::Contact;
+    if !contact {
+        anyhow::bail!(super::BadInput(format!(
+            "--events: the {model} model with ratchet.kind = {} has no beams on teeth, so no \
+             ratchet events; they come from the contact ratchet (--model rigid --set \
+             ratchet.kind=contact, or --robot mechanism --model rigid)",
+            robot.file.ratchet.kind.name()
+        )));
+    }
+    Ok(())
+}
+
+/// The events' counts and the first few slips, as `--events` prints them.
+#[must_use]
+pub fn events_table(trace: &Trace, m: &Metrics) -> String {
+    let Some(c) = &trace.contact else {
+        return String::new();
+    };
+    let e = &m.contact.events;
+    let n = |x: Option<u64>| x.unwrap_or(0);
+    let mut s = format!(
+        "events: {} catch, {} release, {} slip, {} tunnel, {} backswing, {} overlap (in the \
+         window per coil cycle: {:.2} catches, {:.3} slips, {:.3} backswings)\n",
+        n(e.catch),
+        n(e.release),
+        n(e.slip),
+        n(e.tunnel),
+        n(e.backswing),
+        n(e.overlap),
+        e.catches_per_cycle.unwrap_or(0.0),
+        e.slips_per_cycle.unwrap_or(0.0),
+        e.backswings_per_cycle.unwrap_or(0.0),
+    );
+    use spinwing::trace::events::EventKind;
+    let slips: Vec<_> = c
+        .events
+        .events
+        .iter()
+        .filter(|x| matches!(x.kind, EventKind::Slip | EventKind::Tunnel))
+        .take(5)
+        .collect();
+    for x in &slips {
+        s += &format!(
+            "  {} at {:.4} ms, beam {}, φ = {:.2}°, deepest overlap {:.4} mm\n",
+            x.kind,
+            x.t_ms,
+            x.beam.map_or("-".into(), |b| b.to_string()),
+            x.phi_deg,
+            x.overlap_mm
+        );
+    }
+    s
 }
 
 /// Formats the metrics as an aligned text table, warnings first.
@@ -25,7 +87,7 @@ pub fn metrics_table(m: &Metrics) -> String {
         ("coil frequency", format!("{:.3} Hz (drive/2 = {:.3} Hz, phase {:.1}° ± {:.2}°, {})", m.coil_frequency_hz, m.drive_coil_frequency_hz, m.coil_phase_deg, m.coil_phase_spread_deg, if m.phase_locked { "locked" } else { "NOT locked" })),
         ("f_wing", format!("{:.3} rev/s (min {:.3}, max {:.3}, ripple ±{:.2} %)", m.f_wing_rev_s, m.f_wing_min_rev_s, m.f_wing_max_rev_s, m.ripple_pct)),
         ("engaged", format!("{:.3} of a cycle ({:.3} ms per cycle, {:.2} engagements per cycle)", m.engaged_fraction, m.engaged_ms_per_cycle, m.engagements_per_cycle)),
-        ("θ_coil", format!("max {:.2}°, min {:.2}° (|min| − max = {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg, m.theta_coil_asymmetry_deg)),
+        ("θ_coil", format!("max {:.2}°, min {:.2}°, |θ_coil| max {:.2}° (|min| − max = {:.2}°)", m.theta_coil_max_deg, m.theta_coil_min_deg, m.theta_coil_abs_max_deg, m.theta_coil_asymmetry_deg)),
         ("θ_con max", format!("{:.2}°", m.theta_con_max_deg)),
         ("coil stop", if m.stop_hits_per_s > 0.0 { format!("{:.0} hits/s, {:.3} mW absorbed", m.stop_hits_per_s, m.p_stop_mw) } else { "never reached".into() }),
         ("powers", format!("P_mech {:.3} mW, P_heat {:.3} mW, P_net {:.3} mW, P_aero {:.3} mW, P_loss {:.3} mW", m.p_mech_mw, m.p_heat_mw, m.p_net_mw, m.p_aero_mw, m.p_loss_mw)),
@@ -53,6 +115,10 @@ pub fn write_run(
     m: &Metrics,
 ) -> anyhow::Result<()> {
     set.write(&format!("{prefix}trace.csv"), |w| trace.write_csv(w))?;
+    if let Some(c) = &trace.contact {
+        let comment = trace.provenance.comment_lines();
+        set.write(&format!("{prefix}events.csv"), |w| c.events.write_csv(&comment, w))?;
+    }
     set.write_json(&format!("{prefix}metrics.json"), m)?;
     Ok(())
 }
@@ -63,6 +129,9 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let model = a.run.model();
     // Check the model's settings and the output folder before the work, so bad input fails fast.
     robot.check(model)?;
+    if a.events {
+        check_events_flag(&robot, model)?;
+    }
     check_dir(&a.out)?;
     let trace = simulate(&robot, model)?;
     let m = robot.metrics(&trace)?;
@@ -71,10 +140,22 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     set.commit()?;
     println!("{}:", m.provenance.summary());
     print!("{}", metrics_table(&m));
-    println!(
-        "wrote {} and {}",
-        a.out.join("trace.csv").display(),
-        a.out.join("metrics.json").display()
-    );
+    if a.events {
+        print!("{}", events_table(&trace, &m));
+    }
+    if trace.contact.is_some() {
+        println!(
+            "wrote {}, {} and {}",
+            a.out.join("trace.csv").display(),
+            a.out.join("events.csv").display(),
+            a.out.join("metrics.json").display()
+        );
+    } else {
+        println!(
+            "wrote {} and {}",
+            a.out.join("trace.csv").display(),
+            a.out.join("metrics.json").display()
+        );
+    }
     Ok(())
 }

@@ -145,6 +145,9 @@ pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
         None => None,
     };
     set.commit()?;
+    for w in spinwing::study::select::point_warnings(&rows) {
+        eprintln!("WARNING {w}");
+    }
     let failed = rows.iter().filter(|r| r.status != "ok").count();
     println!(
         "{} point{} ({} failed) with the {model} model in {:.2} s on {} threads",

@@ -123,6 +123,7 @@ pub fn peak_memory_mib() -> Option<f64> {
 pub fn run(a: &VideoArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let w = render_video(a)?;
+    super::args::print_warnings(&w.warnings);
     println!(
         "wrote {} ({:?}, {} frame{}, {}×{}) in {:.1} s, peak memory {} MiB",
         w.path.display(),

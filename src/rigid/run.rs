@@ -321,6 +321,12 @@ impl<'a> Run<'a> {
             mismatch_sq: 0.0,
             transmitted_sq: 0.0,
             steps: 0,
+            events: super::contact::EventDetector::new(
+                self.rest.len(),
+                f.contact.load_threshold_unm,
+                f.contact.max_overlap_mm,
+                g.catches_per_turn(),
+            ),
         });
         self.s.engaged = false;
         Ok(())
@@ -490,6 +496,8 @@ impl<'a> Run<'a> {
         let (dt, e, drag, friction, torques) =
             (step.dt, step.e, step.drag, step.friction, step.torques);
         let m = c.ratchet.measure(&self.world.world).clone();
+        c.events
+            .observe(step.t0 + step.dt, &m, theta[ROTOR], theta[SHAFT]);
         // Work of each torque along the step's actual turn.
         let turn = |i: usize| theta[i] - s.theta[i];
         s.e_in += e.p_net * dt;
@@ -649,7 +657,9 @@ impl<'a> Run<'a> {
                     diag.rms_torque_mismatch_unm = (c.mismatch_sq / c.steps as f64).sqrt();
                     diag.rms_transmitted_torque_unm = (c.transmitted_sq / c.steps as f64).sqrt();
                 }
-                Some(c.channels)
+                let mut ch = c.channels;
+                ch.events = c.events.log;
+                Some(ch)
             }
             None => self.channels,
         };

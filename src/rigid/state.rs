@@ -124,6 +124,8 @@ pub(super) struct ContactRun {
     pub(super) mismatch_sq: f64,
     pub(super) transmitted_sq: f64,
     pub(super) steps: u64,
+    /// The ratchet's events, found step by step.
+    pub(super) events: super::contact::EventDetector,
 }
 
 /// One beam's trace channels from its measured state.

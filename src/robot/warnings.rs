@@ -14,12 +14,33 @@ impl Robot {
         let fmt = crate::params::fmt_value;
         if let Some(n) = m.contact.tunnelling_events {
             if n > u64::from(c.max_tunnelling_events) {
+                let e = &m.contact.events;
+                let (slip, tunnel) = (e.slip.unwrap_or(0), e.tunnel.unwrap_or(n));
+                let beams = match (&e.beams_slipped, e.first_slip_s) {
+                    (Some(list), Some(first)) => {
+                        let list: Vec<String> = list.iter().map(u32::to_string).collect();
+                        format!(
+                            ", the first at {first:.4} s, by beam{} {}",
+                            if list.len() == 1 { "" } else { "s" },
+                            list.join(", ")
+                        )
+                    }
+                    _ => String::new(),
+                };
+                let why = if tunnel > slip {
+                    "most went through the tooth, the tip sunk past contact.max_overlap_mm on the \
+                     way: the solver, not the design; try a smaller contact.step_us, more \
+                     contact.substeps or a stiffer contact.contact_frequency_per_ms (DESIGN §7)"
+                } else {
+                    "most rode over the crest within the overlap guard: the design lets go, not \
+                     the solver (tips leading their roots, ratchet.beam_lean_deg ≥ 0; a steep face \
+                     too far from radial or too slippery, contact.friction_steep; a beam too soft \
+                     for the load)"
+                };
                 m.warnings.push(format!(
-                    "the contact ratchet slipped: {n} tip tunnelling events (a tip passing a steep \
-                     face the locking way) in the run, more than contact.max_tunnelling_events = \
-                     {}: the one-way mechanism failed in the solver or the geometry cannot lock \
-                     (trailing tips, a steep face); try a smaller contact.step_us, more \
-                     contact.substeps or a stiffer contact.contact_frequency_per_ms (DESIGN §7)",
+                    "the contact ratchet slipped: {n} times a tip went back over the steep face it \
+                     locks on ({slip} slips, {tunnel} tunnelling{beams}; events.csv lists each), \
+                     more than contact.max_tunnelling_events = {}: {why}",
                     c.max_tunnelling_events
                 ));
             }
@@ -144,10 +165,11 @@ impl Robot {
             ));
         }
         let ti = f.titanium_spring.max_rotation_deg;
-        let swing = m.theta_coil_max_deg.max(-m.theta_coil_min_deg);
+        let swing = m.theta_coil_abs_max_deg;
         if swing > ti {
             m.warnings.push(format!(
-                "the titanium spring twists to |θ_coil| = {swing:.1}°, past its {}° limit before \
+                "the titanium spring twists to |θ_coil| max = {swing:.2}° (theta_coil_abs_max_deg), past \
+                 its {}° limit before \
                  failure (titanium_spring.max_rotation_deg, Table I)",
                 crate::params::fmt_value(ti)
             ));
@@ -159,6 +181,21 @@ impl Robot {
                  wrong-way ratchet (ratchet.beam_lean_deg, the ring's faces) does this",
                 m.f_wing_rev_s
             ));
+        }
+    }
+
+    /// The warnings about a run of this robot that a command showing it (render, snapshots,
+    /// video, export) prints before its files: [`Robot::metrics`]' warnings less those that
+    /// judge only the metrics' window ([`Metrics::run_warnings`]). A run whose metrics cannot be
+    /// computed (too few samples, a non-finite value) says so as its one warning.
+    #[must_use]
+    pub fn run_warnings(&self, trace: &Trace) -> Vec<String> {
+        if trace.samples.len() < 2 {
+            return Vec::new();
+        }
+        match self.metrics(trace) {
+            Ok(m) => m.run_warnings(),
+            Err(e) => vec![format!("the run's metrics cannot be computed: {e}")],
         }
     }
 

@@ -170,3 +170,34 @@ pub fn select(rows: &[Row], conditions: &[Condition], goal: Option<&Goal>) -> Se
     });
     Selection { passes, best }
 }
+
+/// Points whose runs warned that [`point_warnings`] names (the rest it counts).
+pub const NAMED_WARNING_POINTS: usize = 10;
+
+/// A sweep's warnings as its front ends say them before the summary: `(point N: overrides):
+/// …` for each warned point (its warnings as sweep.csv's `warnings` column holds them,
+/// `; `-joined), at most [`NAMED_WARNING_POINTS`], then how many more warned.
+#[must_use]
+pub fn point_warnings(rows: &[super::sweep::Row]) -> Vec<String> {
+    let warned: Vec<_> = rows
+        .iter()
+        .filter_map(|r| {
+            r.metrics
+                .iter()
+                .find(|(k, v)| k == "warnings" && !v.is_empty())
+                .map(|(_, v)| (r, v))
+        })
+        .collect();
+    let mut out: Vec<String> = warned
+        .iter()
+        .take(NAMED_WARNING_POINTS)
+        .map(|(r, w)| format!("(point {}: {}): {w}", r.point.index, r.point.overrides().join(" ")))
+        .collect();
+    if warned.len() > NAMED_WARNING_POINTS {
+        out.push(format!(
+            "({} more points warn: sweep.csv's warnings column, or --where, finds them)",
+            warned.len() - NAMED_WARNING_POINTS
+        ));
+    }
+    out
+}

@@ -74,6 +74,8 @@ pub struct ContactChannels {
     pub beam_samples: Vec<BeamSample>,
     /// Per sample.
     pub samples: Vec<ContactSample>,
+    /// The ratchet's events, as the steps found them (events.csv).
+    pub events: super::events::EventLog,
 }
 
 impl ContactChannels {
@@ -88,6 +90,21 @@ impl ContactChannels {
             start_ms,
             beam_samples: Vec::new(),
             samples: Vec::new(),
+            events: super::events::EventLog::default(),
+        }
+    }
+
+    /// These channels from sample `i0` (at time `t`, ms) on.
+    #[must_use]
+    pub fn since(&self, i0: usize, t: f64) -> Self {
+        let i0 = i0.min(self.samples.len());
+        Self {
+            beam_samples: self.beam_samples[(i0 * self.beams).min(self.beam_samples.len())..]
+                .to_vec(),
+            samples: self.samples[i0..].to_vec(),
+            start_ms: self.start_ms.max(t),
+            events: self.events.since(t),
+            ..*self
         }
     }
 
@@ -241,6 +258,9 @@ pub struct ContactMetrics {
     pub friction_loss_mw: Option<f64>,
     /// The metrics that depend on the solver's settings (contact softness, step), by name.
     pub setting_dependent: Option<Vec<String>>,
+    /// The ratchet's events (events.csv) counted: over the whole contact run, and per cycle in
+    /// the window.
+    pub events: super::events::EventSummary,
 }
 
 impl ContactMetrics {
@@ -353,6 +373,7 @@ impl ContactMetrics {
             catch_positions_seen: Some(seen.len() as u32),
             friction_loss_mw: Some(if t1 > t0 { e_friction / (t1 - t0) } else { 0.0 }),
             setting_dependent: Some(Self::SETTING_DEPENDENT.map(String::from).to_vec()),
+            events: super::events::EventSummary::default(),
         }
     }
 }

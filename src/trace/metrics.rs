@@ -68,6 +68,11 @@ pub struct Metrics {
     /// Every warning about these numbers (not steady, coil past its stop, wings not spinning, …):
     /// read them before the numbers.
     pub warnings: Vec<String>,
+    /// Those of `warnings` that judge only the window these numbers come from (a run too short,
+    /// too coarsely sampled, not steady): a command that shows a run rather than its numbers
+    /// (render, video, export) leaves them out ([`Metrics::run_warnings`]).
+    #[serde(skip)]
+    pub window_warnings: Vec<String>,
     /// Start of the steady window, s.
     pub window_start_s: f64,
     /// End of the steady window, s.
@@ -104,6 +109,9 @@ pub struct Metrics {
     pub theta_coil_max_deg: f64,
     /// Smallest (most negative) coil angle, degrees.
     pub theta_coil_min_deg: f64,
+    /// Largest |θ_coil| in the window, degrees: the swing the coil stop (§II-F's 30°) and the
+    /// titanium spring's limit are judged by, and the one angle every warning names.
+    pub theta_coil_abs_max_deg: f64,
     /// |θ_min| − θ_max, degrees (the paper: ≈ 2°).
     pub theta_coil_asymmetry_deg: f64,
     /// Largest steel spring deflection, degrees.
@@ -150,6 +158,17 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// The warnings about the run itself, in order: `warnings` less the window's
+    /// (`window_warnings`), what render, snapshots, video and export print before their files.
+    #[must_use]
+    pub fn run_warnings(&self) -> Vec<String> {
+        self.warnings
+            .iter()
+            .filter(|w| !self.window_warnings.contains(w))
+            .cloned()
+            .collect()
+    }
+
     /// The first metric that is NaN or infinite (`t95_s` may be absent: the wings never spun
     /// up), by its flattened name.
     #[must_use]
@@ -360,7 +379,11 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         .sum();
     let backswing = -back * deg / f64::from(cycles);
     let contact = trace.contact.as_ref().map_or_else(Default::default, |c| {
-        super::ContactMetrics::compute(c, s, i0.min(s.len().saturating_sub(1)))
+        let mut m = super::ContactMetrics::compute(c, s, i0.min(s.len().saturating_sub(1)));
+        if m.tunnelling_events.is_some() {
+            m.events = super::events::EventSummary::of(&c.events, first.t, last.t, cycles);
+        }
+        m
     });
     let residual = e_in - (e_heat + e_aero + e_loss + e_ratchet + e_stop + d_kin + d_spring);
 
@@ -430,16 +453,18 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
             SteadyState::MAX_SPREAD_PCT
         ));
     }
+    let window_warnings = warnings.clone();
     if swings_past {
         warnings.push(format!(
-            "the coil swings to {theta_abs_max:.1}°, past the {max_coil_angle_deg}° stop of §II-F \
-             (structure.max_coil_angle_deg): the real arm would hit the support base (this robot \
-             has no stop: structure.stop_stiffness = 0)"
+            "the coil swings to |θ_coil| max = {theta_abs_max:.2}° (theta_coil_abs_max_deg), past \
+             the {max_coil_angle_deg}° stop of §II-F (structure.max_coil_angle_deg): the real arm \
+             would hit the support base (this robot has no stop: structure.stop_stiffness = 0)"
         ));
     } else if coil_hits_stop {
         warnings.push(format!(
             "the coil hits its stop: the arm knocks the support base {:.0} times a second \
-             (|θ_coil| reaches {:.3}°, {:.3}° past structure.max_coil_angle_deg = \
+             (|θ_coil| max = {:.3}°, theta_coil_abs_max_deg, {:.3}° past \
+             structure.max_coil_angle_deg = \
              {max_coil_angle_deg}°, §II-F), and the knocks absorb {:.3} mW; the paper tuned k_con \
              so that it never does (lower the drive, raise steel_spring.stiffness, or retune \
              titanium_spring.stiffness)",
@@ -452,6 +477,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
     Metrics {
         provenance: trace.provenance.clone(),
         warnings,
+        window_warnings,
         window_start_s: first.t / 1000.0,
         window_end_s: last.t / 1000.0,
         window_cycles: cycles,
@@ -470,6 +496,7 @@ pub(super) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         engaged_ms_per_cycle: engaged_fraction * period,
         theta_coil_max_deg: theta_max,
         theta_coil_min_deg: theta_min,
+        theta_coil_abs_max_deg: theta_abs_max,
         theta_coil_asymmetry_deg: theta_min.abs() - theta_max,
         theta_con_max_deg: refined_max(win, |x| x.theta_con) * deg,
         p_mech_mw: p_in - p_heat,

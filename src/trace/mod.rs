@@ -3,6 +3,7 @@
 mod clock;
 mod contact;
 mod csv;
+pub mod events;
 mod float_text;
 mod metrics;
 mod provenance;
@@ -126,6 +127,20 @@ impl Trace {
         Sample {
             t,
             ..Sample::lerp(a, b, u)
+        }
+    }
+
+    /// The part of the trace from time `t` (ms) on: its samples, and the contact channels'
+    /// beside them (what a video's window shows, for the warnings about it).
+    #[must_use]
+    pub fn since(&self, t: f64) -> Self {
+        let i0 = self.samples.partition_point(|x| x.t < t);
+        let contact = self.contact.as_ref().map(|c| c.since(i0, t));
+        Self {
+            samples: self.samples[i0..].to_vec(),
+            contact,
+            provenance: self.provenance.clone(),
+            ..*self
         }
     }
 

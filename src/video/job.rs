@@ -270,6 +270,11 @@ impl VideoJob {
                     VideoJobError::Frames(e)
                 }
             })?;
-        Ok(stream.finish()?)
+        Ok(Written {
+            // What the frames show: the run from the window's first pose on (the lead before
+            // it is sampled too coarsely to judge).
+            warnings: robot.run_warnings(&trace.since(from_ms - 0.5 * self.exposure_ms)),
+            ..stream.finish()?
+        })
     }
 }

@@ -98,6 +98,9 @@ pub struct Written {
     pub format: Format,
     /// Frames written.
     pub frames: usize,
+    /// The run's warnings ([`crate::robot::Robot::run_warnings`]), for the caller to show
+    /// before it reports the file (empty from the sink itself).
+    pub warnings: Vec<String>,
 }
 
 /// The ffmpeg program: `$SPINWING_FFMPEG` if set (a path, or a name on PATH), else `ffmpeg`.
@@ -379,6 +382,7 @@ impl VideoSink {
             path: self.path.clone(),
             format: self.format,
             frames: self.frames,
+            warnings: Vec::new(),
         })
     }
 }

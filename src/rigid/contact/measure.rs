@@ -57,6 +57,7 @@ impl ContactRatchet {
                 beam.seat -= 1;
                 new_events += 1;
             }
+            st.seat = beam.seat;
             let mut resultant = DVec3::ZERO;
             let mut point_sum = DVec3::ZERO;
             let mut weight = 0.0;

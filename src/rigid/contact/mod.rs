@@ -28,11 +28,13 @@
 //!
 //! The mechanism's numbers and the refused settings are in `mechanism.rs`.
 
+mod events;
 mod measure;
 mod mechanism;
 #[cfg(test)]
 mod quasi_static_tests;
 
+pub use self::events::EventDetector;
 pub use self::mechanism::{
     check_settings, integration_parameters, Mechanism, HEAVY_SHAFT_MAX_SUBSTEP_US,
     HEAVY_SHAFT_MG_MM2, MAX_BEAM_OMEGA_DT, MAX_TIP_SPEED_MM_PER_MS, MIN_CONTACT_FREQUENCY_PER_MS,
@@ -74,6 +76,9 @@ pub struct BeamState {
     pub contact_point: [f64; 3],
     /// Direction of the resultant force on the tip (world frame, unit; 0 when free).
     pub force_direction: [f64; 3],
+    /// Hill index the tip has settled behind (the tunnelling counter's; it falls by one each
+    /// time the tip goes back over a crest).
+    pub seat: i64,
 }
 
 /// What [`ContactRatchet::measure`] returns for one step.
