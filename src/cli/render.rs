@@ -11,6 +11,7 @@ use super::args::{
 };
 use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet, OutputError};
 use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
+use spinwing::trace::events::MARK_MS;
 use spinwing::trace::{Sample, Trace};
 
 /// Arguments of `render`.
@@ -296,6 +297,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
             hud: true,
             caption: Some(format!("ratchet {what} (cf. Fig. 4)")),
             timeline: timeline(t),
+            marks: Overlay::marks_at(&trace, t - MARK_MS, t),
             ..Overlay::default()
         };
         jobs.push((name.into(), still(CameraPreset::Ratchet, t, overlay)));
@@ -306,6 +308,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         hud: true,
         timeline: timeline(t_engaged),
         caption: Some("steel spring, colour = θ_con".into()),
+        marks: Overlay::marks_at(&trace, t_engaged - MARK_MS, t_engaged),
     };
     jobs.push((
         "steel-spring.png".into(),
@@ -336,6 +339,7 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
             hud: true,
             timeline: timeline(t),
             caption: Some(label.clone()),
+            marks: Overlay::marks_at(&trace, t - MARK_MS, t),
         };
         jobs.push((
             format!("cycle-{i:02}.png"),

@@ -43,6 +43,7 @@ impl Renderer {
         }
         if frame.overlay.engagement {
             self.draw_tip_forces(img, frame, px);
+            self.draw_event_marks(img, frame, px);
         }
         if frame.overlay.hud {
             canvas::text_panel(
@@ -130,6 +131,50 @@ impl Renderer {
             [255, 255, 255, 255],
             &limit,
         );
+    }
+
+    /// The frame's ratchet events ([`super::Overlay::marks`]): a ring round the tip of each
+    /// beam that slipped, tunnelled or sank past the guard, labelled with the event; a
+    /// backswing's label at the shaft.
+    fn draw_event_marks(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
+        if frame.overlay.marks.is_empty() {
+            return;
+        }
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let k = &self.geometry.beams;
+        let z = -(k.center as f32);
+        let turn = glam::Vec2::from_angle(Self::body_angles(&frame.sample)[2]);
+        let mut labelled = std::collections::BTreeSet::new();
+        for e in &frame.overlay.marks {
+            let color = canvas::event_color(e.kind);
+            let (at, text) = match e.beam {
+                Some(i) if i < k.count => {
+                    let deflection = frame
+                        .beams
+                        .as_ref()
+                        .and_then(|b| b.get(i as usize))
+                        .map_or(0.0, |b| f64::from(b.deflection));
+                    let tip = turn.rotate(k.tip(i, deflection).as_vec2());
+                    (tip.extend(z), format!("{} (beam {i})", e.kind.name().to_uppercase()))
+                }
+                Some(_) => continue,
+                None => (
+                    Vec3::new(0.0, 0.0, z),
+                    format!("BACKSWING {:.1}°", e.back_deg),
+                ),
+            };
+            let Some(p) = project_to_pixel(&clip_from_world, at, w, h) else {
+                continue;
+            };
+            if e.beam.is_some() {
+                canvas::draw_circle(img, p, px * 0.9, 3.0, color);
+            }
+            if labelled.insert((e.beam, e.kind)) {
+                canvas::text_panel_colored(img, p.0 + px, p.1 - px * 1.6, px * 0.8, color, &text);
+            }
+        }
     }
 
     /// With the contact ratchet's beams: a dot at each tip in contact and an arrow along the

@@ -114,6 +114,20 @@ pub fn text_panel(img: &mut RgbaImage, x: f32, y: f32, px: f32, lines: &[String]
     h
 }
 
+/// One line of `color` text on a dark panel at (`x`, `y`).
+pub fn text_panel_colored(img: &mut RgbaImage, x: f32, y: f32, px: f32, color: [u8; 4], line: &str) {
+    let w = text_width(line, px);
+    fill_rect(
+        img,
+        x as i32,
+        y as i32,
+        (w + px) as i32,
+        (px * 1.5) as i32,
+        [0, 0, 0, 170],
+    );
+    draw_text(img, x + px * 0.5, y + px * 0.25, px, color, line);
+}
+
 /// The HUD's lines for one sample: t, f_wing, θ_coil, θ_con and the ratchet mode.
 #[must_use]
 pub fn hud_lines(s: &Sample) -> Vec<String> {
@@ -137,6 +151,42 @@ pub struct Timeline {
     pub samples: Vec<(f64, f64, f64)>,
     /// The cursor's time, ms.
     pub cursor: f64,
+    /// The ratchet's events in the window to mark (slips, tunnelling, backswings, overlaps).
+    pub marks: Vec<crate::trace::events::RatchetEvent>,
+}
+
+/// The colour a ratchet event is marked in (strips, timelines, the beam it happened on).
+#[must_use]
+pub fn event_color(kind: crate::trace::events::EventKind) -> [u8; 4] {
+    use crate::trace::events::EventKind as K;
+    match kind {
+        K::Slip => [255, 140, 0, 255],
+        K::Tunnel => [235, 0, 235, 255],
+        K::Backswing => [150, 90, 255, 255],
+        K::Overlap => [255, 230, 0, 255],
+        K::Catch => [40, 220, 70, 255],
+        K::Release => [200, 60, 40, 255],
+    }
+}
+
+/// A circle of radius `r` pixels about `c`, `width` pixels thick.
+pub fn draw_circle(img: &mut RgbaImage, c: (f32, f32), r: f32, width: f32, color: [u8; 4]) {
+    let n = 32;
+    for k in 0..n {
+        let a0 = k as f32 / n as f32 * std::f32::consts::TAU;
+        let a1 = (k + 1) as f32 / n as f32 * std::f32::consts::TAU;
+        let mut o = -0.5 * width;
+        while o <= 0.5 * width {
+            let (r0, r1) = (r + o, r + o);
+            draw_line(
+                img,
+                (c.0 + r0 * a0.cos(), c.1 + r0 * a0.sin()),
+                (c.0 + r1 * a1.cos(), c.1 + r1 * a1.sin()),
+                color,
+            );
+            o += 1.0;
+        }
+    }
 }
 
 impl Timeline {
@@ -151,6 +201,10 @@ impl Timeline {
                 .map(|s| (s.t, s.engaged, s.theta_coil))
                 .collect(),
             cursor,
+            marks: trace
+                .contact
+                .as_ref()
+                .map_or_else(Vec::new, |c| c.events.marks(t0, t1)),
         }
     }
 
@@ -206,6 +260,12 @@ impl Timeline {
         let px = (strip * 0.3).clamp(9.0, 16.0);
         draw_text(img, 4.0, band.0, px, [255, 255, 255, 255], "engaged");
         draw_text(img, 4.0, mid - px * 0.6, px, [200, 200, 200, 255], "θ_coil");
+        for e in &self.marks {
+            let x = x_of(e.t_ms);
+            let c = event_color(e.kind);
+            draw_line(img, (x, top), (x, h - 1.0), c);
+            draw_line(img, (x + 1.0, top), (x + 1.0, h - 1.0), c);
+        }
         let cx = x_of(self.cursor);
         draw_line(img, (cx, top), (cx, h - 1.0), [255, 210, 40, 255]);
         draw_line(

@@ -41,6 +41,10 @@ pub struct Overlay {
     pub timeline: Option<Timeline>,
     /// A caption in the top-right corner (e.g. a snapshot's label).
     pub caption: Option<String>,
+    /// The ratchet's events to mark on the beams they happened to (with `engagement`): a ring
+    /// round the tip and the event's name, in [`crate::render::canvas::event_color`]; a
+    /// backswing at the shaft.
+    pub marks: Vec<crate::trace::events::RatchetEvent>,
 }
 
 impl Overlay {
@@ -51,8 +55,19 @@ impl Overlay {
         let p = trace.coil_period_ms();
         Self {
             timeline: Some(Timeline::from_trace(trace, t - 3.0 * p, t + p, t)),
+            marks: Self::marks_at(trace, t - crate::trace::events::MARK_MS, t),
             ..Self::all()
         }
+    }
+
+    /// The events of `trace` a frame at `to` ms marks: those since `from` ms (none without the
+    /// contact ratchet).
+    #[must_use]
+    pub fn marks_at(trace: &Trace, from: f64, to: f64) -> Vec<crate::trace::events::RatchetEvent> {
+        trace
+            .contact
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.events.marks(from, to))
     }
 
     /// Every overlay on (no timeline, no caption).
@@ -64,6 +79,7 @@ impl Overlay {
             hud: true,
             timeline: None,
             caption: None,
+            marks: Vec::new(),
         }
     }
 }

@@ -98,10 +98,30 @@ impl ContactChannels {
     #[must_use]
     pub fn since(&self, i0: usize, t: f64) -> Self {
         let i0 = i0.min(self.samples.len());
+        // The tunnelling counter counts from `t` (the crossings before it taken off), as the
+        // events do.
+        let before = self
+            .events
+            .events
+            .iter()
+            .take_while(|e| e.t_ms < t)
+            .filter(|e| {
+                matches!(
+                    e.kind,
+                    super::events::EventKind::Slip | super::events::EventKind::Tunnel
+                )
+            })
+            .count() as f64;
         Self {
             beam_samples: self.beam_samples[(i0 * self.beams).min(self.beam_samples.len())..]
                 .to_vec(),
-            samples: self.samples[i0..].to_vec(),
+            samples: self.samples[i0..]
+                .iter()
+                .map(|s| ContactSample {
+                    tunnelling: (s.tunnelling - before).max(0.0),
+                    ..*s
+                })
+                .collect(),
             start_ms: self.start_ms.max(t),
             events: self.events.since(t),
             ..*self

@@ -53,6 +53,12 @@ impl EventKind {
         }
     }
 
+    /// Whether pictures mark it (what goes wrong: not catches and releases).
+    #[must_use]
+    pub fn is_marked(self) -> bool {
+        !matches!(self, Self::Catch | Self::Release)
+    }
+
     /// Index into [`EventKind::ALL`].
     #[must_use]
     pub fn index(self) -> usize {
@@ -85,6 +91,11 @@ pub struct RatchetEvent {
     /// For a backswing, how far the shaft has turned back, degrees; otherwise 0.
     pub back_deg: f64,
 }
+
+/// How long after an event a still or a frame marks it, ms (chosen: 1 ms, an eighth of a coil
+/// cycle: a slip shows in the frames around it, not for the rest of the stroke). A video frame
+/// also marks every event since the frame before, so none falls between frames.
+pub const MARK_MS: f64 = 1.0;
 
 /// Events a run keeps at most (chosen: 400 000, ≈ 25 MB; a chattering 10-beam ratchet makes
 /// ≈ 30 000 a simulated second). Past it they are still counted, not kept.
@@ -129,6 +140,19 @@ impl EventLog {
         self.events
             .iter()
             .filter(move |e| e.kind == kind && e.t_ms >= from && e.t_ms <= to)
+    }
+
+    /// The events a picture marks (slips, tunnelling, backswings, overlaps: what goes wrong;
+    /// catches and releases show as the engaged tint) within `[from, to]` ms.
+    #[must_use]
+    pub fn marks(&self, from: f64, to: f64) -> Vec<RatchetEvent> {
+        let start = self.events.partition_point(|e| e.t_ms < from);
+        self.events[start..]
+            .iter()
+            .take_while(|e| e.t_ms <= to)
+            .filter(|e| e.kind.is_marked())
+            .copied()
+            .collect()
     }
 
     /// events.csv: `comment` (`# `-prefixed lines: the trace's provenance), the header, one

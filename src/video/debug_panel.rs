@@ -3,7 +3,10 @@
 //! the torque the ratchet transmits, f_wing, and with the contact ratchet each beam's tip force.
 //! The curves are drawn once; each frame copies them and adds the cursor and the current values.
 
-use crate::render::canvas::{deflection_color, draw_line, draw_text, fill_rect, text_width};
+use crate::render::canvas::{
+    deflection_color, draw_line, draw_text, event_color, fill_rect, text_width,
+};
+use crate::trace::events::EventKind;
 use crate::trace::{Sample, Trace};
 use crate::units::rev_per_s_from_rad_per_ms;
 use image::RgbaImage;
@@ -142,7 +145,9 @@ impl DebugPanel {
             .find(|s| s.t >= t0)
             .map_or(0.0, |s| (CHANNELS[RELATIVE].1)(s));
         let n = charts.len() as f32;
-        let strip_h = (height as f32 - top - 34.0 - (n - 1.0) * gap) / n;
+        // Below the strips: the time labels, the events' key (contact runs) and the axis line.
+        let bottom = if trace.contact.is_some() { 50.0 } else { 34.0 };
+        let strip_h = (height as f32 - top - bottom - (n - 1.0) * gap) / n;
         draw_text(
             &mut base,
             left,
@@ -235,8 +240,42 @@ impl DebugPanel {
             }
             strips.push((y0, y1));
         }
-        // Time tick labels along the bottom, ms from the window's start.
+        // The ratchet's events as markers across every strip at their moment (catches in the
+        // beams strip as short ticks in the beam's colour), with a key.
         let last_strip_bottom = strips.last().map_or(top, |s: &(f32, f32)| s.1);
+        if let Some(c) = &trace.contact {
+            let beam_strip = strips.last().copied();
+            for e in c.events.events.iter().filter(|e| e.t_ms >= t0 && e.t_ms <= t1) {
+                let x = x_of(e.t_ms);
+                match (e.kind, e.beam, beam_strip) {
+                    (EventKind::Catch, Some(b), Some((_, y1))) => draw_line(
+                        &mut base,
+                        (x, y1 - 7.0),
+                        (x, y1 - 1.0),
+                        beam_color(b as usize, c.beams),
+                    ),
+                    (kind, _, _) if kind.is_marked() => {
+                        for &(y0, y1) in &strips {
+                            draw_line(&mut base, (x, y0 + 1.0), (x, y1 - 1.0), event_color(kind));
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            let mut x = left;
+            let y = height as f32 - 32.0;
+            draw_text(&mut base, x, y, 12.0, [60, 60, 60, 255], "events:");
+            x += text_width("events: ", 12.0);
+            for kind in EventKind::ALL.into_iter().filter(|k| k.is_marked()) {
+                let n = c.events.of_kind(kind, t0, t1).count();
+                let label = format!("{} {n}", kind.name());
+                fill_rect(&mut base, x as i32, y as i32 + 3, 10, 10, event_color(kind));
+                draw_text(&mut base, x + 13.0, y, 12.0, [60, 60, 60, 255], &label);
+                x += 13.0 + text_width(&label, 12.0) + 12.0;
+            }
+            draw_text(&mut base, x, y, 12.0, [60, 60, 60, 255], "(catches: ticks in the beams strip)");
+        }
+        // Time tick labels along the bottom, ms from the window's start.
         for t in time_ticks(t0, t1) {
             let x = x_of(t);
             draw_line(

@@ -234,11 +234,17 @@ impl VideoJob {
         let mut stream = StreamSink::spawn(sink, 3);
         let show_overlay = self.overlay || self.debug;
         let shutter = renderer.shutter();
-        let frames = times.iter().map(|&t| {
+        let frames = times.iter().enumerate().map(|(i, &t)| {
             let overlay = if show_overlay {
+                // Every event since the frame before is marked (a frame MARK_MS at least).
+                let since = i
+                    .checked_sub(1)
+                    .map_or(t, |j| times[j])
+                    .min(t - crate::trace::events::MARK_MS);
                 Overlay {
                     timeline: (!self.debug)
                         .then(|| Timeline::from_trace(&trace, from_ms, to_ms, t)),
+                    marks: Overlay::marks_at(&trace, since, t),
                     ..Overlay::all()
                 }
             } else {
