@@ -46,6 +46,7 @@ fn video_defaults(cal: &RobotArgs) -> VideoArgs {
         format: FormatArg::Auto,
         image: ImageArgs::default(),
         out: PathBuf::new(),
+        at: None,
     }
 }
 
@@ -208,6 +209,7 @@ pub fn run(a: &DemoArgs) -> anyhow::Result<()> {
         out: a.out.join("snapshots"),
         image: ImageArgs::default(),
         frames: 8,
+        at: None,
     })?;
     for p in snaps {
         let name = p

@@ -12,6 +12,7 @@ use super::args::{
 use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet, OutputError};
 use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer, Timeline};
 use spinwing::trace::events::MARK_MS;
+use spinwing::trace::moment::Moment;
 use spinwing::trace::{Sample, Trace};
 
 /// Arguments of `render`.
@@ -22,9 +23,12 @@ pub struct RenderArgs {
     /// Which model.
     #[arg(long, value_enum, default_value_t = ModelArg::Reduced)]
     pub model: ModelArg,
-    /// Time to show, seconds (the model is simulated up to it).
+    /// What to show: a time, seconds (the model is simulated up to it); or what happens, at
+    /// steady state (the model runs its whole simulation.duration_s): `engaged` or `free` (the
+    /// middle of such a span), `catch` (the ratchet engaging), or the contact ratchet's `slip`,
+    /// `tunnel`, `backswing`, `overlap`; `NAME:N` for the Nth (`catch:3`).
     #[arg(long, allow_negative_numbers = true)]
-    pub at: f64,
+    pub at: String,
     /// Camera preset.
     #[arg(long, value_enum, default_value_t = CameraArg::Hero)]
     pub camera: CameraArg,
@@ -51,6 +55,11 @@ pub struct SnapshotsArgs {
     /// Frames in the strip across one coil cycle (2 to 24).
     #[arg(long, default_value_t = 8)]
     pub frames: u32,
+    /// The coil cycle the strip and the ratchet stills show: the one centred on this moment
+    /// (seconds, or `engaged`, `free`, `catch`, `slip`, `tunnel`, `backswing`, `overlap`, with
+    /// `:N` for the Nth at steady state, as `render --at`); default: the run's last whole cycle.
+    #[arg(long, allow_negative_numbers = true)]
+    pub at: Option<String>,
 }
 
 /// Opens the renderer for `robot`.
@@ -88,10 +97,18 @@ pub(super) fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
 
 /// Runs `render`.
 pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
+    let moment: Moment = a
+        .at
+        .parse()
+        .map_err(|e: String| BadInput(format!("--at {e}")))?;
+    let at_s = match moment {
+        Moment::Seconds(s) => s,
+        Moment::Named { .. } => 0.0,
+    };
     // The run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
     super::args::check_seconds(
         "--at",
-        a.at,
+        at_s,
         0.0,
         false,
         spinwing::params::MAX_DURATION_S - 0.002,
@@ -105,19 +122,32 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
             a.out.display()
         )));
     }
-    // Simulate a little past T (and the exposure's second half) so the samples are interior.
-    let duration_s = a.at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
-    let from = spinwing::params::run_flags("--at", a.at, "--exposure-us", a.image.exposure_us);
-    let robot = a.robot.load(Some(RunLength::new(duration_s, from)), &[])?;
+    // Simulate a little past T (and the exposure's second half) so the samples are interior; a
+    // named moment, the whole run (it is found at steady state).
+    let run = match moment {
+        Moment::Seconds(at) => {
+            let duration_s = at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
+            let from =
+                spinwing::params::run_flags("--at", at, "--exposure-us", a.image.exposure_us);
+            Some(RunLength::new(duration_s, from))
+        }
+        Moment::Named { .. } => None,
+    };
+    let robot = a.robot.load(run, &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
     check_file(&a.out)?;
-    if let Some(note) = robot.contact_window_note(model, a.at) {
+    let note_at = match moment {
+        Moment::Seconds(at) => at,
+        Moment::Named { .. } => robot.file.simulation.duration_s,
+    };
+    if let Some(note) = robot.contact_window_note(model, note_at) {
         eprintln!("{note}");
     }
     let trace = simulate(&robot, model)?;
+    let t = locate_moment("--at", &robot, &trace, moment)?;
     super::args::print_warnings(&robot.run_warnings(&trace));
-    let t = a.at * 1000.0;
+    let at_s = t / 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let overlay = if a.overlay {
         Overlay::still(&trace, t)
@@ -139,10 +169,26 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
         a.image.width,
         a.image.height,
         camera,
-        a.at,
+        at_s,
         renderer.adapter_name()
     );
     Ok(())
+}
+
+/// The instant (ms) `moment` names in `trace` (a named one at the robot's steady state), or
+/// bad input naming `flag`.
+pub(super) fn locate_moment(
+    flag: &str,
+    robot: &spinwing::robot::Robot,
+    trace: &Trace,
+    moment: Moment,
+) -> anyhow::Result<f64> {
+    let window_from = match moment {
+        Moment::Seconds(_) => 0.0,
+        Moment::Named { .. } => robot.metrics(trace)?.window_start_s * 1000.0,
+    };
+    Ok(spinwing::trace::moment::locate(trace, moment, window_from)
+        .map_err(|e| BadInput(format!("{flag} {e}")))?)
 }
 
 /// The start of the last whole coil cycle of a trace: the last upward zero crossing of θ_coil at
@@ -212,6 +258,12 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     if !(2..=24).contains(&a.frames) {
         anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
     }
+    let moment: Option<Moment> = a
+        .at
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .map_err(|e: String| BadInput(format!("--at {e}")))?;
     let robot = a.run.load(&[])?;
     robot.check(a.run.model())?;
     check_dir(&a.out)?;
@@ -225,7 +277,19 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     let layout = robot.geometry.clone();
     let shutter = renderer.shutter();
     let p = trace.coil_period_ms();
-    let t0 = last_cycle_start(&trace);
+    let t0 = match moment {
+        None => last_cycle_start(&trace),
+        Some(m) => {
+            let t = locate_moment("--at", &robot, &trace, m)?;
+            if !(0.0..=trace.end_time()).contains(&t) {
+                anyhow::bail!(BadInput(format!(
+                    "--at {m}: the run covers 0 to {} s (simulation.duration_s)",
+                    trace.end_time() / 1000.0
+                )));
+            }
+            (t - 0.5 * p).clamp(0.0, (trace.end_time() - p).max(0.0))
+        }
+    };
     let (t_engaged, t_free) = mid_engaged_and_free(&trace, t0, p);
     // Hero and overview stills: wings across the hero camera's line of sight (azimuth −60°).
     let t_hero = time_with_wing_angle(&trace, t0 - 4.0 * p, t0 + p, 30f64.to_radians());

@@ -47,6 +47,11 @@ pub struct VideoArgs {
     /// Output file (extension set by the format) or, for `--format png`, folder.
     #[arg(long, default_value = "renders/video/slowmo.mp4")]
     pub out: PathBuf,
+    /// Centre the window on this moment instead, its length --to − --from (12 ms by default):
+    /// seconds, or what happens at steady state as `render --at` takes it (`slip`, `catch:3`,
+    /// `engaged`, …; the model first runs its whole simulation.duration_s to find it).
+    #[arg(long, allow_negative_numbers = true)]
+    pub at: Option<String>,
 }
 
 impl VideoArgs {
@@ -71,9 +76,37 @@ impl VideoArgs {
     }
 }
 
+/// `a` with its window centred on `--at` (its length kept), or `a` itself without one.
+fn centred(a: &VideoArgs) -> anyhow::Result<VideoArgs> {
+    let Some(text) = &a.at else {
+        return Ok(a.clone());
+    };
+    let moment: spinwing::trace::moment::Moment = text
+        .parse()
+        .map_err(|e: String| super::BadInput(format!("--at {e}")))?;
+    let t_s = match moment {
+        spinwing::trace::moment::Moment::Seconds(s) => s,
+        spinwing::trace::moment::Moment::Named { .. } => {
+            let robot = a.robot.load(None, &[])?;
+            let model = a.model.into();
+            robot.check(model)?;
+            let trace = super::args::simulate(&robot, model)?;
+            super::render::locate_moment("--at", &robot, &trace, moment)? / 1000.0
+        }
+    };
+    let span = a.to - a.from;
+    let from = (t_s - 0.5 * span).max(0.0);
+    Ok(VideoArgs {
+        from,
+        to: from + span,
+        ..a.clone()
+    })
+}
+
 /// Renders a video; returns what was written.
 pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     check_size(a.image.width, a.image.height)?;
+    let a = &centred(a)?;
     let job = a.job()?;
     let probe = a.robot.load(None, &[])?;
     let times = job.frame_times(&probe)?;

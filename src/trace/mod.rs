@@ -4,6 +4,7 @@ mod clock;
 mod contact;
 mod csv;
 pub mod events;
+pub mod moment;
 mod float_text;
 mod metrics;
 mod provenance;
