@@ -2,6 +2,7 @@
 
 mod cli;
 mod contact;
+mod debugging;
 mod demo;
 mod export;
 mod fuzz;

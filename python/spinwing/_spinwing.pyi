@@ -89,7 +89,7 @@ class Trace:
 def render(
     robot: Robot,
     trace: Optional[Trace] = None,
-    at: float = 1.9,
+    at: Union[float, str] = 1.9,
     camera: Camera = "hero",
     width: int = 1280,
     height: int = 720,

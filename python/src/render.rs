@@ -7,6 +7,7 @@ use crate::trace::PyTrace;
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer};
+use spinwing::trace::moment::Moment;
 use std::path::PathBuf;
 
 /// A camera preset by its CLI name.
@@ -62,6 +63,9 @@ fn check_png_path(out: &std::path::Path) -> PyResult<()> {
     Ok(())
 }
 
+/// `render`'s default instant, s (the calibrated robot's steady state).
+const DEFAULT_AT_S: f64 = 1.9;
+
 /// Renders one still of the robot at ``at`` seconds from a camera preset, as
 /// ``spinwing render`` does, and returns it as an ``(height, width, 4)`` uint8 RGBA array.
 ///
@@ -72,8 +76,14 @@ fn check_png_path(out: &std::path::Path) -> PyResult<()> {
 /// install), ``ValueError`` for a bad camera, size, time, exposure or backend. ``exposure_us``
 /// (µs of simulated time centred on ``at``, as ``--exposure-us``) averages the poses the
 /// shutter sees into a motion blur: 1000 shows the wings as a blurred sector.
+///
+/// ``at`` may also name what happens, as ``--at`` does: ``"engaged"``, ``"free"``, ``"catch"``,
+/// or the contact ratchet's ``"slip"``, ``"tunnel"``, ``"backswing"``, ``"overlap"``, with
+/// ``":N"`` for the Nth at steady state (``"catch:3"``); the whole run (``trace``, or the model
+/// run for the robot's duration) is searched, and a moment it lacks raises ``ValueError``
+/// saying what it has. The run's warnings are said as :class:`SpinwingWarning`.
 #[pyfunction]
-#[pyo3(signature = (robot, trace = None, at = 1.9, camera = "hero", width = Int(Some(1280)),
+#[pyo3(signature = (robot, trace = None, at = None, camera = "hero", width = Int(Some(1280)),
     height = Int(Some(720)), overlay = false, model = "reduced", backend = "auto", out = None, exposure_us = 0.0),
     text_signature = "(robot, trace=None, at=1.9, camera='hero', width=1280, height=720, overlay=False, model='reduced', backend='auto', out=None, exposure_us=0.0)")]
 #[allow(clippy::too_many_arguments)]
@@ -81,7 +91,7 @@ pub fn render<'py>(
     py: Python<'py>,
     robot: &PyRobot,
     trace: Option<&PyTrace>,
-    at: f64,
+    at: Option<&Bound<'py, PyAny>>,
     camera: &str,
     width: Int,
     height: Int,
@@ -91,6 +101,40 @@ pub fn render<'py>(
     out: Option<PathBuf>,
     exposure_us: f64,
 ) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let moment = if let Some(s) = at.map_or(Some(DEFAULT_AT_S), |a| a.extract::<f64>().ok()) {
+        Moment::Seconds(s)
+    } else if let Some(Ok(text)) = at.map(|a| a.extract::<String>()) {
+        text.parse::<Moment>()
+            .map_err(|e| errors::bad(format!("at {e}")))?
+    } else {
+        return Err(errors::bad(
+            "at: expected seconds (a float) or a moment's name (`catch:2`, `slip`, …)".to_string(),
+        ));
+    };
+    // A named moment: the whole run (the given trace, or the model run for the robot's own
+    // duration) and its Nth such instant at steady state, as `spinwing render --at NAME`.
+    let mut named = None;
+    let at = match moment {
+        Moment::Seconds(s) => s,
+        Moment::Named { .. } => {
+            let (run_robot, run) = match trace {
+                Some(t) => (t.robot.clone(), t.trace.clone()),
+                None => {
+                    let t = PyTrace::run(py, robot.robot.clone(), model_of(model)?)?;
+                    (t.robot.clone(), t.trace.clone())
+                }
+            };
+            let from = run_robot
+                .metrics(&run)
+                .map_err(|e| errors::sim(&e))?
+                .window_start_s
+                * 1000.0;
+            let t = spinwing::trace::moment::locate(&run, moment, from)
+                .map_err(|e| errors::bad(format!("at {e}")))?;
+            named = Some((run_robot, run));
+            t / 1000.0
+        }
+    };
     // The CLI's run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
     let max_at = spinwing::params::MAX_DURATION_S - 0.002;
     if !(at.is_finite() && (0.0..=max_at).contains(&at)) {
@@ -112,7 +156,12 @@ pub fn render<'py>(
         check_png_path(out)?;
     }
     let owned;
-    let (robot_used, trace) = match trace {
+    let (robot_used, trace) = match (named, trace) {
+        (Some((r, t)), _) => {
+            errors::warn_all(py, &r.run_warnings(&t))?;
+            (r, t)
+        }
+        (None, trace) => match trace {
         Some(t) => {
             // A pose past the trace's end would be its last one, silently: refuse it.
             let (start, end) = (
@@ -149,6 +198,7 @@ pub fn render<'py>(
             errors::warn_all(py, &with_duration.run_warnings(&owned.trace))?;
             (with_duration, owned.trace.clone())
         }
+    },
     };
     let img = interrupt::run(py, move |_| {
         let mut renderer = Renderer::new(&robot_used, &options)?;
