@@ -57,22 +57,37 @@ pub fn events_table(trace: &Trace, m: &Metrics) -> String {
         e.backswings_per_cycle.unwrap_or(0.0),
     );
     use spinwing::trace::events::EventKind;
-    let slips: Vec<_> = c
+    // The first few instants with a slip or tunnelling, the beams of each together.
+    let crossings: Vec<_> = c
         .events
         .events
         .iter()
         .filter(|x| matches!(x.kind, EventKind::Slip | EventKind::Tunnel))
-        .take(5)
         .collect();
-    for x in &slips {
+    let mut shown = 0;
+    let mut i = 0;
+    while i < crossings.len() && shown < 5 {
+        let x = crossings[i];
+        let mut j = i;
+        while j < crossings.len() && crossings[j].t_ms == x.t_ms && crossings[j].kind == x.kind {
+            j += 1;
+        }
+        let beams: Vec<String> = crossings[i..j]
+            .iter()
+            .filter_map(|e| e.beam.map(|b| b.to_string()))
+            .collect();
+        let deepest = crossings[i..j].iter().map(|e| e.overlap_mm).fold(0.0, f64::max);
         s += &format!(
-            "  {} at {:.4} ms, beam {}, φ = {:.2}°, deepest overlap {:.4} mm\n",
+            "  {} at {:.4} ms, beam{} {}, φ = {:.2}°, deepest overlap {:.4} mm\n",
             x.kind,
             x.t_ms,
-            x.beam.map_or("-".into(), |b| b.to_string()),
+            if beams.len() == 1 { "" } else { "s" },
+            beams.join(", "),
             x.phi_deg,
-            x.overlap_mm
+            deepest
         );
+        shown += 1;
+        i = j;
     }
     s
 }
