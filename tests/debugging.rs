@@ -158,3 +158,35 @@ fn render_at_a_catch_shows_the_nth_engagement_of_the_steady_window() {
         catches[1]
     );
 }
+
+#[test]
+fn a_tip_drawn_inside_a_tooth_is_warned_of_and_a_clear_pose_is_not() {
+    //! The renderer poses the ideal clutch's beams clear of the teeth: no warning. A contact
+    //! trace whose beams are bent outwards, into the ring, draws their tips inside the teeth:
+    //! the warning names the beam, the depth and the instant.
+    use spinwing::trace::{BeamSample, ContactChannels, ContactSample};
+    let r = Robot::load(
+        "mechanism",
+        &["ratchet.kind=ideal".into(), "simulation.duration_s=0.05".into()],
+    )
+    .unwrap();
+    let mut trace = r.simulate(ModelKind::Reduced, &mut |_| {}).unwrap();
+    let times: Vec<f64> = (1..10).map(|k| f64::from(k) * 5.0).collect();
+    assert_eq!(r.drawn_tips_warning(&trace, &times), None);
+    let n = r.geometry.beams.count as usize;
+    let outward = -r.geometry.beams.inward() as f32 * 0.3;
+    let mut c = ContactChannels::new(n, 0.0);
+    for _ in &trace.samples {
+        let beams = vec![
+            BeamSample {
+                deflection: outward,
+                ..BeamSample::default()
+            };
+            n
+        ];
+        c.push(&beams, ContactSample::default());
+    }
+    trace.contact = Some(c);
+    let w = r.drawn_tips_warning(&trace, &times).expect("a warning");
+    assert!(w.contains("inside a tooth") && w.contains("in 9 of 9 pictures"), "{w}");
+}

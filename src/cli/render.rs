@@ -147,6 +147,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let trace = simulate(&robot, model)?;
     let t = locate_moment("--at", &robot, &trace, moment)?;
     super::args::print_warnings(&robot.run_warnings(&trace));
+    super::args::print_warnings(robot.drawn_tips_warning(&trace, &[t]).as_slice());
     let at_s = t / 1000.0;
     let mut renderer = open_renderer(&robot, &a.image.render_options())?;
     let overlay = if a.overlay {
@@ -419,6 +420,8 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
         .iter()
         .position(|n| n.starts_with("cycle-"))
         .unwrap_or(names.len());
+    let times: Vec<f64> = jobs.iter().map(|j| j.1.sample.t).collect();
+    super::args::print_warnings(robot.drawn_tips_warning(&trace, &times).as_slice());
     renderer
         .render_stream(jobs.into_iter().map(|j| j.1), |i, img| {
             let path = set.final_path(&names[i]);

@@ -199,6 +199,56 @@ impl Robot {
         }
     }
 
+    /// Whether a picture of `trace` at the instants `times_ms` draws a beam's tip inside a
+    /// tooth deeper than `contact.max_overlap_mm`: with the contact ratchet its simulated pose
+    /// (soft contacts overlap a little, the guard's depth), otherwise the pose the renderer gives
+    /// it (the least bend that clears the teeth, [`crate::geometry::PartGeometry::clear_deflection`],
+    /// at rest where none does). The WARNING names the deepest, its beam and instant.
+    #[must_use]
+    pub fn drawn_tips_warning(&self, trace: &Trace, times_ms: &[f64]) -> Option<String> {
+        let g = &self.geometry;
+        let guard = self.file.contact.max_overlap_mm;
+        let mut worst: Option<(f64, u32, f64, usize)> = None;
+        let mut frames = 0;
+        for &t in times_ms {
+            let s = trace.at(t);
+            let phi = s.theta_coil - s.theta_shaft;
+            let beams = trace.beams_at(t);
+            let mut inside = false;
+            for i in 0..g.beams.count {
+                let d = match beams.as_ref().and_then(|b| b.get(i as usize)) {
+                    Some(b) => f64::from(b.deflection),
+                    None => g.clear_deflection(i, phi).unwrap_or(0.0),
+                };
+                let depth = -g.tip_clearance(i, d, phi);
+                if depth > guard {
+                    inside = true;
+                    if worst.is_none_or(|w| depth > w.0) {
+                        worst = Some((depth, i, t, 0));
+                    }
+                }
+            }
+            frames += usize::from(inside);
+        }
+        let (depth, beam, t, _) = worst?;
+        Some(format!(
+            "beam {beam}'s tip is drawn {} mm inside a tooth at t = {:.4} s (in {frames} of {} \
+             pictures), deeper than contact.max_overlap_mm = {} mm: {}",
+            crate::params::fmt_sig(depth),
+            t / 1000.0,
+            times_ms.len(),
+            crate::params::fmt_value(guard),
+            if trace.contact.is_some() {
+                "the contact ratchet's own pose (its tip sank or tunnelled: see the run's \
+                 warnings and events.csv)"
+            } else {
+                "no bend of the beam clears the ring's teeth at that ring–shaft angle (a tip too \
+                 big for the teeth, a beam too short or leaning into them): the picture cannot \
+                 pose it clear"
+            }
+        ))
+    }
+
     /// Computes the steady-state metrics of a trace of this robot (window and coil stop from the
     /// robot file), with the warnings that need the robot's laws to explain (wings that do not
     /// spin: where the coil resonates against where the drive pushes it; a ratchet kind the

@@ -279,7 +279,11 @@ impl VideoJob {
         Ok(Written {
             // What the frames show: the run from the window's first pose on (the lead before
             // it is sampled too coarsely to judge).
-            warnings: robot.run_warnings(&trace.since(from_ms - 0.5 * self.exposure_ms)),
+            warnings: robot
+                .run_warnings(&trace.since(from_ms - 0.5 * self.exposure_ms))
+                .into_iter()
+                .chain(robot.drawn_tips_warning(&trace, times))
+                .collect(),
             ..stream.finish()?
         })
     }
