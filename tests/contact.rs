@@ -2,8 +2,8 @@
 //! limits it must approach, its torque and energy balances, and its guards.
 
 use spinwing::robot::Robot;
-use spinwing::trace::{Metrics, ModelKind};
 use spinwing::trace::events::EventKind;
+use spinwing::trace::{Metrics, ModelKind};
 use std::sync::OnceLock;
 
 fn robot(overrides: &[&str]) -> Robot {
@@ -59,10 +59,17 @@ fn the_shaft_never_slips_back_past_a_steep_face() {
     assert!(c.mean_tip_force_mn.unwrap() > 0.5);
     // Its events: catches and releases only, each catch of a beam ended by its release.
     let e = &c.events;
-    assert_eq!((e.slip, e.tunnel, e.overlap), (Some(0), Some(0), Some(0)), "{e:?}");
+    assert_eq!(
+        (e.slip, e.tunnel, e.overlap),
+        (Some(0), Some(0), Some(0)),
+        "{e:?}"
+    );
     let (catch, release) = (e.catch.unwrap(), e.release.unwrap());
     assert!(catch > 100 && catch.abs_diff(release) <= 10, "{e:?}");
-    assert!(e.catches_per_cycle.unwrap() >= m.engagements_per_cycle, "{e:?}");
+    assert!(
+        e.catches_per_cycle.unwrap() >= m.engagements_per_cycle,
+        "{e:?}"
+    );
 }
 
 #[test]

@@ -28,7 +28,14 @@ fn a_slipping_design_writes_its_events_and_every_command_warns_first() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sim");
     let o = spinwing()
-        .args(["simulate", "--robot", "mechanism", "--model", "rigid", "--events"])
+        .args([
+            "simulate",
+            "--robot",
+            "mechanism",
+            "--model",
+            "rigid",
+            "--events",
+        ])
         .args(LEADING)
         .arg("--out")
         .arg(&out)
@@ -36,8 +43,14 @@ fn a_slipping_design_writes_its_events_and_every_command_warns_first() {
         .unwrap();
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(stdout.contains("WARNING") && stdout.contains("the design lets go"), "{stdout}");
-    assert!(stdout.contains("events: ") && stdout.contains("  slip at "), "{stdout}");
+    assert!(
+        stdout.contains("WARNING") && stdout.contains("the design lets go"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("events: ") && stdout.contains("  slip at "),
+        "{stdout}"
+    );
     let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
     assert!(events.starts_with("# written by spinwing"), "{events}");
     let rows: Vec<Vec<&str>> = events
@@ -48,7 +61,9 @@ fn a_slipping_design_writes_its_events_and_every_command_warns_first() {
         .collect();
     let slips: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "slip").collect();
     assert!(slips.len() > 100, "{} slips", slips.len());
-    assert!(slips.iter().all(|r| r[2].parse::<u32>().is_ok_and(|b| b < 10)));
+    assert!(slips
+        .iter()
+        .all(|r| r[2].parse::<u32>().is_ok_and(|b| b < 10)));
     let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
     let header = trace.lines().find(|l| !l.starts_with('#')).unwrap();
     let col = header
@@ -56,18 +71,40 @@ fn a_slipping_design_writes_its_events_and_every_command_warns_first() {
         .position(|c| c == "tunnelling_events")
         .unwrap();
     let last = trace.lines().last().unwrap().split(',').nth(col).unwrap();
-    let crossings = rows.iter().filter(|r| r[1] == "slip" || r[1] == "tunnel").count();
+    let crossings = rows
+        .iter()
+        .filter(|r| r[1] == "slip" || r[1] == "tunnel")
+        .count();
     assert_eq!(last.parse::<f64>().unwrap() as usize, crossings);
     let m: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("metrics.json")).unwrap()).unwrap();
-    assert_eq!(m["contact"]["events"]["slip"].as_u64(), Some(slips.len() as u64));
+    assert_eq!(
+        m["contact"]["events"]["slip"].as_u64(),
+        Some(slips.len() as u64)
+    );
     let window_ms = m["window_start_s"].as_f64().unwrap() * 1000.0;
 
     let png = dir.path().join("slip.png");
     let o = spinwing()
-        .args(["render", "--robot", "mechanism", "--model", "rigid", "--at", "slip"])
+        .args([
+            "render",
+            "--robot",
+            "mechanism",
+            "--model",
+            "rigid",
+            "--at",
+            "slip",
+        ])
         .args(LEADING)
-        .args(["--camera", "ratchet", "--overlay", "--width", "320", "--height", "180"])
+        .args([
+            "--camera",
+            "ratchet",
+            "--overlay",
+            "--width",
+            "320",
+            "--height",
+            "180",
+        ])
         .arg("--out")
         .arg(&png)
         .output()
@@ -75,8 +112,14 @@ fn a_slipping_design_writes_its_events_and_every_command_warns_first() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{stderr}");
-    assert!(stderr.contains("WARNING: the contact ratchet slipped"), "{stderr}");
-    assert!(stderr.contains("WARNING: the wings turn backwards"), "{stderr}");
+    assert!(
+        stderr.contains("WARNING: the contact ratchet slipped"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("WARNING: the wings turn backwards"),
+        "{stderr}"
+    );
     assert!(png.exists());
     let first: f64 = slips
         .iter()
@@ -102,14 +145,23 @@ fn a_moment_the_run_lacks_and_events_of_a_run_without_beams_are_bad_input() {
         ("catch:0", "whole number"),
     ] {
         let o = spinwing()
-            .args(["render", "--robot", "calibrated", "--set", "simulation.duration_s=0.3"])
+            .args([
+                "render",
+                "--robot",
+                "calibrated",
+                "--set",
+                "simulation.duration_s=0.3",
+            ])
             .args(["--at", at, "--out"])
             .arg(&png)
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "--at {at}: {stderr}");
-        assert!(stderr.contains("--at") && stderr.contains(says), "--at {at}: {stderr}");
+        assert!(
+            stderr.contains("--at") && stderr.contains(says),
+            "--at {at}: {stderr}"
+        );
         assert!(!png.exists(), "--at {at} wrote a file");
     }
     let out = dir.path().join("sim");
@@ -120,7 +172,10 @@ fn a_moment_the_run_lacks_and_events_of_a_run_without_beams_are_bad_input() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("--events") && stderr.contains("reduced"), "{stderr}");
+    assert!(
+        stderr.contains("--events") && stderr.contains("reduced"),
+        "{stderr}"
+    );
     assert!(!out.exists());
 }
 
@@ -145,8 +200,16 @@ fn render_at_a_catch_shows_the_nth_engagement_of_the_steady_window() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("catch.png");
     let o = spinwing()
-        .args(["render", "--robot", "calibrated", "--set", "simulation.duration_s=0.4"])
-        .args(["--at", "catch:2", "--width", "64", "--height", "48", "--out"])
+        .args([
+            "render",
+            "--robot",
+            "calibrated",
+            "--set",
+            "simulation.duration_s=0.4",
+        ])
+        .args([
+            "--at", "catch:2", "--width", "64", "--height", "48", "--out",
+        ])
         .arg(&png)
         .output()
         .unwrap();
@@ -167,7 +230,10 @@ fn a_tip_drawn_inside_a_tooth_is_warned_of_and_a_clear_pose_is_not() {
     use spinwing::trace::{BeamSample, ContactChannels, ContactSample};
     let r = Robot::load(
         "mechanism",
-        &["ratchet.kind=ideal".into(), "simulation.duration_s=0.05".into()],
+        &[
+            "ratchet.kind=ideal".into(),
+            "simulation.duration_s=0.05".into(),
+        ],
     )
     .unwrap();
     let mut trace = r.simulate(ModelKind::Reduced, &mut |_| {}).unwrap();
@@ -188,5 +254,8 @@ fn a_tip_drawn_inside_a_tooth_is_warned_of_and_a_clear_pose_is_not() {
     }
     trace.contact = Some(c);
     let w = r.drawn_tips_warning(&trace, &times).expect("a warning");
-    assert!(w.contains("inside a tooth") && w.contains("in 9 of 9 pictures"), "{w}");
+    assert!(
+        w.contains("inside a tooth") && w.contains("in 9 of 9 pictures"),
+        "{w}"
+    );
 }

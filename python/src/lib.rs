@@ -26,7 +26,10 @@ use pyo3::prelude::*;
 fn _spinwing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("SPINWING_VERSION", spinwing::trace::Provenance::version())?;
-    m.add("SpinwingWarning", m.py().get_type::<errors::SpinwingWarning>())?;
+    m.add(
+        "SpinwingWarning",
+        m.py().get_type::<errors::SpinwingWarning>(),
+    )?;
     m.add_class::<robot::PyRobot>()?;
     m.add_class::<trace::PyTrace>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate_fit, m)?)?;

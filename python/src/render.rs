@@ -162,43 +162,43 @@ pub fn render<'py>(
             (r, t)
         }
         (None, trace) => match trace {
-        Some(t) => {
-            // A pose past the trace's end would be its last one, silently: refuse it.
-            let (start, end) = (
-                t.trace.samples.first().map_or(0.0, |s| s.t),
-                t.trace.end_time(),
-            );
-            let (open, close) = (
-                at * 1000.0 - 0.5 * exposure_ms,
-                at * 1000.0 + 0.5 * exposure_ms,
-            );
-            if open < start - 1e-9 || close > end + 1e-9 {
-                let fmt = spinwing::params::fmt_value;
-                let what = if exposure_ms > 0.0 {
-                    format!("at {} with exposure_us {}", fmt(at), fmt(exposure_us))
-                } else {
-                    format!("at {}", fmt(at))
-                };
-                return Err(errors::bad(format!(
-                    "{what}: the trace covers {} to {} s only; simulate longer, or leave out \
+            Some(t) => {
+                // A pose past the trace's end would be its last one, silently: refuse it.
+                let (start, end) = (
+                    t.trace.samples.first().map_or(0.0, |s| s.t),
+                    t.trace.end_time(),
+                );
+                let (open, close) = (
+                    at * 1000.0 - 0.5 * exposure_ms,
+                    at * 1000.0 + 0.5 * exposure_ms,
+                );
+                if open < start - 1e-9 || close > end + 1e-9 {
+                    let fmt = spinwing::params::fmt_value;
+                    let what = if exposure_ms > 0.0 {
+                        format!("at {} with exposure_us {}", fmt(at), fmt(exposure_us))
+                    } else {
+                        format!("at {}", fmt(at))
+                    };
+                    return Err(errors::bad(format!(
+                        "{what}: the trace covers {} to {} s only; simulate longer, or leave out \
                      `trace` to run the model up to `at`",
-                    fmt(start / 1000.0),
-                    fmt(end / 1000.0)
-                )));
+                        fmt(start / 1000.0),
+                        fmt(end / 1000.0)
+                    )));
+                }
+                (robot.robot.clone(), t.trace.clone())
             }
-            (robot.robot.clone(), t.trace.clone())
-        }
-        None => {
-            let model = model_of(model)?;
-            // As the CLI: 1 ms past `at` and the exposure's second half.
-            let duration_s = at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
-            let from = spinwing::params::run_flags("at", at, "exposure_us", exposure_us);
-            let with_duration = robot.with_extra(&[run_override(&from, duration_s)?])?;
-            owned = PyTrace::run(py, with_duration.clone(), model)?;
-            errors::warn_all(py, &with_duration.run_warnings(&owned.trace))?;
-            (with_duration, owned.trace.clone())
-        }
-    },
+            None => {
+                let model = model_of(model)?;
+                // As the CLI: 1 ms past `at` and the exposure's second half.
+                let duration_s = at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
+                let from = spinwing::params::run_flags("at", at, "exposure_us", exposure_us);
+                let with_duration = robot.with_extra(&[run_override(&from, duration_s)?])?;
+                owned = PyTrace::run(py, with_duration.clone(), model)?;
+                errors::warn_all(py, &with_duration.run_warnings(&owned.trace))?;
+                (with_duration, owned.trace.clone())
+            }
+        },
     };
     let img = interrupt::run(py, move |_| {
         let mut renderer = Renderer::new(&robot_used, &options)?;

@@ -97,10 +97,9 @@ pub(super) fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
 
 /// Runs `render`.
 pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
-    let moment: Moment = a
-        .at
-        .parse()
-        .map_err(|e: String| BadInput(format!("--at {e}")))?;
+    let moment: Moment =
+        a.at.parse()
+            .map_err(|e: String| BadInput(format!("--at {e}")))?;
     let at_s = match moment {
         Moment::Seconds(s) => s,
         Moment::Named { .. } => 0.0,
@@ -259,12 +258,11 @@ pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     if !(2..=24).contains(&a.frames) {
         anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
     }
-    let moment: Option<Moment> = a
-        .at
-        .as_deref()
-        .map(str::parse)
-        .transpose()
-        .map_err(|e: String| BadInput(format!("--at {e}")))?;
+    let moment: Option<Moment> =
+        a.at.as_deref()
+            .map(str::parse)
+            .transpose()
+            .map_err(|e: String| BadInput(format!("--at {e}")))?;
     let robot = a.run.load(&[])?;
     robot.check(a.run.model())?;
     check_dir(&a.out)?;

@@ -21,7 +21,10 @@ pub struct SimulateArgs {
 }
 
 /// Refuses `--events` for a run that has no beams to have events.
-pub fn check_events_flag(robot: &spinwing::robot::Robot, model: spinwing::trace::ModelKind) -> anyhow::Result<()> {
+pub fn check_events_flag(
+    robot: &spinwing::robot::Robot,
+    model: spinwing::trace::ModelKind,
+) -> anyhow::Result<()> {
     let contact = model == spinwing::trace::ModelKind::Rigid
         && robot.file.ratchet.kind == spinwing::params::RatchetKind::Contact;
     if !contact {
@@ -76,7 +79,10 @@ pub fn events_table(trace: &Trace, m: &Metrics) -> String {
             .iter()
             .filter_map(|e| e.beam.map(|b| b.to_string()))
             .collect();
-        let deepest = crossings[i..j].iter().map(|e| e.overlap_mm).fold(0.0, f64::max);
+        let deepest = crossings[i..j]
+            .iter()
+            .map(|e| e.overlap_mm)
+            .fold(0.0, f64::max);
         s += &format!(
             "  {} at {:.4} ms, beam{} {}, φ = {:.2}°, deepest overlap {:.4} mm\n",
             x.kind,
@@ -132,7 +138,9 @@ pub fn write_run(
     set.write(&format!("{prefix}trace.csv"), |w| trace.write_csv(w))?;
     if let Some(c) = &trace.contact {
         let comment = trace.provenance.comment_lines();
-        set.write(&format!("{prefix}events.csv"), |w| c.events.write_csv(&comment, w))?;
+        set.write(&format!("{prefix}events.csv"), |w| {
+            c.events.write_csv(&comment, w)
+        })?;
     }
     set.write_json(&format!("{prefix}metrics.json"), m)?;
     Ok(())

@@ -27,48 +27,7 @@ use json::validation::USize64;
 use crate::geometry::{Body, Material, Part, PartGeometry, RobotMesh};
 use crate::trace::{Sample, Trace};
 
-/// The animated nodes: name, the parts they carry, and the angle (rad) they turn by in a sample.
-pub const NODES: [(&str, &[Part]); 6] = [
-    (
-        "base",
-        &[
-            Part::SupportBase,
-            Part::MagnetHolder,
-            Part::Magnet,
-            Part::LowerRod,
-        ],
-    ),
-    ("titanium spring", &[Part::TitaniumSpring]),
-    (
-        "coil rotor + ring",
-        &[Part::Coil, Part::DeadCoil, Part::Arms, Part::Ring],
-    ),
-    (
-        "shaft",
-        &[
-            Part::LowerTube,
-            Part::Shaft,
-            Part::KaptonBeams,
-            Part::UpperTube,
-        ],
-    ),
-    ("steel spring", &[Part::SteelSpring, Part::SteelGlue]),
-    ("wings", &[Part::UpperRod, Part::WingHub, Part::Wings]),
-];
-
-/// The angle (rad, about +z) a node of parts `parts` turns by in sample `s`: its body's, or for
-/// a spring the mean of its two bodies'.
-#[must_use]
-pub fn node_angle(parts: &[Part], s: &Sample) -> f64 {
-    let body = |b: Body| match b {
-        Body::Base => 0.0,
-        Body::CoilRotor => s.theta_coil,
-        Body::Shaft => s.theta_shaft,
-        Body::Wings => s.theta_wing,
-    };
-    let (b0, b1) = parts[0].bodies();
-    0.5 * (body(b0) + body(b1))
-}
+pub use super::nodes::{beam_deflections, node_angle, node_meshes, NODES};
 
 /// The unit quaternion (glTF's x, y, z, w) of a turn by `angle` about spinwing's +z, glTF's −y.
 /// Computed from the unwrapped angle in f64, so consecutive keys stay close (no sign flips).
@@ -265,53 +224,11 @@ pub fn write_glb(
         root: &mut root,
         bytes: Vec::new(),
     };
-    // The beams' triangles past their pivots move with their links; the rest stay on the shaft.
     let k = &g.beams;
     let n_beams = k.count as usize;
-    let pivot_share = (1.0 - k.prbm_gamma) as f32;
-    let beam_of = |v: &crate::geometry::Vertex| {
-        let a = f64::from(v.deform[2]);
-        ((a / std::f64::consts::TAU * f64::from(k.count)).round() as usize) % n_beams.max(1)
-    };
-    let mut shaft_beams = Vec::new();
-    let mut links: Vec<Vec<crate::geometry::Vertex>> = vec![Vec::new(); n_beams];
-    for tri in mesh.part_vertices(Part::KaptonBeams).chunks_exact(3) {
-        let s = tri.iter().map(|v| v.deform[3]).sum::<f32>() / 3.0;
-        if s > pivot_share {
-            let i = beam_of(&tri[0]);
-            let p = k.pivot(i as u32).as_vec2();
-            links[i].extend(tri.iter().map(|v| crate::geometry::Vertex {
-                position: [v.position[0] - p.x, v.position[1] - p.y, v.position[2]],
-                ..*v
-            }));
-        } else {
-            shaft_beams.extend_from_slice(tri);
-        }
-    }
-    let node_vertices = |parts: &[Part]| -> Vec<crate::geometry::Vertex> {
-        parts
-            .iter()
-            .flat_map(|&part| {
-                if part == Part::KaptonBeams {
-                    shaft_beams.clone()
-                } else {
-                    mesh.part_vertices(part).to_vec()
-                }
-            })
-            .collect()
-    };
+    let named = node_meshes(g, &mesh);
     let mut nodes = Vec::new();
     let mut meshes = Vec::new();
-    let named: Vec<(String, Vec<crate::geometry::Vertex>)> = NODES
-        .iter()
-        .map(|(name, parts)| ((*name).to_string(), node_vertices(parts)))
-        .chain(
-            links
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (format!("beam {i}"), v.clone())),
-        )
-        .collect();
     for (name, vertices) in &named {
         let mut primitives = Vec::new();
         for &m in &Material::ALL {
@@ -348,19 +265,7 @@ pub fn write_glb(
             weights: None,
         }));
     }
-    // Each beam's deflection in each sample of the window.
-    let deflections: Vec<Vec<f64>> = samples
-        .iter()
-        .map(|s| match trace.beams_at(s.t) {
-            Some(b) if b.len() == n_beams => b.iter().map(|x| f64::from(x.deflection)).collect(),
-            _ => (0..n_beams)
-                .map(|i| {
-                    g.clear_deflection(i as u32, s.theta_coil - s.theta_shaft)
-                        .unwrap_or(0.0)
-                })
-                .collect(),
-        })
-        .collect();
+    let deflections = beam_deflections(g, trace, &samples);
     let beam_nodes: Vec<json::Index<json::Node>> = (0..n_beams)
         .map(|i| {
             let p = k.pivot(i as u32);

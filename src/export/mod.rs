@@ -2,6 +2,7 @@
 //! moving body, the renderer's materials, rotations sampled from a trace.
 
 pub mod gltf;
+pub mod nodes;
 pub mod window;
 
 pub use self::gltf::{write_glb, ExportError, GltfWindow, MAX_EXPORT_SAMPLES, NODES};

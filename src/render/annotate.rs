@@ -157,7 +157,10 @@ impl Renderer {
                         .and_then(|b| b.get(i as usize))
                         .map_or(0.0, |b| f64::from(b.deflection));
                     let tip = turn.rotate(k.tip(i, deflection).as_vec2());
-                    (tip.extend(z), format!("{} (beam {i})", e.kind.name().to_uppercase()))
+                    (
+                        tip.extend(z),
+                        format!("{} (beam {i})", e.kind.name().to_uppercase()),
+                    )
                 }
                 Some(_) => continue,
                 None => (

@@ -115,7 +115,14 @@ pub fn text_panel(img: &mut RgbaImage, x: f32, y: f32, px: f32, lines: &[String]
 }
 
 /// One line of `color` text on a dark panel at (`x`, `y`).
-pub fn text_panel_colored(img: &mut RgbaImage, x: f32, y: f32, px: f32, color: [u8; 4], line: &str) {
+pub fn text_panel_colored(
+    img: &mut RgbaImage,
+    x: f32,
+    y: f32,
+    px: f32,
+    color: [u8; 4],
+    line: &str,
+) {
     let w = text_width(line, px);
     fill_rect(
         img,

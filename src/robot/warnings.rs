@@ -58,7 +58,7 @@ impl Robot {
             }
         }
         if c.start_s > 0.0 && m.window_start_s < c.start_s - 1e-9 {
-            m.warnings.push(format!(
+            let w = format!(
                 "the steady window ({:.3}–{:.3} s) starts before the contact ratchet takes over at \
                  contact.start_s = {} s: its first {:.3} s are the ideal clutch's warm start, and \
                  the contact metrics cover only the rest; for the contact ratchet's own steady \
@@ -67,7 +67,10 @@ impl Robot {
                 m.window_end_s,
                 fmt(c.start_s),
                 c.start_s - m.window_start_s
-            ));
+            );
+            // About the metrics' window, not the run: what a picture of it leaves out.
+            m.window_warnings.push(w.clone());
+            m.warnings.push(w);
         }
     }
 
@@ -308,7 +311,7 @@ impl Robot {
             m.warnings.insert(0, self.no_spin_warning(&m));
         }
         self.spring_and_sense_warnings(&mut m);
-        for w in &mut m.warnings {
+        for w in m.warnings.iter_mut().chain(&mut m.window_warnings) {
             *w = crate::units::tidy_negative_zeros(w);
         }
         Ok(m)

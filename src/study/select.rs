@@ -191,7 +191,13 @@ pub fn point_warnings(rows: &[super::sweep::Row]) -> Vec<String> {
     let mut out: Vec<String> = warned
         .iter()
         .take(NAMED_WARNING_POINTS)
-        .map(|(r, w)| format!("(point {}: {}): {w}", r.point.index, r.point.overrides().join(" ")))
+        .map(|(r, w)| {
+            format!(
+                "(point {}: {}): {w}",
+                r.point.index,
+                r.point.overrides().join(" ")
+            )
+        })
         .collect();
     if warned.len() > NAMED_WARNING_POINTS {
         out.push(format!(

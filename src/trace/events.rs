@@ -136,7 +136,12 @@ impl EventLog {
     }
 
     /// The kept events of `kind` within `[from, to]` ms.
-    pub fn of_kind(&self, kind: EventKind, from: f64, to: f64) -> impl Iterator<Item = &RatchetEvent> {
+    pub fn of_kind(
+        &self,
+        kind: EventKind,
+        from: f64,
+        to: f64,
+    ) -> impl Iterator<Item = &RatchetEvent> {
         self.events
             .iter()
             .filter(move |e| e.kind == kind && e.t_ms >= from && e.t_ms <= to)
@@ -221,9 +226,20 @@ impl EventSummary {
     pub fn of(log: &EventLog, from: f64, to: f64, cycles: u32) -> Self {
         let c = log.counts;
         let in_window = |k: EventKind| log.of_kind(k, from, to).count() as f64;
-        let per_cycle = |n: f64| Some(if cycles > 0 { n / f64::from(cycles) } else { 0.0 });
+        let per_cycle = |n: f64| {
+            Some(if cycles > 0 {
+                n / f64::from(cycles)
+            } else {
+                0.0
+            })
+        };
         let slipped = |e: &&RatchetEvent| matches!(e.kind, EventKind::Slip | EventKind::Tunnel);
-        let mut beams: Vec<u32> = log.events.iter().filter(slipped).filter_map(|e| e.beam).collect();
+        let mut beams: Vec<u32> = log
+            .events
+            .iter()
+            .filter(slipped)
+            .filter_map(|e| e.beam)
+            .collect();
         beams.sort_unstable();
         beams.dedup();
         Self {
@@ -287,7 +303,10 @@ mod tests {
         let mut csv = Vec::new();
         small.write_csv("# spinwing test\n", &mut csv).unwrap();
         let text = String::from_utf8(csv).unwrap();
-        assert!(text.starts_with("# spinwing test\nt_ms,event,beam,"), "{text}");
+        assert!(
+            text.starts_with("# spinwing test\nt_ms,event,beam,"),
+            "{text}"
+        );
         assert!(text.contains("\n5.000000,slip,1,"), "{text}");
         assert_eq!(small.since(5.5).counts, [1, 0, 0, 1, 0, 0]);
     }

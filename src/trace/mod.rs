@@ -4,9 +4,9 @@ mod clock;
 mod contact;
 mod csv;
 pub mod events;
-pub mod moment;
 mod float_text;
 mod metrics;
+pub mod moment;
 mod provenance;
 mod sample;
 

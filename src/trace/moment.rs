@@ -195,7 +195,9 @@ mod tests {
                 let t = f64::from(k) * 0.5;
                 Sample {
                     t,
-                    engaged: f64::from(u8::from((1.0..=2.0).contains(&t) || (4.0..=5.0).contains(&t))),
+                    engaged: f64::from(u8::from(
+                        (1.0..=2.0).contains(&t) || (4.0..=5.0).contains(&t),
+                    )),
                     ..Sample::default()
                 }
             })
@@ -220,7 +222,10 @@ mod tests {
             })
         );
         assert!("catch:0".parse::<Moment>().is_err());
-        assert!("slips".parse::<Moment>().unwrap_err().contains("engaged, free"));
+        assert!("slips"
+            .parse::<Moment>()
+            .unwrap_err()
+            .contains("engaged, free"));
         let t = trace();
         assert_eq!(locate(&t, "catch".parse().unwrap(), 0.0), Ok(1.0));
         assert_eq!(locate(&t, "catch:2".parse().unwrap(), 0.0), Ok(4.0));
@@ -228,7 +233,10 @@ mod tests {
         assert_eq!(locate(&t, "free".parse().unwrap(), 3.0), Ok(3.25));
         // Counted in the window only; the error says what came before.
         let e = locate(&t, "catch:2".parse().unwrap(), 3.0).unwrap_err();
-        assert!(e.contains("has 1 catch") && e.contains("the first at 0.0010 s"), "{e}");
+        assert!(
+            e.contains("has 1 catch") && e.contains("the first at 0.0010 s"),
+            "{e}"
+        );
         let e = locate(&t, "slip".parse().unwrap(), 0.0).unwrap_err();
         assert!(e.contains("contact ratchet"), "{e}");
     }

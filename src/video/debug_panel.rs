@@ -245,7 +245,12 @@ impl DebugPanel {
         let last_strip_bottom = strips.last().map_or(top, |s: &(f32, f32)| s.1);
         if let Some(c) = &trace.contact {
             let beam_strip = strips.last().copied();
-            for e in c.events.events.iter().filter(|e| e.t_ms >= t0 && e.t_ms <= t1) {
+            for e in c
+                .events
+                .events
+                .iter()
+                .filter(|e| e.t_ms >= t0 && e.t_ms <= t1)
+            {
                 let x = x_of(e.t_ms);
                 match (e.kind, e.beam, beam_strip) {
                     (EventKind::Catch, Some(b), Some((_, y1))) => draw_line(
@@ -273,7 +278,14 @@ impl DebugPanel {
                 draw_text(&mut base, x + 13.0, y, 12.0, [60, 60, 60, 255], &label);
                 x += 13.0 + text_width(&label, 12.0) + 12.0;
             }
-            draw_text(&mut base, x, y, 12.0, [60, 60, 60, 255], "(catches: ticks in the beams strip)");
+            draw_text(
+                &mut base,
+                x,
+                y,
+                12.0,
+                [60, 60, 60, 255],
+                "(catches: ticks in the beams strip)",
+            );
         }
         // Time tick labels along the bottom, ms from the window's start.
         for t in time_ticks(t0, t1) {

@@ -36,7 +36,12 @@ impl EventDetector {
     /// A detector for `beams` beams: load above `load_threshold_unm` is a catch, overlap past
     /// `guard_mm` the guard, `catches_per_turn` catch positions a turn.
     #[must_use]
-    pub fn new(beams: usize, load_threshold_unm: f64, guard_mm: f64, catches_per_turn: u32) -> Self {
+    pub fn new(
+        beams: usize,
+        load_threshold_unm: f64,
+        guard_mm: f64,
+        catches_per_turn: u32,
+    ) -> Self {
         Self {
             load_threshold_unm,
             guard_mm,
