@@ -40,6 +40,7 @@ pub mod output;
 pub mod paper;
 pub mod params;
 pub mod plot;
+pub mod record;
 pub mod reduced;
 pub mod render;
 pub mod rigid;

@@ -64,8 +64,10 @@ fn python_package_installs_and_equals_the_cli() {
         )
     };
     pip(
-        "installing maturin, numpy and pytest",
-        &["maturin>=1.5,<2", "numpy", "pytest"],
+        "installing maturin, numpy, pytest and rerun-sdk",
+        // rerun-sdk: the Python SDK of the `rerun` crate spinwing records with, the same
+        // version (Cargo.toml pins it), to read `--record` files back.
+        &["maturin>=1.5,<2", "numpy", "pytest", "rerun-sdk==0.36.3"],
     );
     pip(
         "pip install ./python",

@@ -83,6 +83,8 @@ class Trace:
         """``metrics.json``'s text as the CLI writes it."""
     def to_csv(self, path: StrPath) -> Path:
         """Writes the CLI's ``trace.csv`` to ``path``; returns the path."""
+    def record(self, path: StrPath, every: Optional[int] = None) -> Path:
+        """Writes the run as a Rerun recording (``--record``); returns the path."""
     def save(self, out: StrPath) -> Tuple[Path, Path]:
         """Writes ``trace.csv`` and ``metrics.json`` into the folder ``out``."""
 
@@ -157,6 +159,7 @@ def video(
     height: int = 720,
     backend: BackendName = "auto",
     exposure_us: float = 0.0,
+    record: Optional[StrPath] = None,
 ) -> Path:
     """A simulation as a video or image sequence (``spinwing video``; ``exposure_us`` as
     ``--exposure-us``); returns the path written."""

@@ -154,8 +154,39 @@ impl PyTrace {
         Ok(path)
     }
 
-    /// Writes ``trace.csv`` and ``metrics.json`` into the folder ``out`` as
-    /// ``spinwing simulate --out DIR`` does (together, or neither); returns both paths.
+    /// Writes the run as a Rerun recording (``spinwing simulate --record PATH``: the parts and
+    /// their poses, the beams and tip forces, every channel, the events and warnings; ``every``
+    /// as ``--record-every``); returns the path. ``ValueError`` for a path that is not a
+    /// writable ``.rrd`` file or a decimation past the recording's bound.
+    #[pyo3(signature = (path, every = None))]
+    fn record(&self, py: Python<'_>, path: PathBuf, every: Option<usize>) -> PyResult<PathBuf> {
+        let to = spinwing::record::RecordTo {
+            path: path.clone(),
+            every,
+        };
+        let record_error = |e: spinwing::record::RecordError| {
+            use spinwing::InputError;
+            let text = errors::error_text(&e);
+            if e.is_input_error() {
+                errors::bad(text)
+            } else {
+                pyo3::exceptions::PyRuntimeError::new_err(text)
+            }
+        };
+        to.check(self.trace.samples.len()).map_err(record_error)?;
+        let warnings = self
+            .metrics_checked()
+            .map(|m| m.warnings.clone())
+            .unwrap_or_default();
+        let (robot, trace) = (self.robot.clone(), self.trace.clone());
+        py.allow_threads(move || to.write(&robot.geometry, &trace, &warnings))
+            .map_err(record_error)?;
+        Ok(path)
+    }
+
+    /// Writes ``trace.csv`` and ``metrics.json`` (and a contact run's ``events.csv``) into the
+    /// folder ``out`` as ``spinwing simulate --out DIR`` does (together, or neither); returns
+    /// the paths of the first two.
     fn save(&self, py: Python<'_>, out: PathBuf) -> PyResult<(PathBuf, PathBuf)> {
         spinwing::output::check_dir(&out).map_err(|e| errors::output(&e))?;
         let json = self.metrics_text()?;
@@ -164,6 +195,10 @@ impl PyTrace {
         py.allow_threads(move || -> Result<(), spinwing::output::OutputError> {
             let mut set = spinwing::output::FileSet::begin(&dir)?;
             set.write("trace.csv", |w| trace.write_csv(w))?;
+            if let Some(c) = &trace.contact {
+                let comment = trace.provenance.comment_lines();
+                set.write("events.csv", |w| c.events.write_csv(&comment, w))?;
+            }
             set.write_bytes("metrics.json", json.as_bytes())?;
             set.commit().map(drop)
         })

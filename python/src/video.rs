@@ -53,12 +53,13 @@ fn video_error(e: &VideoJobError) -> PyErr {
 /// ``--to`` (seconds). ``exposure_us`` (µs of simulated time, as ``--exposure-us``) blurs each
 /// frame over the poses its shutter sees; it must not exceed the time between frames and
 /// cannot go with ``debug``. MP4 needs the ``ffmpeg`` program; ``"auto"`` falls back to GIF
-/// without it.
+/// without it. ``record`` (a ``.rrd`` path, as ``--record``) also writes the window's run as a
+/// Rerun recording.
 #[pyfunction]
 #[pyo3(signature = (robot, out, model = "reduced", camera = "hero", from_ = 1.9, to = 1.912,
     fps = 30.0, slowmo = 200.0, strobe = None, debug = false, overlay = false, format = "auto",
-    width = Int(Some(1280)), height = Int(Some(720)), backend = "auto", exposure_us = 0.0),
-    text_signature = "(robot, out, model='reduced', camera='hero', from_=1.9, to=1.912, fps=30.0, slowmo=200.0, strobe=None, debug=False, overlay=False, format='auto', width=1280, height=720, backend='auto', exposure_us=0.0)")]
+    width = Int(Some(1280)), height = Int(Some(720)), backend = "auto", exposure_us = 0.0, record = None),
+    text_signature = "(robot, out, model='reduced', camera='hero', from_=1.9, to=1.912, fps=30.0, slowmo=200.0, strobe=None, debug=False, overlay=False, format='auto', width=1280, height=720, backend='auto', exposure_us=0.0, record=None)")]
 #[allow(clippy::too_many_arguments)]
 pub fn video(
     py: Python<'_>,
@@ -78,6 +79,7 @@ pub fn video(
     height: Int,
     backend: &str,
     exposure_us: f64,
+    record: Option<PathBuf>,
 ) -> PyResult<PathBuf> {
     let (width, height) = check_size(width, height)?;
     let exposure_ms =
@@ -101,6 +103,7 @@ pub fn video(
         },
         out: out.clone(),
         args: &spinwing::params::PYTHON_ARGS,
+        record: record.map(|path| spinwing::record::RecordTo { path, every: None }),
     };
     let times = job.frame_times(&robot.robot).map_err(|e| video_error(&e))?;
     spinwing::output::ensure_parent(&out).map_err(|e| errors::output(&e))?;

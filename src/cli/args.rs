@@ -314,6 +314,65 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     pb
 }
 
+/// `--record FILE.rrd` and `--record-every N`, on the commands that run the model.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct RecordArgs {
+    /// Also write the run as a Rerun recording (`rerun FILE.rrd` opens it): the parts' meshes
+    /// and poses, the beams, tip forces, every trace channel, the events and warnings.
+    #[arg(long, value_name = "FILE.rrd")]
+    pub record: Option<std::path::PathBuf>,
+    /// Record every Nth sample (default: every one, or the least N that keeps the recording
+    /// within its 40 000 samples).
+    #[arg(long, value_name = "N", requires = "record")]
+    pub record_every: Option<usize>,
+}
+
+impl RecordArgs {
+    /// Where to record, if asked.
+    #[must_use]
+    pub fn target(&self) -> Option<spinwing::record::RecordTo> {
+        self.record.clone().map(|path| spinwing::record::RecordTo {
+            path,
+            every: self.record_every,
+        })
+    }
+
+    /// Checks the path and the decimation for `robot`'s run (before it), as bad input.
+    pub fn check(&self, robot: &Robot) -> anyhow::Result<()> {
+        if let Some(t) = self.target() {
+            let s = &robot.file.simulation;
+            let samples = (s.duration_s * s.output_rate_hz).ceil() as usize + 1;
+            t.check(samples)?;
+        }
+        Ok(())
+    }
+
+    /// Writes the recording of `trace` (with `warnings`), printing what it wrote.
+    pub fn write(
+        &self,
+        robot: &Robot,
+        trace: &spinwing::trace::Trace,
+        warnings: &[String],
+    ) -> anyhow::Result<()> {
+        if let Some(t) = self.target() {
+            let r = t.write(&robot.geometry, trace, warnings)?;
+            println!(
+                "wrote {} (Rerun recording: {} samples{}, {} events; open it with `rerun {}`)",
+                t.path.display(),
+                r.samples,
+                if r.every > 1 {
+                    format!(", every {}th of the run's", r.every)
+                } else {
+                    String::new()
+                },
+                r.events,
+                t.path.display()
+            );
+        }
+        Ok(())
+    }
+}
+
 /// Prints a run's warnings on stderr, one `WARNING: …` line each (what `simulate` puts at the
 /// top of its table), before a command reports its files.
 pub fn print_warnings(warnings: &[String]) {

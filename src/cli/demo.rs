@@ -47,6 +47,7 @@ fn video_defaults(cal: &RobotArgs) -> VideoArgs {
         image: ImageArgs::default(),
         out: PathBuf::new(),
         at: None,
+        record: Default::default(),
     }
 }
 

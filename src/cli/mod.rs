@@ -134,6 +134,7 @@ fn is_input(e: &(dyn std::error::Error + 'static)) -> bool {
         spinwing::video::VideoError,
         spinwing::video::VideoJobError,
         spinwing::export::ExportError,
+        spinwing::record::RecordError,
         spinwing::study::sweep::SweepError,
         spinwing::study::calibrate::CalibrateError,
     );

@@ -40,6 +40,8 @@ pub struct RenderArgs {
     /// Debug overlays: ratchet engaged/free tint, steel spring coloured by θ_con, HUD, timeline.
     #[arg(long)]
     pub overlay: bool,
+    #[command(flatten)]
+    pub record: super::args::RecordArgs,
 }
 
 /// Arguments of `snapshots`.
@@ -136,6 +138,7 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let model: spinwing::trace::ModelKind = a.model.into();
     robot.check(model)?;
     check_file(&a.out)?;
+    a.record.check(&robot)?;
     let note_at = match moment {
         Moment::Seconds(at) => at,
         Moment::Named { .. } => robot.file.simulation.duration_s,
@@ -163,6 +166,8 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let img = renderer.render(&frame).context("rendering")?;
     ensure_parent(&a.out)?;
     write_png(&a.out, &img)?;
+    a.record
+        .write(&robot, &trace, &robot.run_warnings(&trace))?;
     println!(
         "wrote {} ({}×{}, camera {}, t = {:.4} s, {})",
         a.out.display(),

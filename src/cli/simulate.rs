@@ -18,6 +18,8 @@ pub struct SimulateArgs {
     /// without beams (another model or ratchet kind).
     #[arg(long)]
     pub events: bool,
+    #[command(flatten)]
+    pub record: super::args::RecordArgs,
 }
 
 /// Refuses `--events` for a run that has no beams to have events.
@@ -155,9 +157,13 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     if a.events {
         check_events_flag(&robot, model)?;
     }
+    a.record.check(&robot)?;
     check_dir(&a.out)?;
     let trace = simulate(&robot, model)?;
     let m = robot.metrics(&trace)?;
+    if let Some(t) = a.record.target() {
+        spinwing::record::decimation(trace.samples.len(), t.every)?;
+    }
     let mut set = FileSet::begin(&a.out)?;
     write_run(&mut set, "", &trace, &m)?;
     set.commit()?;
@@ -166,6 +172,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     if a.events {
         print!("{}", events_table(&trace, &m));
     }
+    a.record.write(&robot, &trace, &m.warnings)?;
     if trace.contact.is_some() {
         println!(
             "wrote {}, {} and {}",

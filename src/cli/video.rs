@@ -47,6 +47,8 @@ pub struct VideoArgs {
     /// Output file (extension set by the format) or, for `--format png`, folder.
     #[arg(long, default_value = "renders/video/slowmo.mp4")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub record: super::args::RecordArgs,
     /// Centre the window on this moment instead, its length --to − --from (12 ms by default):
     /// seconds, or what happens at steady state as `render --at` takes it (`slip`, `catch:3`,
     /// `engaged`, …; the model first runs its whole simulation.duration_s to find it).
@@ -72,6 +74,7 @@ impl VideoArgs {
             options: self.image.render_options(),
             out: self.out.clone(),
             args: &spinwing::params::CLI_ARGS,
+            record: self.record.target(),
         })
     }
 }
@@ -116,6 +119,9 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
         .robot
         .load(Some(RunLength::new(job.duration_s(), from)), &[])?;
     robot.check(job.model)?;
+    if let Some(t) = &job.record {
+        t.check(0)?;
+    }
     if let Some(note) = times
         .first()
         .and_then(|t| robot.contact_window_note(job.model, t / 1000.0))

@@ -28,6 +28,9 @@ pub enum VideoJobError {
     /// The output could not be created or encoded.
     #[error(transparent)]
     Video(#[from] VideoError),
+    /// The recording of the window could not be written.
+    #[error(transparent)]
+    Record(#[from] crate::record::RecordError),
     /// The frame callback asked to stop (a Python Ctrl-C); the encoder still closes the file
     /// with the frames it was given.
     #[error("stopped before the last frame")]
@@ -41,6 +44,7 @@ impl crate::InputError for VideoJobError {
             Self::Sim(e) => e.is_input_error(),
             Self::Render(e) | Self::Frames(e) => e.is_input_error(),
             Self::Video(e) => e.is_input_error(),
+            Self::Record(e) => e.is_input_error(),
             Self::Stopped => false,
         }
     }
@@ -80,6 +84,8 @@ pub struct VideoJob {
     /// How the caller names these settings in its errors ([`crate::params::CLI_ARGS`],
     /// [`crate::params::PYTHON_ARGS`]).
     pub args: &'static crate::params::ArgNames,
+    /// Also record the window's run for the Rerun viewer (`--record`).
+    pub record: Option<crate::record::RecordTo>,
 }
 
 /// Samples inside a video's window at most (chosen: 2e6, ≈ 400 MB of trace; a strobe video over
@@ -212,6 +218,17 @@ impl VideoJob {
             self.exposure_ms,
         );
         let trace = robot.simulate_sampled(self.model, clock, simulating)?;
+        // What the frames show: the run from the window's first pose on (the lead before it is
+        // sampled too coarsely to judge, or to record).
+        let shown = trace.since(from_ms - 0.5 * self.exposure_ms);
+        let warnings: Vec<String> = robot
+            .run_warnings(&shown)
+            .into_iter()
+            .chain(robot.drawn_tips_warning(&trace, times))
+            .collect();
+        if let Some(r) = &self.record {
+            r.write(&robot.geometry, &shown, &warnings)?;
+        }
         let (width, height) = (self.options.width, self.options.height);
         let view_w = if self.debug { width / 2 } else { width };
         let mut renderer = Renderer::new(
@@ -277,13 +294,7 @@ impl VideoJob {
                 }
             })?;
         Ok(Written {
-            // What the frames show: the run from the window's first pose on (the lead before
-            // it is sampled too coarsely to judge).
-            warnings: robot
-                .run_warnings(&trace.since(from_ms - 0.5 * self.exposure_ms))
-                .into_iter()
-                .chain(robot.drawn_tips_warning(&trace, times))
-                .collect(),
+            warnings,
             ..stream.finish()?
         })
     }

@@ -1,0 +1,389 @@
+//! An interactive recording of a run for the Rerun viewer (`--record run.rrd`; open it with
+//! `rerun run.rrd` or the web viewer): the parts' meshes from the one part geometry (the glTF's
+//! nodes, [`crate::export::nodes`]) and their poses over time, each Kapton beam's link at its
+//! pivot turned by its deflection, the contact ratchet's tip forces as arrows at the contact
+//! points, every trace.csv channel as a time series, the ratchet's events and the run's warnings
+//! as log lines — on one timeline, `sim_time` (simulated seconds).
+//!
+//! Entities: `robot/<node>` (meshes, static; transforms over time; `robot/shaft/beam_<i>` below
+//! the shaft), `robot/tip_forces` (arrows, mN drawn as mm at [`FORCE_MM_PER_MN`]),
+//! `trace/<column>` (scalars, trace.csv's header and unit), `events` and `warnings` (text logs).
+//! Positions are the robot frame's, mm, +z along the spin axis downwards (DESIGN §1).
+//!
+//! Bounded: at most [`MAX_RECORDED_SAMPLES`] samples are recorded; a longer run is decimated to
+//! every Nth sample, and the recording says which N (`recording/decimation`).
+
+use std::path::Path;
+
+use crate::export::nodes::{beam_deflections, node_angle, node_meshes, NODES};
+use crate::geometry::{Material, PartGeometry, RobotMesh};
+use crate::output::OutputError;
+use crate::trace::events::EventKind;
+use crate::trace::{Sample, Trace, COLUMNS};
+
+/// Samples a recording holds at most (chosen: 40 000, two seconds at the 20 kHz the contact
+/// ratchet's traces use; ≈ 60 MB of poses and channels).
+pub const MAX_RECORDED_SAMPLES: usize = 40_000;
+
+/// The tip-force arrows' scale, mm per mN (chosen: a 20 mN catch as long as the ring's radius,
+/// ≈ 1.4 mm).
+pub const FORCE_MM_PER_MN: f32 = 0.07;
+
+/// The timeline every entity is logged on.
+pub const TIMELINE: &str = "sim_time";
+
+/// What went wrong writing a recording.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// The decimation asked for would record more than the bound.
+    #[error(
+        "--record-every {every}: {samples} samples of the run would record {recorded}, more than \
+         the {limit} a recording holds; record every {need}th sample or more (or leave \
+         --record-every out to choose it)"
+    )]
+    TooManySamples {
+        /// The decimation asked for.
+        every: usize,
+        /// Samples in the run.
+        samples: usize,
+        /// What it would record.
+        recorded: usize,
+        /// The bound.
+        limit: usize,
+        /// The least decimation that fits.
+        need: usize,
+    },
+    /// The file cannot be written there.
+    #[error("--record {path}: cannot be written ({cause}); choose another path")]
+    BadPath {
+        /// The path.
+        path: String,
+        /// Why.
+        cause: String,
+    },
+    /// `--record-every 0`.
+    #[error("--record-every 0: record every Nth sample, N ≥ 1")]
+    ZeroDecimation,
+    /// The SDK refused to write.
+    #[error("writing the Rerun recording: {0}")]
+    Sdk(String),
+    /// The file could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl crate::InputError for RecordError {
+    fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            Self::TooManySamples { .. } | Self::ZeroDecimation | Self::BadPath { .. }
+        ) || matches!(self, Self::Output(e) if e.is_input_error())
+    }
+}
+
+/// What a recording holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Recorded {
+    /// Samples recorded.
+    pub samples: usize,
+    /// Every how many of the run's samples one was recorded.
+    pub every: usize,
+    /// Events logged.
+    pub events: usize,
+}
+
+/// Where a command records its run, and how densely.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RecordTo {
+    /// The `.rrd` file.
+    pub path: std::path::PathBuf,
+    /// Record every Nth sample (`None`: all, or the least N within [`MAX_RECORDED_SAMPLES`]).
+    pub every: Option<usize>,
+}
+
+impl RecordTo {
+    /// Checks the path (an `.rrd` file that can be written) and the decimation against a run of
+    /// about `samples` samples, before the run.
+    pub fn check(&self, samples: usize) -> Result<(), RecordError> {
+        let bad = |cause: String| RecordError::BadPath {
+            path: self.path.display().to_string(),
+            cause,
+        };
+        if self.path.extension().and_then(|e| e.to_str()) != Some("rrd") {
+            return Err(bad("expected a .rrd file".into()));
+        }
+        crate::output::check_file(&self.path).map_err(|e| match e {
+            OutputError::BadFile { cause, .. } | OutputError::UnwritableDir { cause, .. } => {
+                bad(cause)
+            }
+            other => RecordError::Output(other),
+        })?;
+        decimation(samples, self.every).map(|_| ())
+    }
+
+    /// Writes the recording of `trace` with `warnings` (robot geometry `g`).
+    pub fn write(
+        &self,
+        g: &PartGeometry,
+        trace: &Trace,
+        warnings: &[String],
+    ) -> Result<Recorded, RecordError> {
+        let every = decimation(trace.samples.len(), self.every)?;
+        write_rrd(g, trace, warnings, &self.path, every)
+    }
+}
+
+/// The decimation for `samples` samples: `every` as given (checked against the bound), or the
+/// least that fits.
+pub fn decimation(samples: usize, every: Option<usize>) -> Result<usize, RecordError> {
+    let need = samples.div_ceil(MAX_RECORDED_SAMPLES).max(1);
+    match every {
+        None => Ok(need),
+        Some(0) => Err(RecordError::ZeroDecimation),
+        Some(k) if samples.div_ceil(k) > MAX_RECORDED_SAMPLES => Err(RecordError::TooManySamples {
+            every: k,
+            samples,
+            recorded: samples.div_ceil(k),
+            limit: MAX_RECORDED_SAMPLES,
+            need,
+        }),
+        Some(k) => Ok(k),
+    }
+}
+
+fn sdk(e: impl std::fmt::Display) -> RecordError {
+    RecordError::Sdk(e.to_string())
+}
+
+/// An entity name for a node (`coil rotor + ring` → `coil_rotor_ring`).
+fn entity_name(node: &str) -> String {
+    node.split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .collect::<Vec<_>>()
+        .join("_")
+}
+
+/// A turn by `angle` about +z as Rerun's quaternion (x, y, z, w).
+fn about_z(angle: f64) -> rerun::Quaternion {
+    let h = 0.5 * angle;
+    rerun::Quaternion::from_xyzw([0.0, 0.0, h.sin() as f32, h.cos() as f32])
+}
+
+/// Writes the recording of `trace` (of the robot with geometry `g`) with `warnings` to `path`,
+/// every `every`th sample ([`decimation`]); atomically (a temporary file renamed into place).
+pub fn write_rrd(
+    g: &PartGeometry,
+    trace: &Trace,
+    warnings: &[String],
+    path: &Path,
+    every: usize,
+) -> Result<Recorded, RecordError> {
+    crate::output::check_file(path)?;
+    let tmp = crate::output::temp_path(path);
+    crate::output::register_temporary(&tmp);
+    let result = record(g, trace, warnings, &tmp, every);
+    let result = result.and_then(|r| {
+        std::fs::rename(&tmp, path).map_err(|source| {
+            RecordError::Output(OutputError::Write {
+                path: path.display().to_string(),
+                source,
+            })
+        })?;
+        Ok(r)
+    });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    crate::output::unregister_temporary(&tmp);
+    result
+}
+
+fn record(
+    g: &PartGeometry,
+    trace: &Trace,
+    warnings: &[String],
+    file: &Path,
+    every: usize,
+) -> Result<Recorded, RecordError> {
+    let rec = rerun::RecordingStreamBuilder::new("spinwing")
+        .save(file)
+        .map_err(sdk)?;
+    let samples: Vec<&Sample> = trace.samples.iter().step_by(every.max(1)).collect();
+    let times: Vec<f64> = samples.iter().map(|s| s.t / 1000.0).collect();
+    let time = || rerun::TimeColumn::new_duration_secs(TIMELINE, times.iter().copied());
+
+    rec.log_static("robot", &rerun::ViewCoordinates::RIGHT_HAND_Z_DOWN())
+        .map_err(sdk)?;
+    rec.log_static(
+        "recording/decimation",
+        &rerun::TextDocument::new(format!(
+            "{}\n\nevery {every} of the run's {} samples recorded ({} in all); events and \
+             warnings are all here",
+            trace.provenance.summary(),
+            trace.samples.len(),
+            samples.len()
+        )),
+    )
+    .map_err(sdk)?;
+
+    // The parts: one mesh per node, coloured by material, posed over time.
+    let mesh = RobotMesh::build(g);
+    let named = node_meshes(g, &mesh);
+    for (i, (name, vertices)) in named.iter().enumerate() {
+        let color = |m: u32| {
+            let c = Material::ALL
+                .iter()
+                .find(|x| **x as u32 == m)
+                .map_or([0.5; 3], |&x| crate::render::material_pbr(x).0);
+            let srgb = |v: f32| (v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0) as u8;
+            rerun::Color::from_rgb(srgb(c[0]), srgb(c[1]), srgb(c[2]))
+        };
+        let entity = if i < NODES.len() {
+            format!("robot/{}", entity_name(name))
+        } else {
+            format!("robot/shaft/{}", entity_name(name))
+        };
+        rec.log_static(
+            entity.as_str(),
+            &rerun::Mesh3D::new(vertices.iter().map(|v| v.position))
+                .with_vertex_normals(vertices.iter().map(|v| v.normal))
+                .with_vertex_colors(vertices.iter().map(|v| color(v.material))),
+        )
+        .map_err(sdk)?;
+    }
+    for (name, parts) in NODES.iter() {
+        if *name == "base" {
+            continue;
+        }
+        let quats: Vec<rerun::Quaternion> = samples
+            .iter()
+            .map(|s| about_z(node_angle(parts, s)))
+            .collect();
+        rec.send_columns(
+            format!("robot/{}", entity_name(name)),
+            [time()],
+            rerun::Transform3D::new()
+                .with_many_quaternion(quats)
+                .columns_of_unit_batches()
+                .map_err(sdk)?,
+        )
+        .map_err(sdk)?;
+    }
+    // Each beam's link at its pivot on the shaft, turned by its deflection.
+    let deflections = beam_deflections(g, trace, &samples);
+    for i in 0..g.beams.count as usize {
+        let p = g.beams.pivot(i as u32);
+        let quats: Vec<rerun::Quaternion> = deflections.iter().map(|d| about_z(d[i])).collect();
+        rec.send_columns(
+            format!("robot/shaft/beam_{i}"),
+            [time()],
+            rerun::Transform3D::new()
+                .with_many_translation(std::iter::repeat_n(
+                    [p.x as f32, p.y as f32, 0.0],
+                    samples.len(),
+                ))
+                .with_many_quaternion(quats)
+                .columns_of_unit_batches()
+                .map_err(sdk)?,
+        )
+        .map_err(sdk)?;
+    }
+
+    // Every trace.csv channel as a time series.
+    for c in COLUMNS.iter().skip(1) {
+        rec.send_columns(
+            format!("trace/{}", c.header),
+            [time()],
+            rerun::Scalars::new(samples.iter().map(|s| (c.get)(s)))
+                .columns_of_unit_batches()
+                .map_err(sdk)?,
+        )
+        .map_err(sdk)?;
+    }
+    let mut events = 0;
+    if let Some(ch) = trace
+        .contact
+        .as_ref()
+        .filter(|c| c.samples.len() == trace.samples.len())
+    {
+        let headers = ch.headers();
+        let idx: Vec<usize> = (0..trace.samples.len()).step_by(every.max(1)).collect();
+        for (j, h) in headers.iter().enumerate() {
+            rec.send_columns(
+                format!("trace/{h}"),
+                [time()],
+                rerun::Scalars::new(idx.iter().map(|&k| ch.value(k, j)))
+                    .columns_of_unit_batches()
+                    .map_err(sdk)?,
+            )
+            .map_err(sdk)?;
+        }
+        // Tip forces as arrows at the tips in contact (the tip's centre, in the world).
+        let z = PartGeometry::z(g.beams.center) as f32;
+        for (n, &k) in idx.iter().enumerate() {
+            let s = &trace.samples[k];
+            let turn = glam::DVec2::from_angle(s.theta_shaft);
+            let (mut origins, mut vectors) = (Vec::new(), Vec::new());
+            for (i, b) in ch.beams_of(k).iter().enumerate() {
+                if b.contact < 0.5 || b.force_mn() <= 0.0 {
+                    continue;
+                }
+                let tip = turn.rotate(g.beams.tip(i as u32, f64::from(b.deflection)));
+                origins.push([tip.x as f32, tip.y as f32, z]);
+                vectors.push([
+                    b.force[0] * FORCE_MM_PER_MN,
+                    b.force[1] * FORCE_MM_PER_MN,
+                    0.0,
+                ]);
+            }
+            rec.set_duration_secs(TIMELINE, times[n]);
+            rec.log(
+                "robot/tip_forces",
+                &rerun::Arrows3D::from_vectors(vectors).with_origins(origins),
+            )
+            .map_err(sdk)?;
+        }
+        for e in &ch.events.events {
+            rec.set_duration_secs(TIMELINE, e.t_ms / 1000.0);
+            let level = match e.kind {
+                EventKind::Catch | EventKind::Release => rerun::TextLogLevel::INFO,
+                EventKind::Backswing | EventKind::Overlap => rerun::TextLogLevel::WARN,
+                EventKind::Slip | EventKind::Tunnel => rerun::TextLogLevel::ERROR,
+            };
+            let beam = e.beam.map_or("the shaft".into(), |b| format!("beam {b}"));
+            rec.log(
+                "events",
+                &rerun::TextLog::new(format!(
+                    "{} {beam}: φ {:.2}°, force {:.3} mN, overlap {:.4} mm{}",
+                    e.kind,
+                    e.phi_deg,
+                    e.force_mn,
+                    e.overlap_mm,
+                    if e.kind == EventKind::Backswing {
+                        format!(", {:.2}° back", e.back_deg)
+                    } else {
+                        String::new()
+                    }
+                ))
+                .with_level(level),
+            )
+            .map_err(sdk)?;
+            events += 1;
+        }
+    }
+    rec.set_duration_secs(TIMELINE, times.first().copied().unwrap_or(0.0));
+    for w in warnings {
+        rec.log(
+            "warnings",
+            &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN),
+        )
+        .map_err(sdk)?;
+    }
+    rec.flush_blocking().map_err(sdk)?;
+    drop(rec);
+    Ok(Recorded {
+        samples: samples.len(),
+        every,
+        events,
+    })
+}
