@@ -155,6 +155,43 @@ fn sdk(e: impl std::fmt::Display) -> RecordError {
     RecordError::Sdk(e.to_string())
 }
 
+/// Points per tooth pitch of the table of the renderer's beam pose (chosen: 512, a table cell
+/// 0.016° of ring turn on 45 teeth).
+const POSE_TABLE_POINTS: usize = 512;
+
+/// Each beam's deflection (rad) in each of `samples` as pictures draw it: the contact ratchet's
+/// simulated one; otherwise the renderer's rule ([`PartGeometry::clear_deflection`]) from a
+/// table over one tooth pitch — every beam is beam 0 turned by 2πi/B, and the teeth repeat every
+/// pitch — interpolated (the rule itself costs a root search per beam and sample: 1 s for a
+/// second of trace).
+fn drawn_deflections(g: &PartGeometry, trace: &Trace, samples: &[&Sample]) -> Vec<Vec<f64>> {
+    if trace.contact.is_some() {
+        return beam_deflections(g, trace, samples);
+    }
+    let (beams, pitch) = (g.beams.count, g.ring.profile.pitch());
+    let n = POSE_TABLE_POINTS;
+    let table: Vec<f64> = (0..=n)
+        .map(|k| g.clear_deflection(0, pitch * k as f64 / n as f64).unwrap_or(0.0))
+        .collect();
+    let at = |phi: f64| {
+        let x = phi.rem_euclid(pitch) / pitch * n as f64;
+        let k = (x.floor() as usize).min(n - 1);
+        let u = x - k as f64;
+        table[k] + (table[k + 1] - table[k]) * u
+    };
+    samples
+        .iter()
+        .map(|s| {
+            (0..beams)
+                .map(|i| {
+                    let turn = std::f64::consts::TAU * f64::from(i) / f64::from(beams);
+                    at(s.theta_coil - s.theta_shaft - turn)
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// An entity name for a node (`coil rotor + ring` → `coil_rotor_ring`).
 fn entity_name(node: &str) -> String {
     node.split(|c: char| !c.is_alphanumeric())
@@ -270,7 +307,7 @@ fn record(
         .map_err(sdk)?;
     }
     // Each beam's link at its pivot on the shaft, turned by its deflection.
-    let deflections = beam_deflections(g, trace, &samples);
+    let deflections = drawn_deflections(g, trace, &samples);
     for i in 0..g.beams.count as usize {
         let p = g.beams.pivot(i as u32);
         let quats: Vec<rerun::Quaternion> = deflections.iter().map(|d| about_z(d[i])).collect();
@@ -386,4 +423,43 @@ fn record(
         every,
         events,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tabulated_beam_pose_is_the_renderers_rule() {
+        //! Every beam at every ring–shaft angle: the table's pose within 2 mrad of
+        //! `clear_deflection` (a table cell's turn; away from the jump where a tip crosses a
+        //! crest).
+        let r = crate::robot::Robot::load("mechanism", &["simulation.duration_s=0.01".into()])
+            .unwrap();
+        let g = &r.geometry;
+        let samples: Vec<Sample> = (0..997)
+            .map(|k| Sample {
+                theta_coil: f64::from(k) * 0.0173,
+                theta_shaft: -f64::from(k) * 0.0031,
+                ..Sample::default()
+            })
+            .collect();
+        let refs: Vec<&Sample> = samples.iter().collect();
+        let trace = Trace {
+            model: crate::trace::ModelKind::Reduced,
+            provenance: Default::default(),
+            drive_frequency_hz: 500.0,
+            samples: samples.clone(),
+            contact: None,
+        };
+        let table = drawn_deflections(g, &trace, &refs);
+        let exact = beam_deflections(g, &trace, &refs);
+        let mut off = 0;
+        for (a, b) in table.iter().zip(&exact) {
+            for (x, y) in a.iter().zip(b) {
+                off += usize::from((x - y).abs() > 2e-3);
+            }
+        }
+        assert!(off * 200 < table.len() * g.beams.count as usize, "{off} poses off");
+    }
 }
