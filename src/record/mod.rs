@@ -171,7 +171,10 @@ fn drawn_deflections(g: &PartGeometry, trace: &Trace, samples: &[&Sample]) -> Ve
     let (beams, pitch) = (g.beams.count, g.ring.profile.pitch());
     let n = POSE_TABLE_POINTS;
     let table: Vec<f64> = (0..=n)
-        .map(|k| g.clear_deflection(0, pitch * k as f64 / n as f64).unwrap_or(0.0))
+        .map(|k| {
+            g.clear_deflection(0, pitch * k as f64 / n as f64)
+                .unwrap_or(0.0)
+        })
         .collect();
     let at = |phi: f64| {
         let x = phi.rem_euclid(pitch) / pitch * n as f64;
@@ -434,8 +437,8 @@ mod tests {
         //! Every beam at every ring–shaft angle: the table's pose within 2 mrad of
         //! `clear_deflection` (a table cell's turn; away from the jump where a tip crosses a
         //! crest).
-        let r = crate::robot::Robot::load("mechanism", &["simulation.duration_s=0.01".into()])
-            .unwrap();
+        let r =
+            crate::robot::Robot::load("mechanism", &["simulation.duration_s=0.01".into()]).unwrap();
         let g = &r.geometry;
         let samples: Vec<Sample> = (0..997)
             .map(|k| Sample {
@@ -460,6 +463,9 @@ mod tests {
                 off += usize::from((x - y).abs() > 2e-3);
             }
         }
-        assert!(off * 200 < table.len() * g.beams.count as usize, "{off} poses off");
+        assert!(
+            off * 200 < table.len() * g.beams.count as usize,
+            "{off} poses off"
+        );
     }
 }
