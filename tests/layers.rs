@@ -17,7 +17,11 @@ const LAYERS: &[&[&str]] = &[
     &["robot"],
     &["study", "paper"],
     &["render", "plot"],
-    &["video", "export"],
+    &["export"],
+    // The Rerun recording: the export's nodes and the render's colours; videos record their
+    // window.
+    &["record"],
+    &["video"],
 ];
 
 fn layer_of(module: &str) -> Option<usize> {
