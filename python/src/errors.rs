@@ -143,11 +143,21 @@ pyo3::create_exception!(
 );
 
 /// Says each of a run's warnings (what the CLI prints as `WARNING: …`) as a Python
-/// `spinwing.SpinwingWarning`, in order.
+/// `spinwing.SpinwingWarning`, in order, attributed to the caller of the extension function.
 pub fn warn_all(py: pyo3::Python<'_>, warnings: &[String]) -> pyo3::PyResult<()> {
+    warn_all_at(py, warnings, 1)
+}
+
+/// [`warn_all`] attributed `stacklevel` frames up (2: the caller of a `spinwing/__init__.py`
+/// wrapper).
+pub fn warn_all_at(
+    py: pyo3::Python<'_>,
+    warnings: &[String],
+    stacklevel: i32,
+) -> pyo3::PyResult<()> {
     for w in warnings {
         let text = std::ffi::CString::new(w.as_str()).unwrap_or_default();
-        PyErr::warn(py, &py.get_type::<SpinwingWarning>(), &text, 1)?;
+        PyErr::warn(py, &py.get_type::<SpinwingWarning>(), &text, stacklevel)?;
     }
     Ok(())
 }

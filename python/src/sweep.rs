@@ -97,7 +97,8 @@ pub fn sweep_table(
             rows[0].status
         )));
     }
-    errors::warn_all(py, &spinwing::study::select::point_warnings(&rows))?;
+    // `spinwing.sweep` (python/spinwing/__init__.py) wraps this: the warning is its caller's.
+    errors::warn_all_at(py, &spinwing::study::select::point_warnings(&rows), 2)?;
     let comment = sweep::csv_header_comment(&base.provenance(model), &varies, Shard::all());
     let mut text = Vec::new();
     sweep::write_csv(&comment, &varies, &rows, &mut text)
