@@ -211,7 +211,7 @@ impl Robot {
     pub fn drawn_tips_warning(&self, trace: &Trace, times_ms: &[f64]) -> Option<String> {
         let g = &self.geometry;
         let guard = self.file.contact.max_overlap_mm;
-        let mut worst: Option<(f64, u32, f64, usize)> = None;
+        let mut worst: Option<(f64, u32, f64)> = None;
         let mut frames = 0;
         for &t in times_ms {
             let s = trace.at(t);
@@ -227,13 +227,13 @@ impl Robot {
                 if depth > guard {
                     inside = true;
                     if worst.is_none_or(|w| depth > w.0) {
-                        worst = Some((depth, i, t, 0));
+                        worst = Some((depth, i, t));
                     }
                 }
             }
             frames += usize::from(inside);
         }
-        let (depth, beam, t, _) = worst?;
+        let (depth, beam, t) = worst?;
         Some(format!(
             "beam {beam}'s tip is drawn {} mm inside a tooth at t = {:.4} s (in {frames} of {} \
              pictures), deeper than contact.max_overlap_mm = {} mm: {}",
