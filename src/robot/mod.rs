@@ -72,7 +72,7 @@ impl Robot {
         let laws = Laws::new(&file)?;
         let geometry = PartGeometry::new(&file);
         let pawl = if file.ratchet.kind.is_mechanism() {
-            Some(Arc::new(crate::laws::pawl::PawlLaw::new(&file, &geometry)?))
+            Some(crate::laws::pawl::PawlLaw::shared(&file, &geometry)?)
         } else {
             None
         };

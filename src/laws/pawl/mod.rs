@@ -82,6 +82,10 @@ pub struct PawlError {
     pub reason: String,
 }
 
+/// Laws [`PawlLaw::shared`] keeps (chosen: 16, ≈ 1 MB each at most; a sweep over the ratchet's
+/// own keys builds one a point anyway).
+pub const SHARED_LAWS: usize = 16;
+
 /// The compliant-pawl ratchet law, tabulated from the part geometry (see the module).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PawlLaw {
@@ -107,6 +111,33 @@ pub struct PawlLaw {
 }
 
 impl PawlLaw {
+    /// The law of `f`'s ratchet on geometry `g`, shared: a law built for the same inputs
+    /// before in this process (every key it reads: `[ratchet]`, `[contact]` and the part
+    /// geometry, compared exactly) is handed out again instead of being tabulated anew (≈ 30 ms:
+    /// as long as a 2 s run on it, for every point of a sweep that varies the drive). At most
+    /// [`SHARED_LAWS`] are kept, the least recently used dropped.
+    pub fn shared(f: &RobotFile, g: &PartGeometry) -> Result<std::sync::Arc<Self>, PawlError> {
+        use std::sync::{Arc, Mutex};
+        static CACHE: Mutex<Vec<(String, Arc<PawlLaw>)>> = Mutex::new(Vec::new());
+        let key = format!("{:?}|{:?}|{:?}", f.ratchet, f.contact, g);
+        if let Ok(mut cache) = CACHE.lock() {
+            if let Some(i) = cache.iter().position(|(k, _)| *k == key) {
+                let hit = cache.remove(i);
+                let law = hit.1.clone();
+                cache.push(hit);
+                return Ok(law);
+            }
+        }
+        let law = Arc::new(Self::new(f, g)?);
+        if let Ok(mut cache) = CACHE.lock() {
+            if cache.len() >= SHARED_LAWS {
+                cache.remove(0);
+            }
+            cache.push((key, law.clone()));
+        }
+        Ok(law)
+    }
+
     /// Builds and tabulates the law for the robot's beams and ring; refuses a geometry the
     /// law cannot represent, naming the key.
     pub fn new(f: &RobotFile, g: &PartGeometry) -> Result<Self, PawlError> {

@@ -132,3 +132,30 @@ fn a_profile_the_law_cannot_represent_names_its_key() {
         Ok(l) => panic!("built a law with lock share {}", l.lock_share()),
     }
 }
+
+#[test]
+fn a_shared_law_is_the_same_law_for_the_same_inputs_only() {
+    //! `shared` hands out the law built before for the same ratchet, contact keys and geometry
+    //! (the same allocation), equal to a fresh one; any input the law reads changes it.
+    let f = file("mechanism", &[]);
+    let g = PartGeometry::new(&f);
+    let a = PawlLaw::shared(&f, &g).unwrap();
+    let b = PawlLaw::shared(&f, &g).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&a, &b));
+    assert_eq!(*a, PawlLaw::new(&f, &g).unwrap());
+    // A drive key is not an input: the same law.
+    let volts = file("mechanism", &["drive.voltage_v=2.9"]);
+    let c = PawlLaw::shared(&volts, &PartGeometry::new(&volts)).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&a, &c));
+    for set in [
+        "contact.friction_steep=0.2",
+        "ratchet.beam_lean_deg=-60",
+        "contact.youngs_modulus_gpa=3",
+    ] {
+        let other = file("mechanism", &[set]);
+        let og = PartGeometry::new(&other);
+        let d = PawlLaw::shared(&other, &og).unwrap();
+        assert!(!std::sync::Arc::ptr_eq(&a, &d), "{set}");
+        assert_eq!(*d, PawlLaw::new(&other, &og).unwrap(), "{set}");
+    }
+}
