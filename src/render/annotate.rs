@@ -18,7 +18,49 @@ pub const TIP_FORCE_FULL_SCALE_MN: f32 = 20.0;
 /// Tip forces below this are not drawn, mN (chosen: a resting contact's noise).
 const TIP_FORCE_MIN_MN: f32 = 0.05;
 
+/// The plane of the Kapton beams' tips as a frame shows it: the camera's projection and the
+/// shaft's turn, for what the overlays draw at the tips.
+struct BeamPlane {
+    clip_from_world: glam::Mat4,
+    w: f32,
+    h: f32,
+    /// The tips' height on the spin axis (robot frame), mm.
+    z: f32,
+    turn: glam::Vec2,
+}
+
+impl BeamPlane {
+    /// Where beam `i`'s tip centre lies with its link turned `deflection`, in the robot frame's
+    /// x–y, mm.
+    fn tip(
+        &self,
+        k: &crate::geometry::part_geometry::BeamGeometry,
+        i: u32,
+        deflection: f64,
+    ) -> glam::Vec2 {
+        self.turn.rotate(k.tip(i, deflection).as_vec2())
+    }
+
+    /// The pixel of a point `p` (x–y, mm) in the tips' plane, if it is in front of the camera.
+    fn pixel(&self, p: glam::Vec2) -> Option<(f32, f32)> {
+        project_to_pixel(&self.clip_from_world, p.extend(self.z), self.w, self.h)
+    }
+}
+
 impl Renderer {
+    /// The beams' tip plane in `frame`.
+    fn beam_plane(&self, frame: &Frame) -> BeamPlane {
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        BeamPlane {
+            clip_from_world: frame.view.camera.clip_from_world(w / h),
+            w,
+            h,
+            z: -(self.geometry.beams.center as f32),
+            turn: glam::Vec2::from_angle(Self::body_angles(&frame.sample)[2]),
+        }
+    }
+
     /// Puts the background under the robot and draws the 2-D overlays (CPU only).
     pub(super) fn post_process(&self, r: Readback) -> Result<RgbaImage, RenderError> {
         let t = &self.targets;
@@ -140,12 +182,8 @@ impl Renderer {
         if frame.overlay.marks.is_empty() {
             return;
         }
-        let t = &self.targets;
-        let (w, h) = (t.width as f32, t.height as f32);
-        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let plane = self.beam_plane(frame);
         let k = &self.geometry.beams;
-        let z = -(k.center as f32);
-        let turn = glam::Vec2::from_angle(Self::body_angles(&frame.sample)[2]);
         let mut labelled = std::collections::BTreeSet::new();
         for e in &frame.overlay.marks {
             let color = canvas::event_color(e.kind);
@@ -156,19 +194,15 @@ impl Renderer {
                         .as_ref()
                         .and_then(|b| b.get(i as usize))
                         .map_or(0.0, |b| f64::from(b.deflection));
-                    let tip = turn.rotate(k.tip(i, deflection).as_vec2());
                     (
-                        tip.extend(z),
+                        plane.tip(k, i, deflection),
                         format!("{} (beam {i})", e.kind.name().to_uppercase()),
                     )
                 }
                 Some(_) => continue,
-                None => (
-                    Vec3::new(0.0, 0.0, z),
-                    format!("BACKSWING {:.1}°", e.back_deg),
-                ),
+                None => (glam::Vec2::ZERO, format!("BACKSWING {:.1}°", e.back_deg)),
             };
-            let Some(p) = project_to_pixel(&clip_from_world, at, w, h) else {
+            let Some(p) = plane.pixel(at) else {
                 continue;
             };
             if e.beam.is_some() {
@@ -187,27 +221,21 @@ impl Renderer {
         let Some(beams) = &frame.beams else {
             return;
         };
-        let t = &self.targets;
-        let (w, h) = (t.width as f32, t.height as f32);
-        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let plane = self.beam_plane(frame);
         let k = &self.geometry.beams;
-        let z = -(k.center as f32);
-        let shaft = Self::body_angles(&frame.sample)[2];
-        let turn = glam::Vec2::from_angle(shaft);
         let mut shown = 0;
         for (i, b) in beams.iter().enumerate().take(k.count as usize) {
             let f = b.force_mn() as f32;
             if b.contact < 0.5 || f < TIP_FORCE_MIN_MN {
                 continue;
             }
-            let tip = turn.rotate(k.tip(i as u32, f64::from(b.deflection)).as_vec2());
-            let Some(a) = project_to_pixel(&clip_from_world, tip.extend(z), w, h) else {
+            let tip = plane.tip(k, i as u32, f64::from(b.deflection));
+            let Some(a) = plane.pixel(tip) else {
                 continue;
             };
             // The arrow's direction on screen: project a point a little along the force.
             let dir = glam::Vec2::new(b.force[0], b.force[1]) / f;
-            let Some(b2) = project_to_pixel(&clip_from_world, (tip + 0.05 * dir).extend(z), w, h)
-            else {
+            let Some(b2) = plane.pixel(tip + 0.05 * dir) else {
                 continue;
             };
             let d = glam::Vec2::new(b2.0 - a.0, b2.1 - a.1).normalize_or_zero();
@@ -255,11 +283,11 @@ impl Renderer {
             let small = px * 0.75;
             // Above the timeline strip where there is one (the spring key's rule).
             let above = if frame.overlay.timeline.is_some() {
-                (h * 0.12).clamp(24.0, 90.0)
+                (plane.h * 0.12).clamp(24.0, 90.0)
             } else {
                 0.0
             };
-            canvas::text_panel(img, px * 0.5, h - above - small * 2.6, small, &[text]);
+            canvas::text_panel(img, px * 0.5, plane.h - above - small * 2.6, small, &[text]);
         }
     }
 
