@@ -57,7 +57,9 @@ fn the_shaft_never_slips_back_past_a_steep_face() {
         .any(|w| w.contains("tunnelling") || w.contains("sank")));
     assert!(m.f_wing_rev_s > 15.0, "{}", m.f_wing_rev_s);
     assert!(c.mean_tip_force_mn.unwrap() > 0.5);
-    // Its events: catches and releases only, each catch of a beam ended by its release.
+    // Its events: catches and releases only, each catch of a beam ended by its release (at
+    // most one catch a beam still open when the run ends: 10 beams), and at least one beam's
+    // catch starts every engagement of the ratchet.
     let e = &c.events;
     assert_eq!(
         (e.slip, e.tunnel, e.overlap),

@@ -61,13 +61,12 @@ pub fn events_table(trace: &Trace, m: &Metrics) -> String {
         e.slips_per_cycle.unwrap_or(0.0),
         e.backswings_per_cycle.unwrap_or(0.0),
     );
-    use spinwing::trace::events::EventKind;
     // The first few instants with a slip or tunnelling, the beams of each together.
     let crossings: Vec<_> = c
         .events
         .events
         .iter()
-        .filter(|x| matches!(x.kind, EventKind::Slip | EventKind::Tunnel))
+        .filter(|x| x.kind.is_crossing())
         .collect();
     let mut shown = 0;
     let mut i = 0;

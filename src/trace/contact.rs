@@ -105,12 +105,7 @@ impl ContactChannels {
             .events
             .iter()
             .take_while(|e| e.t_ms < t)
-            .filter(|e| {
-                matches!(
-                    e.kind,
-                    super::events::EventKind::Slip | super::events::EventKind::Tunnel
-                )
-            })
+            .filter(|e| e.kind.is_crossing())
             .count() as f64;
         Self {
             beam_samples: self.beam_samples[(i0 * self.beams).min(self.beam_samples.len())..]

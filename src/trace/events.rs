@@ -59,6 +59,13 @@ impl EventKind {
         !matches!(self, Self::Catch | Self::Release)
     }
 
+    /// Whether it is a tip going back over its steep face (a slip or a tunnelling): what the
+    /// trace's tunnelling counter counts.
+    #[must_use]
+    pub fn is_crossing(self) -> bool {
+        matches!(self, Self::Slip | Self::Tunnel)
+    }
+
     /// Index into [`EventKind::ALL`].
     #[must_use]
     pub fn index(self) -> usize {
@@ -233,7 +240,7 @@ impl EventSummary {
                 0.0
             })
         };
-        let slipped = |e: &&RatchetEvent| matches!(e.kind, EventKind::Slip | EventKind::Tunnel);
+        let slipped = |e: &&RatchetEvent| e.kind.is_crossing();
         let mut beams: Vec<u32> = log
             .events
             .iter()
