@@ -32,6 +32,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod commands;
 pub mod export;
 pub mod font;
 pub mod geometry;

@@ -159,12 +159,13 @@ fn killed_render_leaves_no_file_under_the_final_name() {
 
 #[test]
 fn demo_writes_every_file_its_index_lists() {
-    //! `spinwing demo` (shortened to 0.3 s of simulated time) on a clean folder: the index
-    //! renders/README.md links files, and every one exists and is not empty.
+    //! `spinwing demo` (shortened to 0.05 s of simulated time: what is checked is the plan, not
+    //! the physics, which other tests hold) on a clean folder: the index renders/README.md
+    //! links files, and every one exists and is not empty.
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("renders");
     let o = spinwing()
-        .args(["demo", "--duration", "0.3", "--out"])
+        .args(["demo", "--duration", "0.05", "--out"])
         .arg(&out)
         .output()
         .unwrap();

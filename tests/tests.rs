@@ -1,6 +1,7 @@
 //! spinwing's integration tests: one binary, a module per area.
 
 mod cli;
+mod commands;
 mod contact;
 mod debugging;
 mod demo;

@@ -179,6 +179,11 @@ def snapshots(
     """The still set of ``spinwing snapshots`` written into ``out``: file name → path (the CLI's
     bytes). ``RuntimeError`` without a graphics adapter."""
 
+def demo(out: StrPath = "renders", duration: float = 2.0) -> Dict[str, Any]:
+    """``spinwing demo`` into ``out`` (``duration`` s of simulated time per run): ``index`` (the
+    folder's README.md, a Path) and ``files`` (dicts ``path``, ``what``, in the index's order) —
+    the CLI's bytes. ``RuntimeError`` without a graphics adapter."""
+
 def scale(robot: Robot, mass_factor: float, voltage_exponent: float = 0.0) -> Dict[str, Any]:
     """The robot scaled to ``mass_factor`` times its mass (``spinwing scale``): ``robot`` (a
     :class:`Robot`), ``markdown`` (scale.md), ``original`` and ``scaled`` (their metrics)."""

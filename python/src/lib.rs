@@ -9,6 +9,7 @@
 mod bench;
 mod calibrate;
 mod compare;
+mod demo;
 mod drive;
 mod errors;
 mod export;
@@ -17,6 +18,7 @@ mod mechanism;
 mod paper;
 mod plot;
 mod render;
+mod report;
 mod robot;
 mod sim;
 mod snapshots;
@@ -41,6 +43,7 @@ fn _spinwing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sim::PySaved>()?;
     m.add_function(wrap_pyfunction!(calibrate::calibrate_fit, m)?)?;
     m.add_function(wrap_pyfunction!(compare::compare_models, m)?)?;
+    m.add_function(wrap_pyfunction!(demo::demo, m)?)?;
     m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(drive::resonance_search, m)?)?;
     m.add_function(wrap_pyfunction!(drive::control, m)?)?;

@@ -1,15 +1,16 @@
 //! `spinwing.snapshots`: the still set of `spinwing snapshots`, from the library's plan
-//! (`spinwing::render::snapshots`), written into a folder.
+//! (`spinwing::commands::snapshots`), written into a folder.
 
 use crate::errors::{self, Int};
 use crate::interrupt;
 use crate::render::{backend_of, check_size};
+use crate::report::{command_error, say, PyReport};
 use crate::robot::{model_of, PyRobot};
-use crate::trace::PyTrace;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use spinwing::render::snapshots::{contact_sheet, last_cycle_start, plan, STRIP_FRAMES};
-use spinwing::render::{RenderOptions, Renderer};
+use spinwing::commands::snapshots::{snapshots as run_snapshots, SnapshotOptions};
+use spinwing::commands::Runner;
+use spinwing::render::RenderOptions;
 use spinwing::trace::moment::Moment;
 use std::path::PathBuf;
 
@@ -42,12 +43,6 @@ pub fn snapshots<'py>(
     let (width, height) = check_size(width, height)?;
     let exposure_ms =
         spinwing::render::exposure_ms_from_us("exposure_us", exposure_us).map_err(errors::bad)?;
-    let (lo, hi) = STRIP_FRAMES;
-    if !(lo..=hi).contains(&frames) {
-        return Err(errors::bad(format!(
-            "frames {frames}: expected {lo} to {hi}"
-        )));
-    }
     let moment: Option<Moment> = match at {
         None => None,
         Some(a) => {
@@ -63,78 +58,32 @@ pub fn snapshots<'py>(
             )
         }
     };
-    let options = RenderOptions {
-        width,
-        height,
-        backend: backend_of(backend)?,
+    let options = SnapshotOptions {
+        render: RenderOptions {
+            width,
+            height,
+            backend: backend_of(backend)?,
+        },
+        exposure_ms,
+        frames,
+        at: moment,
+        args: &spinwing::params::PYTHON_ARGS,
     };
     let model = model_of(model)?;
-    spinwing::output::check_dir(&out).map_err(|e| errors::output(&e))?;
-    let run = PyTrace::run(py, robot.robot.clone(), model)?;
-    let r = run.robot.clone();
-    errors::warn_all(py, &r.run_warnings(&run.trace))?;
-    let trace = run.trace.clone();
-    let p = trace.coil_period_ms();
-    let t0 = match moment {
-        None => last_cycle_start(&trace),
-        Some(m) => {
-            let window_from = match m {
-                Moment::Seconds(_) => 0.0,
-                Moment::Named { .. } => {
-                    r.metrics(&trace)
-                        .map_err(|e| errors::sim(&e))?
-                        .window_start_s
-                        * 1000.0
-                }
-            };
-            let t = spinwing::trace::moment::locate(&trace, m, window_from)
-                .map_err(|e| errors::bad(format!("at {e}")))?;
-            if !(0.0..=trace.end_time()).contains(&t) {
-                return Err(errors::bad(format!(
-                    "at {m}: the run covers 0 to {} s (simulation.duration_s)",
-                    trace.end_time() / 1000.0
-                )));
-            }
-            (t - 0.5 * p).clamp(0.0, (trace.end_time() - p).max(0.0))
-        }
-    };
+    let r = robot.robot.clone();
     let dir = out.clone();
-    let r2 = run.robot.clone();
-    let trace2 = run.trace.clone();
-    let (names, times) = interrupt::run(py, move |_| -> Result<(Vec<String>, Vec<f64>), String> {
-        let mut renderer = Renderer::new(&r, &options).map_err(|e| errors::error_text(&e))?;
-        let shutter = renderer.shutter();
-        let set_plan = plan(&trace, &r.geometry, &shutter, exposure_ms, frames, t0);
-        let names: Vec<String> = set_plan.jobs.iter().map(|j| j.0.clone()).collect();
-        let times: Vec<f64> = set_plan.jobs.iter().map(|j| j.1.sample.t).collect();
-        let mut set = spinwing::output::FileSet::begin(&dir).map_err(|e| e.to_string())?;
-        let mut strip = Vec::new();
-        let first_strip = set_plan.first_strip;
-        renderer
-            .render_stream(set_plan.jobs.into_iter().map(|j| j.1), |i, img| {
-                let bytes = spinwing::output::png::encode_rgba(&img)?;
-                set.write_bytes(&names[i], &bytes)?;
-                if i >= first_strip {
-                    strip.push(img);
-                }
-                Ok(())
-            })
-            .map_err(|e| errors::error_text(&e))?;
-        let sheet = contact_sheet(&strip, &set_plan.strip_labels, 4);
-        let bytes = spinwing::output::png::encode_rgba(&sheet).map_err(|e| e.to_string())?;
-        set.write_bytes("cycle-sheet.png", &bytes)
-            .map_err(|e| e.to_string())?;
-        set.commit().map_err(|e| e.to_string())?;
-        let mut all = names;
-        all.push("cycle-sheet.png".into());
-        Ok((all, times))
-    })?
-    .map_err(pyo3::exceptions::PyRuntimeError::new_err)?;
-    // As the CLI says it: the drawn beams' tips where the stills show them.
-    errors::warn_all(py, r2.drawn_tips_warning(&trace2, &times).as_slice())?;
+    let (result, said) = interrupt::run(py, move |stop| {
+        let report = PyReport::new(stop);
+        let result = run_snapshots(&Runner::new(&report), &r, model, &options, &dir);
+        (result, report.said())
+    })?;
+    say(py, said)?;
+    let set = result.map_err(|e| command_error(&e))?;
     let d = PyDict::new(py);
-    for n in names {
-        d.set_item(&n, out.join(&n))?;
+    for p in set.written {
+        if let Some(n) = p.file_name() {
+            d.set_item(n.to_string_lossy(), &p)?;
+        }
     }
     Ok(d)
 }

@@ -381,39 +381,64 @@ pub fn print_warnings(warnings: &[String]) {
     }
 }
 
-/// Runs `model` on `robot` with a progress bar.
-pub fn simulate(robot: &Robot, model: ModelKind) -> anyhow::Result<spinwing::trace::Trace> {
-    Ok(simulate_shown(robot, model)?)
+/// The command line's [`Report`](spinwing::commands::Report): a progress bar on stderr for the
+/// stage at work (hidden when stderr is not a terminal), notes and `WARNING: …` lines on stderr,
+/// results on stdout.
+#[derive(Default)]
+pub struct CliReport {
+    bar: std::sync::Mutex<Option<(String, indicatif::ProgressBar)>>,
 }
 
-/// [`simulate`] with the library's error, for callers that pass it on to the library.
-pub fn simulate_shown(
-    robot: &Robot,
-    model: ModelKind,
-) -> Result<spinwing::trace::Trace, spinwing::robot::SimError> {
-    // A contact-ratchet run costs about a minute: the demo's paper table, snapshots and contact
-    // video all ask for the same one, so the last is kept for the process (same parameters and
-    // model: the same bits, the runs being deterministic), its provenance the asker's.
-    static LAST: std::sync::Mutex<Option<(spinwing::params::RobotFile, spinwing::trace::Trace)>> =
-        std::sync::Mutex::new(None);
-    let contact = model == ModelKind::Rigid
-        && robot.file.ratchet.kind == spinwing::params::RatchetKind::Contact;
-    if contact {
-        if let Ok(last) = LAST.lock() {
-            if let Some((_, trace)) = last.as_ref().filter(|(f, _)| *f == robot.file) {
-                let mut t = trace.clone();
-                t.provenance = robot.provenance(model);
-                return Ok(t);
+impl spinwing::commands::Report for CliReport {
+    fn progress(&self, what: &str, done: u64, total: u64) {
+        let Ok(mut bar) = self.bar.lock() else {
+            return;
+        };
+        if bar.as_ref().is_none_or(|(w, _)| w != what) {
+            if let Some((_, old)) = bar.take() {
+                old.finish_and_clear();
+            }
+            *bar = Some((what.to_string(), progress_bar(total, what)));
+        }
+        if let Some((_, pb)) = bar.as_ref() {
+            pb.set_position(done);
+        }
+    }
+
+    fn finished(&self, what: &str) {
+        if let Ok(mut bar) = self.bar.lock() {
+            if bar.as_ref().is_some_and(|(w, _)| w == what) {
+                if let Some((_, pb)) = bar.take() {
+                    pb.finish_and_clear();
+                }
             }
         }
     }
-    let pb = progress_bar(1000, &format!("{model}"));
-    let trace = robot.simulate(model, &mut |f| pb.set_position((f * 1000.0) as u64));
-    pb.finish_and_clear();
-    if let (true, Ok(t)) = (contact, &trace) {
-        if let Ok(mut last) = LAST.lock() {
-            *last = Some((robot.file.clone(), t.clone()));
-        }
+
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
     }
-    trace
+
+    fn print(&self, text: &str) {
+        print!("{text}");
+    }
+
+    fn warn(&self, line: &str) {
+        eprintln!("WARNING: {line}");
+    }
+}
+
+/// The process's runner: it reports to a [`CliReport`] and keeps the last contact-ratchet run
+/// for every command of this process (the demo's paper table, snapshots and records of the
+/// mechanism ask for the same one).
+pub fn runner() -> &'static spinwing::commands::Runner<'static> {
+    static REPORT: std::sync::LazyLock<CliReport> = std::sync::LazyLock::new(CliReport::default);
+    static RUNNER: std::sync::LazyLock<spinwing::commands::Runner<'static>> =
+        std::sync::LazyLock::new(|| spinwing::commands::Runner::new(&*REPORT));
+    &RUNNER
+}
+
+/// Runs `model` on `robot` with a progress bar.
+pub fn simulate(robot: &Robot, model: ModelKind) -> anyhow::Result<spinwing::trace::Trace> {
+    Ok(runner().simulate(robot, model)?)
 }

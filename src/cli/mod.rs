@@ -147,6 +147,7 @@ fn is_input(e: &(dyn std::error::Error + 'static)) -> bool {
         spinwing::record::RecordError,
         spinwing::study::sweep::SweepError,
         spinwing::study::calibrate::CalibrateError,
+        spinwing::commands::CommandError,
     );
     false
 }

@@ -6,10 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use image::RgbaImage;
 
-use super::args::{
-    progress_bar, simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs, RunLength,
-};
-use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet, OutputError};
+use super::args::{simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs, RunLength};
+use spinwing::commands::snapshots::SnapshotOptions;
+use spinwing::output::{check_file, ensure_parent, write_bytes, OutputError};
 use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer};
 use spinwing::trace::moment::Moment;
 use spinwing::trace::Trace;
@@ -187,97 +186,34 @@ pub(super) fn locate_moment(
     trace: &Trace,
     moment: Moment,
 ) -> anyhow::Result<f64> {
-    let window_from = match moment {
-        Moment::Seconds(_) => 0.0,
-        Moment::Named { .. } => robot.metrics(trace)?.window_start_s * 1000.0,
-    };
-    Ok(spinwing::trace::moment::locate(trace, moment, window_from)
-        .map_err(|e| BadInput(format!("{flag} {e}")))?)
+    Ok(spinwing::commands::snapshots::locate_moment(
+        flag, robot, trace, moment,
+    )?)
 }
 
 /// Runs `snapshots`; returns the files written.
 pub fn run_snapshots(a: &SnapshotsArgs) -> anyhow::Result<Vec<PathBuf>> {
     check_size(a.image.width, a.image.height)?;
     let exposure_ms = a.image.exposure_ms()?;
-    if !(2..=24).contains(&a.frames) {
-        anyhow::bail!(BadInput(format!("--frames {}: expected 2 to 24", a.frames)));
-    }
     let moment: Option<Moment> =
         a.at.as_deref()
             .map(str::parse)
             .transpose()
             .map_err(|e: String| BadInput(format!("--at {e}")))?;
     let robot = a.run.load(&[])?;
-    robot.check(a.run.model())?;
-    check_dir(&a.out)?;
-    let last_cycle_s = robot.file.simulation.duration_s - 2.0 / robot.file.drive.frequency_hz;
-    if let Some(note) = robot.contact_window_note(a.run.model(), last_cycle_s) {
-        eprintln!("{note}");
-    }
-    let trace = simulate(&robot, a.run.model())?;
-    super::args::print_warnings(&robot.run_warnings(&trace));
-    let mut renderer = open_renderer(&robot, &a.image.render_options())?;
-    let layout = robot.geometry.clone();
-    let shutter = renderer.shutter();
-    let p = trace.coil_period_ms();
-    let t0 = match moment {
-        None => spinwing::render::snapshots::last_cycle_start(&trace),
-        Some(m) => {
-            let t = locate_moment("--at", &robot, &trace, m)?;
-            if !(0.0..=trace.end_time()).contains(&t) {
-                anyhow::bail!(BadInput(format!(
-                    "--at {m}: the run covers 0 to {} s (simulation.duration_s)",
-                    trace.end_time() / 1000.0
-                )));
-            }
-            (t - 0.5 * p).clamp(0.0, (trace.end_time() - p).max(0.0))
-        }
-    };
-    let spinwing::render::snapshots::SnapshotPlan {
-        jobs,
-        strip_labels,
-        first_strip,
-        ..
-    } = spinwing::render::snapshots::plan(
-        &trace,
-        &layout,
-        &shutter,
-        exposure_ms,
-        a.frames as usize,
-        t0,
-    );
-    let pb = progress_bar(jobs.len() as u64, "snapshots");
-    let names: Vec<String> = jobs.iter().map(|j| j.0.clone()).collect();
-    let mut strip: Vec<RgbaImage> = Vec::new();
-    let mut set = FileSet::begin(&a.out)?;
-    let times: Vec<f64> = jobs.iter().map(|j| j.1.sample.t).collect();
-    super::args::print_warnings(robot.drawn_tips_warning(&trace, &times).as_slice());
-    renderer
-        .render_stream(jobs.into_iter().map(|j| j.1), |i, img| {
-            let path = set.final_path(&names[i]);
-            set.write_bytes(&names[i], &png_bytes(&path, &img)?)?;
-            if i >= first_strip {
-                strip.push(img);
-            }
-            pb.inc(1);
-            Ok(())
-        })
-        .context("rendering the snapshots")?;
-    pb.finish_and_clear();
-    let sheet = spinwing::render::snapshots::contact_sheet(&strip, &strip_labels, 4);
-    let sheet_path = set.final_path("cycle-sheet.png");
-    set.write_bytes("cycle-sheet.png", &png_bytes(&sheet_path, &sheet)?)?;
-    set.commit()?;
-    println!(
-        "wrote {} images and {} into {} (cycle from t = {:.3} ms, period {:.3} ms; {})",
-        names.len(),
-        sheet_path.display(),
-        a.out.display(),
-        t0,
-        p,
-        renderer.adapter_name()
-    );
-    let mut written: Vec<PathBuf> = names.iter().map(|n| a.out.join(n)).collect();
-    written.push(sheet_path);
-    Ok(written)
+    let set = spinwing::commands::snapshots::snapshots(
+        super::args::runner(),
+        &robot,
+        a.run.model(),
+        &SnapshotOptions {
+            render: a.image.render_options(),
+            exposure_ms,
+            frames: a.frames as usize,
+            at: moment,
+            args: &spinwing::params::CLI_ARGS,
+        },
+        &a.out,
+    )?;
+    print!("{}", set.text(&a.out));
+    Ok(set.written)
 }

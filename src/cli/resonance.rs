@@ -1,8 +1,9 @@
 //! `spinwing resonance`: the drive frequency stepped across a band
-//! ([`spinwing::study::resonance`]) → resonance.csv and its figure, the peaks printed.
+//! ([`spinwing::commands::drive::resonance`]) → resonance.csv and its figure, the peaks printed.
 
-use super::args::{progress_bar, BadInput, RunArgs};
-use spinwing::output::{check_dir, FileSet};
+use super::args::{BadInput, RunArgs};
+use spinwing::commands::drive::{resonance as search, Band};
+use spinwing::commands::wrote;
 use spinwing::study::resonance;
 use std::path::PathBuf;
 
@@ -27,38 +28,26 @@ pub struct ResonanceArgs {
 
 /// Runs `resonance`.
 pub fn run(a: &ResonanceArgs) -> anyhow::Result<()> {
-    let freqs = resonance::frequencies(a.from, a.to, a.step).map_err(|e| {
+    // The band first, so that its error names the flags.
+    resonance::frequencies(a.from, a.to, a.step).map_err(|e| {
         BadInput(format!(
             "--from {} --to {} --step {}: {e}",
             a.from, a.to, a.step
         ))
     })?;
     let robot = a.run.load(&[])?;
-    let model = a.run.model();
-    robot.check(model)?;
-    check_dir(&a.out)?;
-    let pb = progress_bar(
-        freqs.len() as u64,
-        &format!("{model}, {} frequencies", freqs.len()),
-    );
-    let found = resonance::run(&robot, model, &freqs, &|| pb.inc(1))?;
-    pb.finish_and_clear();
-    let prov = robot.provenance(model);
-    let mut set = FileSet::begin(&a.out)?;
-    let csv = found.csv(&prov.comment_lines());
-    set.write_bytes("resonance.csv", csv.as_bytes())?;
-    let caption = format!(
-        "{} Hz to {} Hz in steps of {} Hz, each point from rest; {}",
-        a.from,
-        a.to,
-        a.step,
-        prov.summary()
-    );
-    spinwing::plot::resonance_figure(&found, &caption).write_into(&mut set, "resonance")?;
-    let written = set.commit()?;
-    print!("{}", found.summary());
-    for p in &written {
-        println!("wrote {}", p.display());
-    }
+    let band = Band {
+        from_hz: a.from,
+        to_hz: a.to,
+        step_hz: a.step,
+    };
+    let s = search(
+        super::args::runner(),
+        &robot,
+        a.run.model(),
+        band,
+        Some(&a.out),
+    )?;
+    print!("{}{}", s.found.summary(), wrote(&s.written));
     Ok(())
 }

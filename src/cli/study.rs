@@ -4,7 +4,7 @@
 //! calibrate, scale, ratchet), each a short function sharing the argument checks above them.
 
 use super::args::{progress_bar, RobotArgs, RunArgs, RunLength};
-use super::simulate::metrics_table;
+use spinwing::commands::metrics_table;
 use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet};
 use spinwing::study::calibrate::{calibrate, FitParam, Target};
 use spinwing::study::select::{select, Condition, Goal};

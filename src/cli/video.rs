@@ -1,9 +1,8 @@
 //! `spinwing video`: a simulation as an image sequence or video — slow motion or stroboscopic,
 //! any camera, optionally the split-screen ratchet debug view — streamed to the encoder.
 
-use super::args::{progress_bar, CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs, RunLength};
+use super::args::{CameraArg, FormatArg, ImageArgs, ModelArg, RobotArgs};
 use super::render::check_size;
-use spinwing::output::ensure_parent;
 use spinwing::video::{VideoJob, Written};
 use std::path::PathBuf;
 
@@ -111,42 +110,12 @@ pub fn render_video(a: &VideoArgs) -> anyhow::Result<Written> {
     check_size(a.image.width, a.image.height)?;
     let a = &centred(a)?;
     let job = a.job()?;
-    let probe = a.robot.load(None, &[])?;
-    let times = job.frame_times(&probe)?;
-    ensure_parent(&a.out)?;
-    let from = spinwing::params::run_flags("--to", job.to_s, "--exposure-us", a.image.exposure_us);
-    let robot = a
-        .robot
-        .load(Some(RunLength::new(job.duration_s(), from)), &[])?;
-    robot.check(job.model)?;
-    if let Some(t) = &job.record {
-        t.check(0)?;
-    }
-    if let Some(note) = times
-        .first()
-        .and_then(|t| robot.contact_window_note(job.model, t / 1000.0))
-    {
-        eprintln!("{note}");
-    }
-    let sim_bar = progress_bar(1000, &format!("{}", job.model));
-    let mut frame_bar = None;
-    let written = job.render(
+    let robot = a.robot.load(None, &[])?;
+    Ok(spinwing::commands::video::video(
+        super::args::runner(),
         &robot,
-        &times,
-        &mut |f| sim_bar.set_position((f * 1000.0) as u64),
-        &mut |done, total| {
-            sim_bar.finish_and_clear();
-            frame_bar
-                .get_or_insert_with(|| progress_bar(total as u64, "render"))
-                .set_position(done as u64);
-            true
-        },
-    )?;
-    sim_bar.finish_and_clear();
-    if let Some(pb) = frame_bar {
-        pb.finish_and_clear();
-    }
-    Ok(written)
+        &job,
+    )?)
 }
 
 /// The peak resident memory of this process so far, MiB (Linux; `None` elsewhere).

@@ -69,6 +69,12 @@ pub struct ArgNames {
     pub debug: &'static str,
     /// The export's seamless loop.
     pub looped: &'static str,
+    /// The moment a still or a snapshot set shows.
+    pub at: &'static str,
+    /// The frames of the snapshots' coil-cycle strip.
+    pub frames: &'static str,
+    /// A run's simulated time.
+    pub duration: &'static str,
 }
 
 /// The command line's names.
@@ -81,6 +87,9 @@ pub const CLI_ARGS: ArgNames = ArgNames {
     exposure_us: "--exposure-us",
     debug: "--debug",
     looped: "--loop",
+    at: "--at",
+    frames: "--frames",
+    duration: "--duration",
 };
 
 /// Python's names (the keyword arguments of `spinwing.video` and `spinwing.export`).
@@ -93,6 +102,9 @@ pub const PYTHON_ARGS: ArgNames = ArgNames {
     exposure_us: "exposure_us",
     debug: "debug",
     looped: "loop",
+    at: "at",
+    frames: "frames",
+    duration: "duration",
 };
 
 /// Formats a value for a message: short, with an exponent when very large or small (never a
