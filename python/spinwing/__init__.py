@@ -188,6 +188,7 @@ def calibrate(
     model: Model = "reduced",
     grid: int = 21,
     tolerance: float = 1e-3,
+    out: Optional[Union[str, "_os.PathLike[str]"]] = None,
 ) -> Dict[str, Any]:
     """Fits robot-file keys so the model's metrics reach measured values, as
     ``spinwing calibrate --fit KEY=LO:HI --target METRIC=VALUE`` does.
@@ -196,8 +197,10 @@ def calibrate(
     maps metrics of ``metrics.json`` to their measured values. Returns a dict: ``robot`` (the
     fitted ``Robot``), ``params`` (key → ``(value, standard error or None)``), ``targets``
     (metric → ``(target, achieved)``), ``cost``, ``evaluations`` (model runs) and ``metrics``
-    (the fitted robot's ``metrics.json``). ``ValueError`` when a target is not reached within
-    ``tolerance`` (relative): the CLI then writes nothing.
+    (the fitted robot's ``metrics.json``) and ``text`` (the fitted robot file: the source's text
+    with the fitted lines changed in place, marked FITTED). ``out`` writes that file, as
+    ``--out`` does (byte for byte the CLI's). ``ValueError`` when a target is not reached
+    within ``tolerance`` (relative): nothing is written.
     """
     bounds = []
     for key, b in fit.items():
@@ -212,4 +215,4 @@ def calibrate(
             targets.append((metric, float(value)))
         except (TypeError, ValueError):
             raise ValueError(f"target {metric}: expected a number, got {value!r}") from None
-    return _calibrate_fit(robot, bounds, targets, model, grid, tolerance)
+    return _calibrate_fit(robot, bounds, targets, model, grid, tolerance, out)

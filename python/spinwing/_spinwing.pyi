@@ -112,6 +112,7 @@ def calibrate_fit(
     model: Model = "reduced",
     grid: int = 21,
     tolerance: float = 1e-3,
+    out: Optional[StrPath] = None,
 ) -> Dict[str, Any]:
     """``spinwing.calibrate``'s native half (``spinwing calibrate``)."""
 
@@ -184,9 +185,12 @@ def demo(out: StrPath = "renders", duration: float = 2.0) -> Dict[str, Any]:
     folder's README.md, a Path) and ``files`` (dicts ``path``, ``what``, in the index's order) —
     the CLI's bytes. ``RuntimeError`` without a graphics adapter."""
 
-def scale(robot: Robot, mass_factor: float, voltage_exponent: float = 0.0) -> Dict[str, Any]:
+def scale(
+    robot: Robot, mass_factor: float, voltage_exponent: float = 0.0, out: Optional[StrPath] = None
+) -> Dict[str, Any]:
     """The robot scaled to ``mass_factor`` times its mass (``spinwing scale``): ``robot`` (a
-    :class:`Robot`), ``markdown`` (scale.md), ``original`` and ``scaled`` (their metrics)."""
+    :class:`Robot`), ``markdown`` (scale.md), ``original`` and ``scaled`` (their metrics);
+    ``out`` writes scale.md and scaled-robot.toml there."""
 
 def ratchet_study(
     robot: Robot, duration: Optional[float] = None, out: Optional[StrPath] = None

@@ -3,11 +3,13 @@
 
 use crate::errors::{self, Int};
 use crate::interrupt;
+use crate::report::{command_error, PyReport};
 use crate::robot::{model_of, PyRobot};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use spinwing::robot::Robot;
-use spinwing::study::calibrate::{calibrate as run_fit, CalibrateError, FitParam, Target};
+use spinwing::commands::calibrate::{calibrate as run_calibrate, CalibrateSpec};
+use spinwing::commands::Runner;
+use spinwing::study::calibrate::{CalibrateError, FitParam, Target};
 use std::sync::Arc;
 
 /// A calibration error as a Python exception: bad input `ValueError`, a model that failed
@@ -33,8 +35,9 @@ fn calibrate_error(e: &CalibrateError) -> PyErr {
 /// not reached within ``tolerance`` (relative), as the CLI then writes nothing.
 #[pyfunction]
 #[pyo3(signature = (robot, fit, target, model = "reduced", grid = Int(Some(21)),
-    tolerance = 1e-3),
-    text_signature = "(robot, fit, target, model='reduced', grid=21, tolerance=0.001)")]
+    tolerance = 1e-3, out = None),
+    text_signature = "(robot, fit, target, model='reduced', grid=21, tolerance=0.001, out=None)")]
+#[allow(clippy::too_many_arguments)]
 pub fn calibrate_fit<'py>(
     py: Python<'py>,
     robot: &PyRobot,
@@ -43,6 +46,7 @@ pub fn calibrate_fit<'py>(
     model: &str,
     grid: Int,
     tolerance: f64,
+    out: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     // A negative or enormous grid is refused in check_settings' words, naming the value given.
     let grid = match grid.within(0..=i64::MAX) {
@@ -69,30 +73,30 @@ pub fn calibrate_fit<'py>(
         .collect::<Result<_, _>>()
         .map_err(|e| calibrate_error(&e))?;
     let model = model_of(model)?;
+    let spec = CalibrateSpec {
+        params,
+        targets,
+        grid,
+        tolerance,
+        args: &spinwing::params::PYTHON_ARGS,
+    };
     let base = robot.robot.clone();
-    base.check(model).map_err(|e| errors::sim(&e))?;
+    let source = robot.file_text()?;
     let result = interrupt::run(py, move |stop| {
-        run_fit(
+        let report = PyReport::new(stop);
+        run_calibrate(
+            &Runner::new(&report),
             &base,
-            &params,
-            &targets,
-            &|r: &Robot| r.simulate(model, &mut |_| stop.check()),
-            grid,
-            &|| {},
+            &source,
+            model,
+            &spec,
+            out.as_deref(),
         )
     })?
-    .map_err(|e| calibrate_error(&e))?;
-    let fmt = spinwing::params::fmt_value;
-    let missed = result.missed(tolerance);
-    if !missed.is_empty() {
-        return Err(errors::bad(format!(
-            "calibrate did not reach its targets within tolerance {} ({}); widen the fit bounds, \
-             fit another key, or check that the target is reachable",
-            fmt(tolerance),
-            missed.join(", ")
-        )));
-    }
-    let out = PyDict::new(py);
+    .map_err(|e| command_error(&e))?;
+    let text = result.text;
+    let result = result.fit;
+    let d = PyDict::new(py);
     let params = PyDict::new(py);
     for (k, v, e) in &result.params {
         params.set_item(k, (*v, *e))?;
@@ -103,11 +107,11 @@ pub fn calibrate_fit<'py>(
     }
     let metrics = serde_json::to_string(&result.metrics)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    out.set_item("params", params)?;
-    out.set_item("targets", targets)?;
-    out.set_item("cost", result.cost)?;
-    out.set_item("evaluations", result.evaluations)?;
-    out.set_item(
+    d.set_item("params", params)?;
+    d.set_item("targets", targets)?;
+    d.set_item("cost", result.cost)?;
+    d.set_item("evaluations", result.evaluations)?;
+    d.set_item(
         "metrics",
         py.import("json")?.call_method1("loads", (metrics,))?,
     )?;
@@ -117,6 +121,7 @@ pub fn calibrate_fit<'py>(
         robot: Arc::new(result.robot),
         text: robot.text.clone(),
     };
-    out.set_item("robot", Py::new(py, fitted)?)?;
-    Ok(out)
+    d.set_item("robot", Py::new(py, fitted)?)?;
+    d.set_item("text", text)?;
+    Ok(d)
 }

@@ -200,14 +200,16 @@ pub fn keys<'py>(
 /// ``voltage_exponent``; ``src/study/scale.rs`` has every law), both run with the reduced model:
 /// returns a dict with ``robot`` (the scaled :class:`Robot`, to simulate, render or sweep like
 /// any other), ``markdown`` (scale.md's text: both side by side and the paper's §IV claim),
-/// ``original`` and ``scaled`` (their metrics.json as dicts).
+/// ``original`` and ``scaled`` (their metrics.json as dicts). ``out`` (a folder) also writes
+/// the CLI's scale.md and scaled-robot.toml, byte for byte.
 #[pyfunction]
-#[pyo3(signature = (robot, mass_factor, voltage_exponent = 0.0))]
+#[pyo3(signature = (robot, mass_factor, voltage_exponent = 0.0, out = None))]
 pub fn scale<'py>(
     py: Python<'py>,
     robot: &PyRobot,
     mass_factor: f64,
     voltage_exponent: f64,
+    out: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scaled = spinwing::study::scale::scale_robot(&robot.robot, mass_factor, voltage_exponent)
         .map_err(|e| {
@@ -220,11 +222,18 @@ pub fn scale<'py>(
             &e,
         )
     })?;
-    let (base, s2) = (robot.robot.clone(), scaled.clone());
-    let (mb, ms, md) = interrupt::run_here(py, move |_| {
-        spinwing::study::scale::compare(&base, &s2, mass_factor, voltage_exponent)
+    let base = robot.robot.clone();
+    let s = interrupt::run_here(py, move |_| {
+        spinwing::commands::studies::scale(
+            &base,
+            scaled,
+            mass_factor,
+            voltage_exponent,
+            out.as_deref(),
+        )
     })?
-    .map_err(|e| errors::sim(&e))?;
+    .map_err(|e| crate::report::command_error(&e))?;
+    let (scaled, mb, ms, md) = (s.robot, s.original, s.scaled, s.markdown);
     let text = scaled
         .to_toml()
         .map_err(|e| errors::robot("writing the scaled robot", &e))?;

@@ -1,14 +1,16 @@
 //! `spinwing.ratchet_study` and `spinwing.lockin`: the contact ratchet's studies, as
 //! `spinwing ratchet` and `spinwing lockin` run and write them.
 
+use crate::report::{command_error, PyReport};
 use crate::robot::PyRobot;
 use crate::{errors, interrupt};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use spinwing::robot::Robot;
-use spinwing::study::{lockin, ratchet};
-use spinwing::trace::{Metrics, ModelKind};
-use std::path::{Path, PathBuf};
+use spinwing::commands::studies::{lockin_study as lockin_run, ratchet_study as ratchet_run};
+use spinwing::commands::Runner;
+use spinwing::study::lockin;
+use spinwing::trace::Metrics;
+use std::path::PathBuf;
 
 /// A run's metrics as a dict (metrics.json's), or `None` with its error.
 fn metrics_or_none<'py>(
@@ -28,40 +30,6 @@ fn metrics_or_none<'py>(
     }
 }
 
-/// Writes a study's report, CSV and figure into `dir` as one set (all or none).
-fn write_study(
-    py: Python<'_>,
-    dir: PathBuf,
-    stem: &str,
-    md: String,
-    csv: String,
-    fig: spinwing::plot::Figure,
-) -> PyResult<()> {
-    let stem = stem.to_string();
-    let written = py.allow_threads(move || -> Result<(), spinwing::plot::PlotError> {
-        let mut set = spinwing::output::FileSet::begin(&dir)?;
-        set.write_bytes(&format!("{stem}.md"), md.as_bytes())?;
-        set.write_bytes(&format!("{stem}.csv"), csv.as_bytes())?;
-        fig.write_into(&mut set, &stem)?;
-        set.commit().map(drop).map_err(Into::into)
-    });
-    written.map_err(|e| pyo3::exceptions::PyOSError::new_err(errors::error_text(&e)))
-}
-
-/// The base robot for a rigid study, checked, and `out` checked before any work.
-fn base_for(
-    robot: &PyRobot,
-    duration: Option<f64>,
-    out: Option<&Path>,
-) -> PyResult<std::sync::Arc<Robot>> {
-    let base = robot.with_duration(duration)?;
-    base.check(ModelKind::Rigid).map_err(|e| errors::sim(&e))?;
-    if let Some(dir) = out {
-        spinwing::output::check_dir(dir).map_err(|e| errors::output(&e))?;
-    }
-    Ok(base)
-}
-
 /// The contact ratchet's studies (§II-E), as ``spinwing ratchet``: the ideal clutch, the
 /// paper's ratchet, staggered tooth counts and the reference's 2 mm / 6-beam design, each run
 /// from rest with the rigid model for ``duration`` s (default: the robot file's; the contact
@@ -77,17 +45,13 @@ pub fn ratchet_study<'py>(
     duration: Option<f64>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let base = base_for(robot, duration, out.as_deref())?;
-    let b = base.clone();
-    let outcomes = interrupt::run_here(py, move |_| ratchet::run(&b, &ratchet::cases(), &|| {}))?
-        .map_err(|e| errors::sim(&e))?;
-    let prov = base.provenance(ModelKind::Rigid);
-    let md = ratchet::markdown(&outcomes, &prov.summary());
-    if let Some(dir) = out {
-        let csv = ratchet::csv_text(&outcomes, &prov.comment_lines());
-        let fig = spinwing::plot::ratchet::figure(&outcomes, &prov.summary());
-        write_study(py, dir, "ratchet", md.clone(), csv, fig)?;
-    }
+    let base = robot.with_duration(duration)?;
+    let study = interrupt::run(py, move |stop| {
+        let report = PyReport::new(stop);
+        ratchet_run(&Runner::new(&report), &base, out.as_deref())
+    })?
+    .map_err(|e| command_error(&e))?;
+    let (outcomes, md) = (study.outcomes, study.markdown);
     let cases = PyList::empty(py);
     for o in &outcomes {
         let d = PyDict::new(py);
@@ -132,18 +96,13 @@ pub fn lockin_study<'py>(
             "teeth: expected one or more tooth counts ≥ 1, e.g. [20, 45]",
         ));
     }
-    let base = base_for(robot, duration, out.as_deref())?;
-    let points = lockin::points(&volts, &teeth, base.file.ratchet.ring_teeth);
-    let b = base.clone();
-    let outcomes = interrupt::run_here(py, move |_| lockin::run(&b, &points, &|| {}))?
-        .map_err(|e| errors::sim(&e))?;
-    let prov = base.provenance(ModelKind::Rigid).summary();
-    let md = lockin::markdown(&outcomes, &prov);
-    if let Some(dir) = out {
-        let csv = lockin::csv_text(&outcomes, &prov);
-        let fig = spinwing::plot::lockin::figure(&outcomes, &prov);
-        write_study(py, dir, "lockin", md.clone(), csv, fig)?;
-    }
+    let base = robot.with_duration(duration)?;
+    let study = interrupt::run(py, move |stop| {
+        let report = PyReport::new(stop);
+        lockin_run(&Runner::new(&report), &base, &volts, &teeth, out.as_deref())
+    })?
+    .map_err(|e| command_error(&e))?;
+    let (outcomes, md) = (study.outcomes, study.markdown);
     let list = PyList::empty(py);
     for o in &outcomes {
         let d = PyDict::new(py);

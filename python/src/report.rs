@@ -44,6 +44,10 @@ impl Report for PyReport<'_> {
         self.stop.check();
     }
 
+    fn poll(&self) {
+        self.stop.check();
+    }
+
     fn note(&self, line: &str) {
         // The demo's "[demo] …" stage lines are for a terminal; the run's notes are kept.
         if !line.starts_with("[demo]") {

@@ -1,11 +1,13 @@
 //! `spinwing.sweep`'s native half: the CLI's sweep (`spinwing sweep --vary …`) over the grid of
 //! the given values, in parallel, returning its table (the Python half makes numpy arrays).
 
+use crate::report::{command_error, PyReport};
 use crate::robot::{model_of, PyRobot};
 use crate::{errors, interrupt};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
-use spinwing::robot::Robot;
+use spinwing::commands::sweep::{sweep, SweepSpec};
+use spinwing::commands::Runner;
 use spinwing::study::sweep::{self, Shard, Vary};
 use std::path::PathBuf;
 
@@ -81,7 +83,7 @@ pub fn sweep_table(
     shard: Option<String>,
     contact_check: Option<usize>,
 ) -> PyResult<SweepTable> {
-    use spinwing::study::select::{select, Condition, Goal};
+    use spinwing::study::select::{Condition, Goal};
     let varies: Vec<Vary> = vary
         .iter()
         .map(|(k, v)| vary_of(k, v))
@@ -106,70 +108,44 @@ pub fn sweep_table(
         .transpose()
         .map_err(|e| errors::sweep(&e))?
         .unwrap_or_else(Shard::all);
-    if contact_check == Some(0) || contact_check.is_some_and(|n| n > 20) {
-        return Err(errors::bad(
-            "contact_check: 1 to 20 points (each runs the contact ratchet: tens of seconds)",
-        ));
-    }
-    if contact_check.is_some() && shard.count != 1 {
-        return Err(errors::bad(
-            "contact_check needs the whole grid: leave out shard",
-        ));
-    }
-    sweep::check_grid(&varies).map_err(|e| errors::sweep(&e))?;
+    let spec = SweepSpec {
+        varies,
+        shard,
+        conditions,
+        goal,
+        contact_check,
+        args: &spinwing::params::PYTHON_ARGS,
+    };
+    spec.check().map_err(|e| command_error(&e))?;
     let model = model_of(model)?;
     let base = robot.with_duration(duration)?;
     base.check(model).map_err(|e| errors::sim(&e))?;
     if let Some(p) = &csv {
         spinwing::output::check_file(p).map_err(|e| errors::output(&e))?;
     }
-    let b = base.clone();
-    let v = varies.clone();
-    let rows = interrupt::run(py, move |stop| {
-        sweep::run(
-            &b,
-            &v,
-            shard,
-            &|r: &Robot| r.simulate(model, &mut |_| stop.check()),
-            &|| {},
-        )
+    let s = spec.clone();
+    let swept = interrupt::run(py, move |stop| {
+        let report = PyReport::new(stop);
+        sweep(&Runner::new(&report), &base, model, &s, None)
     })?
-    .map_err(|e| errors::sweep(&e))?;
-    if !rows.is_empty() && rows.iter().all(|r| r.status != "ok") {
-        return Err(errors::bad(format!(
-            "every point of the sweep failed (the first: {}); nothing written",
-            rows[0].status
-        )));
-    }
+    .map_err(|e| command_error(&e))?;
     // `spinwing.sweep` (python/spinwing/__init__.py) wraps this: the warning is its caller's.
-    errors::warn_all_at(py, &spinwing::study::select::point_warnings(&rows), 2)?;
-    let comment = sweep::csv_header_comment(&base.provenance(model), &varies, shard);
-    let mut text = Vec::new();
-    sweep::write_csv(&comment, &varies, &rows, &mut text)
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    errors::warn_all_at(py, &swept.warnings, 2)?;
     if let Some(p) = &csv {
         spinwing::output::ensure_parent(p).map_err(|e| errors::output(&e))?;
-        spinwing::output::write_bytes(p, &text).map_err(|e| errors::output(&e))?;
+        spinwing::output::write_bytes(p, swept.csv.as_bytes()).map_err(|e| errors::output(&e))?;
     }
-    let sel = select(&rows, &conditions, goal.as_ref());
-    let checked = match contact_check {
-        Some(n) => {
-            let picked = spinwing::study::contact_check::pick(&rows, &sel, goal.as_ref(), n);
-            let (b, r) = (base.clone(), rows.clone());
-            let checked = interrupt::run(py, move |stop| {
-                spinwing::study::contact_check::run(&b, model, &r, &picked, &mut || stop.check())
-            })?
-            .map_err(|e| errors::sim(&e))?;
-            Some(table_of(&spinwing::study::contact_check::csv(
-                &comment, &checked,
-            )))
-        }
-        None => None,
-    };
     // The table as the CSV has it, parsed back with the CSV's own reader (so quoting is undone
     // exactly as `sweep-merge` undoes it).
-    let (header, table) = table_of(&String::from_utf8_lossy(&text));
-    Ok((header, table, sel.passes, sel.best, checked))
+    let (header, table) = table_of(&swept.csv);
+    let checked = swept.checked_csv.as_deref().map(table_of);
+    Ok((
+        header,
+        table,
+        swept.selection.passes,
+        swept.selection.best,
+        checked,
+    ))
 }
 
 /// A CSV's header and rows (its `#` lines left out), each cell as its text.

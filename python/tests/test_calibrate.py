@@ -16,7 +16,10 @@ def test_calibrate_equals_cli(cli, tmp_path):
 
     robot = spinwing.Robot(set={"simulation.duration_s": 1})
     result = spinwing.calibrate(robot, fit={"k_coil": (900, 1000)},
-                                target={"f_wing_rev_s": 47.0}, grid=5)
+                                target={"f_wing_rev_s": 47.0}, grid=5, out=tmp_path / "py.toml")
+    # The fitted robot file: the CLI's bytes, and the text returned.
+    assert (tmp_path / "py.toml").read_bytes() == (tmp_path / "fit.toml").read_bytes()
+    assert result["text"] == (tmp_path / "py.toml").read_text()
     value, stderr = result["params"]["titanium_spring.stiffness"]
     assert value == cli_value and stderr is None  # one target, one key: no uncertainty
     assert result["targets"]["f_wing_rev_s"][0] == 47.0
@@ -27,11 +30,12 @@ def test_calibrate_equals_cli(cli, tmp_path):
     assert fitted.simulate().metrics() == result["metrics"]
 
 
-def test_calibrate_refuses_what_it_cannot_reach():
+def test_calibrate_refuses_what_it_cannot_reach(tmp_path):
     robot = spinwing.Robot(set={"simulation.duration_s": 0.5})
     with pytest.raises(ValueError, match="did not reach its targets within tolerance"):
         spinwing.calibrate(robot, fit={"drive.voltage_v": (2.7, 2.8)},
-                           target={"f_wing_rev_s": 80.0}, grid=3)
+                           target={"f_wing_rev_s": 80.0}, grid=3, out=tmp_path / "no.toml")
+    assert not (tmp_path / "no.toml").exists()
     with pytest.raises(ValueError, match="no metric `f_wing`"):
         spinwing.calibrate(robot, fit={"drive.voltage_v": (2.7, 2.8)}, target={"f_wing": 47})
     with pytest.raises(ValueError, match="lo < hi"):

@@ -80,10 +80,12 @@ def test_scale_is_the_cli_s_and_its_robot_runs(cli, tmp_path):
     """spinwing.scale as `spinwing scale`: scale.md's text, and a scaled Robot that simulates,
     takes overrides and reads its keys like any other."""
     robot = spinwing.Robot("calibrated", set={"simulation.duration_s": 0.5})
-    found = spinwing.scale(robot, 2.0)
+    found = spinwing.scale(robot, 2.0, out=tmp_path / "py")
     out = tmp_path / "cli"
     cli("scale", "--set", "simulation.duration_s=0.5", "--mass-factor", 2, "--out", out)
     assert found["markdown"] == (out / "scale.md").read_text()
+    for name in ("scale.md", "scaled-robot.toml"):
+        assert (tmp_path / "py" / name).read_bytes() == (out / name).read_bytes(), name
     scaled = found["robot"]
     assert abs(scaled["structure.total_mass_mg"] - 2 * robot["structure.total_mass_mg"]) < 1e-9
     assert found["scaled"]["f_wing_rev_s"] == scaled.simulate().metrics()["f_wing_rev_s"]

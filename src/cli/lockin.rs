@@ -2,8 +2,7 @@
 //! the toothed joint limit and the contact ratchet ([`spinwing::study::lockin`]) → lockin.md,
 //! lockin.csv and a figure.
 
-use super::args::{progress_bar, BadInput, ModelArg, RobotArgs, RunArgs};
-use spinwing::output::{check_dir, FileSet};
+use super::args::{BadInput, ModelArg, RobotArgs, RunArgs};
 use spinwing::study::lockin;
 use std::path::PathBuf;
 
@@ -59,22 +58,14 @@ pub fn run(a: &LockinArgs) -> anyhow::Result<()> {
         duration: a.duration,
     }
     .load(&[])?;
-    check_dir(&a.out)?;
-    let points = lockin::points(&volts, &a.teeth, base.file.ratchet.ring_teeth);
-    let pb = progress_bar(points.len() as u64, "lock-in points");
-    let outcomes = lockin::run(&base, &points, &|| pb.inc(1))?;
-    pb.finish_and_clear();
-    let provenance = base.provenance(spinwing::trace::ModelKind::Rigid).summary();
-    let md = lockin::markdown(&outcomes, &provenance);
-    let mut set = FileSet::begin(&a.out)?;
-    set.write_bytes("lockin.md", md.as_bytes())?;
-    set.write_bytes(
-        "lockin.csv",
-        lockin::csv_text(&outcomes, &provenance).as_bytes(),
+    let study = spinwing::commands::studies::lockin_study(
+        super::args::runner(),
+        &base,
+        &volts,
+        &a.teeth,
+        Some(&a.out),
     )?;
-    spinwing::plot::lockin::figure(&outcomes, &provenance).write_into(&mut set, "lockin")?;
-    set.commit()?;
-    print!("{md}");
+    print!("{}", study.markdown);
     println!("wrote {}", a.out.join("lockin.md").display());
     Ok(())
 }

@@ -3,15 +3,16 @@
 //! Long file: the study commands' flags and their mapping onto the library (sweep, sweep-merge,
 //! calibrate, scale, ratchet), each a short function sharing the argument checks above them.
 
-use super::args::{progress_bar, RobotArgs, RunArgs, RunLength};
+use super::args::{RobotArgs, RunArgs, RunLength};
+use spinwing::commands::calibrate::{calibrate, CalibrateSpec};
 use spinwing::commands::metrics_table;
-use spinwing::output::{check_dir, check_file, ensure_parent, write_bytes, FileSet};
-use spinwing::study::calibrate::{calibrate, FitParam, Target};
-use spinwing::study::select::{select, Condition, Goal};
+use spinwing::commands::sweep::{sweep, SweepSpec};
+use spinwing::commands::wrote;
+use spinwing::output::{check_file, ensure_parent, write_bytes};
+use spinwing::study::calibrate::{FitParam, Target};
+use spinwing::study::select::{Condition, Goal};
 use spinwing::study::sweep::{self, Shard, Vary};
-use std::fmt::Write as _;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Arguments of `sweep`.
 #[derive(Debug, clap::Args)]
@@ -45,169 +46,41 @@ pub struct SweepArgs {
 
 /// Runs `sweep`.
 pub fn run_sweep(a: &SweepArgs) -> anyhow::Result<Vec<PathBuf>> {
-    let varies: Vec<Vary> = a
-        .vary
-        .iter()
-        .map(|v| Vary::parse(v))
-        .collect::<Result<_, _>>()?;
-    let shard = a
-        .shard
-        .as_deref()
-        .map(Shard::parse)
-        .transpose()?
-        .unwrap_or_else(Shard::all);
-    let conditions: Vec<Condition> = a
-        .conditions
-        .iter()
-        .map(|c| Condition::parse(c))
-        .collect::<Result<_, _>>()?;
-    let goal = a.best.as_deref().map(Goal::parse).transpose()?;
-    if a.contact_check == Some(0) || a.contact_check.is_some_and(|n| n > 20) {
-        anyhow::bail!(super::BadInput(
-            "--contact-check: 1 to 20 points (each runs the contact ratchet: tens of seconds)"
-                .into()
-        ));
-    }
-    if a.contact_check.is_some() && shard.count != 1 {
-        anyhow::bail!(super::BadInput(
-            "--contact-check needs the whole grid: drop --shard, or check the merged sweep's \
-             points with `simulate --model rigid --set ratchet.kind=contact`"
-                .into()
-        ));
-    }
-    sweep::check_grid(&varies)?;
+    let spec = SweepSpec {
+        varies: a
+            .vary
+            .iter()
+            .map(|v| Vary::parse(v))
+            .collect::<Result<_, _>>()?,
+        shard: a
+            .shard
+            .as_deref()
+            .map(Shard::parse)
+            .transpose()?
+            .unwrap_or_else(Shard::all),
+        conditions: a
+            .conditions
+            .iter()
+            .map(|c| Condition::parse(c))
+            .collect::<Result<_, _>>()?,
+        goal: a.best.as_deref().map(Goal::parse).transpose()?,
+        contact_check: a.contact_check,
+        args: &spinwing::params::CLI_ARGS,
+    };
+    // The specification before the robot file, so that its errors name their flags first.
+    spec.check()?;
     let base = a.run.load(&[])?;
     let model = a.run.model();
-    base.check(model)?;
-    check_dir(&a.out)?;
-    let n_points = sweep::grid(&varies)
-        .iter()
-        .filter(|p| p.index % shard.count == shard.index)
-        .count();
-    let pb = progress_bar(n_points as u64, "sweep");
-    let done = AtomicU64::new(0);
-    let started = std::time::Instant::now();
-    let rows = sweep::run(
-        &base,
-        &varies,
-        shard,
-        &|r| r.simulate(model, &mut |_| {}),
-        &|| {
-            pb.set_position(done.fetch_add(1, Ordering::Relaxed) + 1);
-        },
-    )?;
-    pb.finish_and_clear();
-    let swept_s = started.elapsed().as_secs_f64();
-    let name = if shard.count == 1 {
-        "sweep.csv".to_string()
-    } else {
-        format!("sweep-shard-{}-of-{}.csv", shard.index, shard.count)
-    };
-    let comment = sweep::csv_header_comment(&base.provenance(model), &varies, shard);
-    let mut set = FileSet::begin(&a.out)?;
-    let csv = set.write(&name, |w| sweep::write_csv(&comment, &varies, &rows, w))?;
-    let mut written = vec![csv];
-    let sel = select(&rows, &conditions, goal.as_ref());
-    if shard.count == 1 {
-        let caption = format!(
-            "{}; {}",
-            base.provenance(model).summary(),
-            varies
-                .iter()
-                .map(|v| format!("--vary {}={}", v.key, v.values.join(",")))
-                .collect::<Vec<_>>()
-                .join(" ")
-        );
-        written.extend(spinwing::plot::sweep::write_plots(
-            &mut set, &caption, &varies, &rows, &sel,
-        )?);
-    }
-    if rows.iter().all(|r| r.status != "ok") && !rows.is_empty() {
-        // Each point fails on its own parameters: an input error (exit 2).
-        anyhow::bail!(super::BadInput(format!(
-            "every point of the sweep failed (the first: {}); nothing written",
-            rows[0].status
-        )));
-    }
-    let checked = match a.contact_check {
-        Some(n) => {
-            let picked = spinwing::study::contact_check::pick(&rows, &sel, goal.as_ref(), n);
-            let pb = progress_bar(picked.len() as u64, "contact check");
-            let checked =
-                spinwing::study::contact_check::run(&base, model, &rows, &picked, &mut || {
-                    pb.inc(1)
-                })?;
-            pb.finish_and_clear();
-            let text = spinwing::study::contact_check::csv(&comment, &checked);
-            written.push(set.write_bytes("contact-check.csv", text.as_bytes())?);
-            Some(checked)
-        }
-        None => None,
-    };
-    set.commit()?;
-    for w in spinwing::study::select::point_warnings(&rows) {
+    let swept = sweep(super::args::runner(), &base, model, &spec, Some(&a.out))?;
+    for w in &swept.warnings {
         eprintln!("WARNING {w}");
     }
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
-    println!(
-        "{} point{} ({} failed) with the {model} model in {:.2} s on {} threads",
-        rows.len(),
-        if rows.len() == 1 { "" } else { "s" },
-        failed,
-        swept_s,
-        rayon::current_num_threads()
+    print!(
+        "{}{}",
+        swept.summary(model, &spec, &a.conditions),
+        wrote(&swept.written)
     );
-    if !conditions.is_empty() {
-        println!(
-            "{} of {} points meet {}",
-            sel.passes.iter().filter(|&&p| p).count(),
-            rows.len(),
-            a.conditions.join(" and ")
-        );
-    }
-    if let Some(g) = &goal {
-        match sel.best {
-            Some(i) => {
-                let r = &rows[i];
-                println!(
-                    "best ({} {}): point {} with {}",
-                    match g {
-                        Goal::Max(_) => "largest",
-                        Goal::Min(_) => "smallest",
-                    },
-                    g.metric(),
-                    r.point.index,
-                    r.point.overrides().join(" ")
-                );
-                for (k, v) in r.metrics.iter().filter(|(k, _)| {
-                    k == g.metric()
-                        || conditions.iter().any(|c| &c.metric == k)
-                        || [
-                            "f_wing_rev_s",
-                            "lift_mg",
-                            "p_net_mw",
-                            "lift_to_power_g_per_w",
-                            "warnings",
-                        ]
-                        .contains(&k.as_str())
-                }) {
-                    println!("  {k} = {v}");
-                }
-            }
-            None => println!("best: no point meets the constraints"),
-        }
-    }
-    if let Some(c) = &checked {
-        if c.is_empty() {
-            println!("contact check: no finished point meets the constraints");
-        } else {
-            print!("{}", spinwing::study::contact_check::table(c));
-        }
-    }
-    for p in &written {
-        println!("wrote {}", p.display());
-    }
-    Ok(written)
+    Ok(swept.written)
 }
 
 /// Arguments of `sweep-merge`.
@@ -278,127 +151,41 @@ pub struct CalibrateArgs {
 
 /// Runs `calibrate`.
 pub fn run_calibrate(a: &CalibrateArgs) -> anyhow::Result<()> {
-    let params: Vec<FitParam> = a
-        .fit
-        .iter()
-        .map(|f| FitParam::parse(f))
-        .collect::<Result<_, _>>()?;
-    let targets: Vec<Target> = a
-        .target
-        .iter()
-        .map(|t| Target::parse(t))
-        .collect::<Result<_, _>>()?;
+    let spec = CalibrateSpec {
+        params: a
+            .fit
+            .iter()
+            .map(|f| FitParam::parse(f))
+            .collect::<Result<_, _>>()?,
+        targets: a
+            .target
+            .iter()
+            .map(|t| Target::parse(t))
+            .collect::<Result<_, _>>()?,
+        grid: a.grid,
+        tolerance: a.tolerance,
+        args: &spinwing::params::CLI_ARGS,
+    };
     spinwing::study::calibrate::check_settings("--grid", a.grid, "--tolerance", a.tolerance)
         .map_err(super::BadInput)?;
     let base = a.run.load(&[])?;
-    let model = a.run.model();
-    base.check(model)?;
-    check_file(&a.out)?;
-    let pb = progress_bar(0, "calibrate");
-    pb.set_length((a.grid as u64).saturating_pow(params.len() as u32).min(400) + 40);
-    let fit = calibrate(
-        &base,
-        &params,
-        &targets,
-        &|r| r.simulate(model, &mut |_| {}),
-        a.grid,
-        &|| pb.inc(1),
-    )?;
-    pb.finish_and_clear();
+    let (_, source) = spinwing::params::read_robot(&a.run.robot.robot)?;
     // The report is printed after the file is written (or refused), so a closed stdout
     // (`calibrate … | head -1`) cannot stop the file.
-    let mut report = String::new();
-    let fmt = spinwing::params::fmt_value;
-    let _ = writeln!(
-        report,
-        "fit after {} model runs (cost ½Σr² = {:.3e}, relative residuals):",
-        fit.evaluations, fit.cost
-    );
-    let was = |k: &str| spinwing::study::metric_value_of_key(&base, k).unwrap_or_default();
-    for (k, v, e) in &fit.params {
-        let _ = match e {
-            Some(e) => writeln!(report, "  {k} = {} ± {e:.3} (was {})", fmt(*v), was(k)),
-            None => writeln!(
-                report,
-                "  {k} = {} (was {}; uncertainty undetermined: as many targets as parameters)",
-                fmt(*v),
-                was(k)
-            ),
-        };
+    let runner = super::args::runner();
+    match calibrate(runner, &base, &source, a.run.model(), &spec, Some(&a.out)) {
+        Ok(c) => {
+            print!("{}", c.report);
+            println!("wrote {}", a.out.display());
+            Ok(())
+        }
+        Err(e) => {
+            if let spinwing::commands::CommandError::NotReached { report, .. } = &e {
+                print!("{report}");
+            }
+            Err(e.into())
+        }
     }
-    let _ = writeln!(report, "targets:");
-    for (m, t, got) in &fit.residuals {
-        let off = spinwing::study::calibrate::relative_miss(*t, *got);
-        let _ = writeln!(
-            report,
-            "  {m}: target {}, model {got:.5} ({:+.3} %)",
-            fmt(*t),
-            100.0 * off
-        );
-    }
-    let missed = fit.missed(a.tolerance);
-    let _ = writeln!(report, "the fitted robot:");
-    report.push_str(&metrics_table(&fit.metrics));
-    if !missed.is_empty() {
-        print!("{report}");
-        anyhow::bail!(super::BadInput(format!(
-            "calibrate did not reach its targets within --tolerance {} ({}): nothing written to \
-             {}; widen the --fit bounds, fit another key, or check that the target is reachable",
-            a.tolerance,
-            missed.join(", "),
-            a.out.display()
-        )));
-    }
-    // The written file is the starting file's text with the fitted (and --set) lines changed in
-    // place: every other line, and every citation, as it was.
-    let (_, source) = spinwing::params::read_robot(&a.run.robot.robot)?;
-    let targets_text = fit
-        .residuals
-        .iter()
-        .map(|(m, t, _)| format!("{m} = {t}"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    let mut edits: Vec<spinwing::params::edit::Edit> = base
-        .overrides
-        .iter()
-        .filter_map(|o| o.split_once('='))
-        .map(|(k, v)| spinwing::params::edit::Edit {
-            key: spinwing::params::resolve_alias(k.trim()).to_string(),
-            value: was(spinwing::params::resolve_alias(k.trim())),
-            note: format!("SET (--set {}={}) when calibrating", k.trim(), v.trim()),
-        })
-        .collect();
-    for (k, v, _) in &fit.params {
-        edits.retain(|e| e.key != *k);
-        edits.push(spinwing::params::edit::Edit {
-            key: k.clone(),
-            value: fmt(*v),
-            note: format!(
-                "FITTED by spinwing calibrate to {targets_text} (was {})",
-                was(k)
-            ),
-        });
-    }
-    let body = spinwing::params::edit::edit_text(&source, &edits)?;
-    let text = format!(
-        "# Written by `spinwing calibrate` from `{}`: fitted {} to {targets_text} with the {} \
-         model.\n# {}\n# Lines marked FITTED (or SET) changed; every other line is the source's.\n{body}",
-        a.run.robot.robot,
-        fit.params
-            .iter()
-            .map(|(k, v, _)| format!("{k} = {}", fmt(*v)))
-            .collect::<Vec<_>>()
-            .join(", "),
-        model,
-        fit.metrics.provenance.summary(),
-    );
-    // What is written must load back as the fitted robot.
-    spinwing::robot::Robot::from_toml(&a.out.display().to_string(), &text, &[])?;
-    ensure_parent(&a.out)?;
-    write_bytes(&a.out, text.as_bytes())?;
-    print!("{report}");
-    println!("wrote {}", a.out.display());
-    Ok(())
 }
 
 /// Arguments of `scale`.
@@ -440,15 +227,15 @@ pub fn run_scale(a: &ScaleArgs) -> anyhow::Result<()> {
                 ))
             }
         })?;
-    check_dir(&a.out)?;
-    let (_, ms, md) =
-        spinwing::study::scale::compare(&base, &scaled, a.mass_factor, a.voltage_exponent)?;
-    let mut set = FileSet::begin(&a.out)?;
-    set.write_bytes("scale.md", md.as_bytes())?;
-    set.write_bytes("scaled-robot.toml", scaled.to_toml()?.as_bytes())?;
-    set.commit()?;
-    print!("{md}");
-    println!("scaled robot:\n{}", metrics_table(&ms));
+    let s = spinwing::commands::studies::scale(
+        &base,
+        scaled,
+        a.mass_factor,
+        a.voltage_exponent,
+        Some(&a.out),
+    )?;
+    print!("{}", s.markdown);
+    println!("scaled robot:\n{}", metrics_table(&s.scaled));
     println!(
         "wrote {} and {}",
         a.out.join("scale.md").display(),
@@ -473,7 +260,6 @@ pub struct RatchetArgs {
 
 /// Runs `ratchet`.
 pub fn run_ratchet(a: &RatchetArgs) -> anyhow::Result<()> {
-    use spinwing::study::ratchet;
     if let Some(d) = a.duration {
         super::args::check_seconds(
             "--duration (simulation.duration_s)",
@@ -484,25 +270,9 @@ pub fn run_ratchet(a: &RatchetArgs) -> anyhow::Result<()> {
         )?;
     }
     let base = a.robot.load(a.duration.map(RunLength::duration), &[])?;
-    check_dir(&a.out)?;
-    let cases = ratchet::cases();
-    let pb = progress_bar(cases.len() as u64, "ratchet cases");
-    let outcomes = ratchet::run(&base, &cases, &|| pb.inc(1))?;
-    pb.finish_and_clear();
-    let provenance = base.provenance(spinwing::trace::ModelKind::Rigid).summary();
-    let md = ratchet::markdown(&outcomes, &provenance);
-    let mut set = FileSet::begin(&a.out)?;
-    set.write_bytes("ratchet.md", md.as_bytes())?;
-    let comment = base
-        .provenance(spinwing::trace::ModelKind::Rigid)
-        .comment_lines();
-    set.write_bytes(
-        "ratchet.csv",
-        ratchet::csv_text(&outcomes, &comment).as_bytes(),
-    )?;
-    spinwing::plot::ratchet::figure(&outcomes, &provenance).write_into(&mut set, "ratchet")?;
-    set.commit()?;
-    print!("{md}");
+    let study =
+        spinwing::commands::studies::ratchet_study(super::args::runner(), &base, Some(&a.out))?;
+    print!("{}", study.markdown);
     println!("wrote {}", a.out.join("ratchet.md").display());
     Ok(())
 }

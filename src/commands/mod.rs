@@ -10,12 +10,15 @@
 //! [`Quiet`]); the runs go through a [`Runner`], which keeps the last contact-ratchet run so
 //! that the demo's paper table, snapshots and records of the mechanism simulate it once.
 
+pub mod calibrate;
 pub mod compare;
 pub mod demo;
 pub mod drive;
 pub mod figures;
 pub mod run_files;
 pub mod snapshots;
+pub mod studies;
+pub mod sweep;
 pub mod video;
 
 pub use run_files::{metrics_table, write_run};
@@ -30,6 +33,9 @@ use std::sync::Mutex;
 pub trait Report: Sync {
     /// The stage `what` is `done` of `total` steps along (called often; cheap).
     fn progress(&self, _what: &str, _done: u64, _total: u64) {}
+    /// Work goes on (called often from inside a run, on any thread): a chance to stop it (Python's
+    /// Ctrl-C unwinds from here).
+    fn poll(&self) {}
     /// The stage `what` has ended (its bar can go).
     fn finished(&self, _what: &str) {}
     /// A line about the work as it happens (`[demo] plotting …`, a note about the run's window).
@@ -135,6 +141,9 @@ pub enum CommandError {
     /// A closed loop's stepping failed.
     #[error(transparent)]
     Step(#[from] crate::sim::StepError),
+    /// A sweep's specification or one of its points.
+    #[error(transparent)]
+    Sweep(#[from] crate::study::sweep::SweepError),
     /// Writing the outputs.
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
@@ -147,6 +156,18 @@ pub enum CommandError {
     /// Making a video.
     #[error(transparent)]
     Video(#[from] crate::video::VideoJobError),
+    /// A calibration missed a target by more than its tolerance: nothing written; the report
+    /// says what it reached.
+    #[error("{message}")]
+    NotReached {
+        /// What was missed, and what to change.
+        message: String,
+        /// The fit's report, as a reached fit prints it.
+        report: String,
+    },
+    /// A calibration's specification or its model runs.
+    #[error(transparent)]
+    Calibrate(#[from] crate::study::calibrate::CalibrateError),
     /// A file the command lists was not made (a bug, not the input).
     #[error("the command did not produce {}", .0.display())]
     Missing(std::path::PathBuf),
@@ -159,10 +180,13 @@ impl crate::InputError for CommandError {
             Self::Robot(e) => e.is_input_error(),
             Self::Sim(e) => e.is_input_error(),
             Self::Step(e) => e.is_input_error(),
+            Self::Sweep(e) => e.is_input_error(),
             Self::Output(e) => e.is_input_error(),
             Self::Plot(e) => e.is_input_error(),
             Self::Render(e) => e.is_input_error(),
             Self::Video(e) => e.is_input_error(),
+            Self::NotReached { .. } => true,
+            Self::Calibrate(e) => e.is_input_error(),
             Self::Missing(_) => false,
         }
     }

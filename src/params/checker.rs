@@ -75,6 +75,16 @@ pub struct ArgNames {
     pub frames: &'static str,
     /// A run's simulated time.
     pub duration: &'static str,
+    /// A sweep's slice of its grid.
+    pub shard: &'static str,
+    /// The sweep points re-run with the contact ratchet.
+    pub contact_check: &'static str,
+    /// A calibration's fitted keys and their bounds.
+    pub fit: &'static str,
+    /// A calibration's relative tolerance.
+    pub tolerance: &'static str,
+    /// A calibration's grid points per key.
+    pub grid: &'static str,
 }
 
 /// The command line's names.
@@ -90,6 +100,11 @@ pub const CLI_ARGS: ArgNames = ArgNames {
     at: "--at",
     frames: "--frames",
     duration: "--duration",
+    shard: "--shard",
+    contact_check: "--contact-check",
+    fit: "--fit",
+    tolerance: "--tolerance",
+    grid: "--grid",
 };
 
 /// Python's names (the keyword arguments of `spinwing.video` and `spinwing.export`).
@@ -105,6 +120,11 @@ pub const PYTHON_ARGS: ArgNames = ArgNames {
     at: "at",
     frames: "frames",
     duration: "duration",
+    shard: "shard",
+    contact_check: "contact_check",
+    fit: "fit",
+    tolerance: "tolerance",
+    grid: "grid",
 };
 
 /// Formats a value for a message: short, with an exponent when very large or small (never a
