@@ -1,10 +1,11 @@
 //! `spinwing.export`: the animated robot as binary glTF 2.0, as `spinwing export` writes it.
 
-use crate::errors;
-use crate::robot::{model_of, run_override, PyRobot};
-use crate::trace::PyTrace;
+use crate::report::{command_error, say, PyReport};
+use crate::robot::{model_of, PyRobot};
+use crate::{errors, interrupt};
 use pyo3::prelude::*;
-use spinwing::export::{check_keyframes, check_window, write_glb};
+use spinwing::commands::export::{export as run_export, ExportSpec};
+use spinwing::commands::Runner;
 use spinwing::params::PYTHON_ARGS;
 use std::path::PathBuf;
 
@@ -35,59 +36,26 @@ pub fn export(
     scale: f64,
     r#loop: bool,
 ) -> PyResult<PathBuf> {
-    let mut window = check_window(&PYTHON_ARGS, from_, to, slowmo).map_err(errors::bad)?;
-    window.scale = spinwing::export::check_scale("scale", scale).map_err(errors::bad)?;
-    if out.extension().and_then(|e| e.to_str()) != Some("glb") {
-        return Err(errors::bad(format!(
-            "out {}: expected a .glb file",
-            out.display()
-        )));
-    }
-    spinwing::output::check_file(&out).map_err(|e| errors::output(&e))?;
     let model = model_of(model)?;
-    let from = format!("to {}", spinwing::params::fmt_value(to));
-    let seconds = to + spinwing::export::window::RUN_PAST_END_S;
-    let run_robot = robot.with_extra(&[run_override(&from, seconds)?])?;
-    check_keyframes(
-        &PYTHON_ARGS,
-        from_,
-        to,
-        run_robot.file.simulation.output_rate_hz,
-    )
-    .map_err(errors::bad)?;
-    // The CLI prints this note on stderr; Python says it as a warning.
-    if let Some(note) = run_robot.contact_window_note(model, from_) {
-        errors::warn_note(py, note)?;
-    }
-    let period = if r#loop {
-        let p = spinwing::export::coil_period_ms(&PYTHON_ARGS, &run_robot.laws.actuator.drive);
-        Some(p.map_err(errors::bad)?)
-    } else {
-        None
+    let spec = ExportSpec {
+        from_s: from_,
+        to_s: to,
+        slowmo,
+        scale,
+        looped: r#loop,
+        args: &PYTHON_ARGS,
     };
-    let trace = PyTrace::run(py, run_robot.clone(), model)?;
-    errors::warn_all(py, &run_robot.run_warnings(&trace.trace))?;
-    if let Some(p) = period {
-        let c = spinwing::export::choose_loop(
-            &PYTHON_ARGS,
-            &run_robot.geometry,
-            &trace.trace,
-            p,
-            &mut window,
-        )
-        .map_err(errors::bad)?;
+    let base = robot.robot.clone();
+    let (result, said) = interrupt::run(py, move |stop| {
+        let report = PyReport::new(stop);
+        let result = run_export(&Runner::new(&report), &base, model, &spec, &out);
+        (result, report.said())
+    })?;
+    say(py, said)?;
+    let e = result.map_err(|e| command_error(&e))?;
+    // The CLI prints the loop's seams; Python says them as a note.
+    if let Some(c) = e.looped {
         errors::warn_note(py, c.summary())?;
     }
-    let bytes = write_glb(&run_robot.geometry, &trace.trace, &window).map_err(|e| {
-        use spinwing::InputError;
-        let text = errors::error_text(&e);
-        if e.is_input_error() {
-            errors::bad(text)
-        } else {
-            pyo3::exceptions::PyRuntimeError::new_err(text)
-        }
-    })?;
-    spinwing::output::ensure_parent(&out).map_err(|e| errors::output(&e))?;
-    spinwing::output::write_bytes(&out, &bytes).map_err(|e| errors::output(&e))?;
-    Ok(out)
+    Ok(e.path)
 }

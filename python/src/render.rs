@@ -2,11 +2,15 @@
 
 use crate::errors::{self, Int};
 use crate::interrupt;
-use crate::robot::{model_of, run_override, PyRobot};
+use crate::report::{command_error, say, PyReport};
+use crate::robot::{model_of, PyRobot};
 use crate::trace::PyTrace;
 use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use spinwing::render::{Backend, CameraPreset, Frame, Overlay, RenderOptions, Renderer};
+use spinwing::commands::render::{draw, render as still, StillSpec};
+use spinwing::commands::snapshots::locate_moment;
+use spinwing::commands::Runner;
+use spinwing::render::{Backend, CameraPreset, RenderOptions};
 use spinwing::trace::moment::Moment;
 use std::path::PathBuf;
 
@@ -111,116 +115,98 @@ pub fn render<'py>(
             "at: expected seconds (a float) or a moment's name (`catch:2`, `slip`, …)".to_string(),
         ));
     };
-    // A named moment: the whole run (the given trace, or the model run for the robot's own
-    // duration) and its Nth such instant at steady state, as `spinwing render --at NAME`.
-    let mut named = None;
-    let at = match moment {
-        Moment::Seconds(s) => s,
-        Moment::Named { .. } => {
-            let (run_robot, run) = match trace {
-                Some(t) => (t.robot.clone(), t.trace.clone()),
-                None => {
-                    let t = PyTrace::run(py, robot.robot.clone(), model_of(model)?)?;
-                    (t.robot.clone(), t.trace.clone())
-                }
-            };
-            let from = run_robot
-                .metrics(&run)
-                .map_err(|e| errors::sim(&e))?
-                .window_start_s
-                * 1000.0;
-            let t = spinwing::trace::moment::locate(&run, moment, from)
-                .map_err(|e| errors::bad(format!("at {e}")))?;
-            named = Some((run_robot, run));
-            t / 1000.0
+    let (width, height) = check_size(width, height)?;
+    let spec = StillSpec {
+        render: RenderOptions {
+            width,
+            height,
+            backend: backend_of(backend)?,
+        },
+        camera: camera_of(camera)?,
+        exposure_ms: spinwing::render::exposure_ms_from_us("exposure_us", exposure_us)
+            .map_err(errors::bad)?,
+        overlay,
+        args: &spinwing::params::PYTHON_ARGS,
+    };
+    let img = match trace {
+        // No trace: the model runs up to the instant, as `spinwing render` runs it.
+        None => {
+            let model = model_of(model)?;
+            let base = robot.robot.clone();
+            let (result, said) = interrupt::run(py, move |stop| {
+                let report = PyReport::new(stop);
+                let result = still(
+                    &Runner::new(&report),
+                    &base,
+                    model,
+                    moment,
+                    &spec,
+                    out.as_deref(),
+                );
+                (result, report.said())
+            })?;
+            say(py, said)?;
+            result.map_err(|e| command_error(&e))?.image
+        }
+        Some(t) => {
+            let at_ms = instant_in(t, moment, &spec, exposure_us)?;
+            if let Some(out) = &out {
+                check_png_path(out)?;
+            }
+            if matches!(moment, Moment::Named { .. }) {
+                errors::warn_all(py, &t.robot.run_warnings(&t.trace))?;
+            }
+            let (r, tr) = (t.robot.clone(), t.trace.clone());
+            let (img, _) = interrupt::run(py, move |_| draw(&r, &tr, at_ms, &spec))?
+                .map_err(|e| command_error(&e))?;
+            if let Some(out) = &out {
+                spinwing::output::ensure_parent(out).map_err(|e| errors::output(&e))?;
+                write_png(out, &img)?;
+            }
+            img
         }
     };
-    // The CLI's run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    PyArray1::from_vec(py, img.into_raw()).reshape([h, w, 4])
+}
+
+/// The instant (ms) `moment` names in the given trace `t`: a time, checked to lie (with the
+/// exposure) inside it; a named moment, found at its steady state.
+fn instant_in(t: &PyTrace, moment: Moment, spec: &StillSpec, exposure_us: f64) -> PyResult<f64> {
+    let fmt = spinwing::params::fmt_value;
+    let at = match moment {
+        Moment::Named { .. } => {
+            return locate_moment("at", &t.robot, &t.trace, moment).map_err(|e| command_error(&e))
+        }
+        Moment::Seconds(s) => s,
+    };
     let max_at = spinwing::params::MAX_DURATION_S - 0.002;
     if !(at.is_finite() && (0.0..=max_at).contains(&at)) {
         return Err(errors::bad(format!(
             "at {}: expected seconds from 0 to {max_at}",
-            spinwing::params::fmt_value(at)
+            fmt(at)
         )));
     }
-    let (width, height) = check_size(width, height)?;
-    let exposure_ms =
-        spinwing::render::exposure_ms_from_us("exposure_us", exposure_us).map_err(errors::bad)?;
-    let camera = camera_of(camera)?;
-    let options = RenderOptions {
-        width,
-        height,
-        backend: backend_of(backend)?,
-    };
-    if let Some(out) = &out {
-        check_png_path(out)?;
-    }
-    let owned;
-    let (robot_used, trace) = match (named, trace) {
-        (Some((r, t)), _) => {
-            errors::warn_all(py, &r.run_warnings(&t))?;
-            (r, t)
-        }
-        (None, trace) => match trace {
-            Some(t) => {
-                // A pose past the trace's end would be its last one, silently: refuse it.
-                let (start, end) = (
-                    t.trace.samples.first().map_or(0.0, |s| s.t),
-                    t.trace.end_time(),
-                );
-                let (open, close) = (
-                    at * 1000.0 - 0.5 * exposure_ms,
-                    at * 1000.0 + 0.5 * exposure_ms,
-                );
-                if open < start - 1e-9 || close > end + 1e-9 {
-                    let fmt = spinwing::params::fmt_value;
-                    let what = if exposure_ms > 0.0 {
-                        format!("at {} with exposure_us {}", fmt(at), fmt(exposure_us))
-                    } else {
-                        format!("at {}", fmt(at))
-                    };
-                    return Err(errors::bad(format!(
-                        "{what}: the trace covers {} to {} s only; simulate longer, or leave out \
-                     `trace` to run the model up to `at`",
-                        fmt(start / 1000.0),
-                        fmt(end / 1000.0)
-                    )));
-                }
-                (robot.robot.clone(), t.trace.clone())
-            }
-            None => {
-                let model = model_of(model)?;
-                // As the CLI: 1 ms past `at` and the exposure's second half.
-                let duration_s = at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
-                let from = spinwing::params::run_flags("at", at, "exposure_us", exposure_us);
-                let with_duration = robot.with_extra(&[run_override(&from, duration_s)?])?;
-                owned = PyTrace::run(py, with_duration.clone(), model)?;
-                errors::warn_all(py, &with_duration.run_warnings(&owned.trace))?;
-                (with_duration, owned.trace.clone())
-            }
-        },
-    };
-    let img = interrupt::run(py, move |_| {
-        let mut renderer = Renderer::new(&robot_used, &options)?;
-        let t = at * 1000.0;
-        let overlay = if overlay {
-            Overlay::still(&trace, t)
+    // A pose past the trace's end would be its last one, silently: refuse it.
+    let (start, end) = (
+        t.trace.samples.first().map_or(0.0, |s| s.t),
+        t.trace.end_time(),
+    );
+    let half = 0.5 * spec.exposure_ms;
+    if at * 1000.0 - half < start - 1e-9 || at * 1000.0 + half > end + 1e-9 {
+        let what = if spec.exposure_ms > 0.0 {
+            format!("at {} with exposure_us {}", fmt(at), fmt(exposure_us))
         } else {
-            Overlay::default()
+            format!("at {}", fmt(at))
         };
-        let frame = Frame {
-            subframes: renderer.shutter().poses(&trace, t, exposure_ms),
-            ..Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay)
-        };
-        renderer.render(&frame)
-    })?
-    .map_err(|e| errors::render(&e))?;
-    if let Some(out) = &out {
-        spinwing::output::ensure_parent(out).map_err(|e| errors::output(&e))?;
-        write_png(out, &img)?;
+        return Err(errors::bad(format!(
+            "{what}: the trace covers {} to {} s only; simulate longer, or leave out `trace` to \
+             run the model up to `at`",
+            fmt(start / 1000.0),
+            fmt(end / 1000.0)
+        )));
     }
-    let (w, h) = (img.width() as usize, img.height() as usize);
-    PyArray1::from_vec(py, img.into_raw()).reshape([h, w, 4])
+    Ok(at * 1000.0)
 }
 
 /// Writes an ``(height, width, 4)`` uint8 RGBA array as a PNG with spinwing's encoder (the

@@ -3,9 +3,8 @@
 
 use std::path::PathBuf;
 
-use super::args::{simulate, BadInput, ModelArg, RobotArgs, RunLength};
-use spinwing::export::write_glb;
-use spinwing::output::{check_file, ensure_parent, write_bytes};
+use super::args::{ModelArg, RobotArgs};
+use spinwing::commands::export::{export, ExportSpec, LOOP_HINT_DEG};
 
 /// Arguments of `export`.
 #[derive(Debug, clap::Args)]
@@ -39,70 +38,30 @@ pub struct ExportArgs {
     pub out: PathBuf,
 }
 
-/// A seam past which `--loop` suggests a longer window, degrees (chosen: 5°, about a
-/// frame's turn of the wings at 100× slow motion and 30 fps).
-const LOOP_HINT_DEG: f64 = 5.0;
-
 /// Runs `export`.
 pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
-    let names = spinwing::params::CLI_ARGS;
-    let mut window =
-        spinwing::export::check_window(&names, a.from, a.to, a.slowmo).map_err(BadInput)?;
-    window.scale = spinwing::export::check_scale("--scale", a.scale).map_err(BadInput)?;
-    if a.out.extension().and_then(|e| e.to_str()) != Some("glb") {
-        anyhow::bail!(BadInput(format!(
-            "--out {}: expected a .glb file",
-            a.out.display()
-        )));
-    }
-    check_file(&a.out)?;
-    let robot = a.robot.load(
-        Some(RunLength::new(
-            a.to + spinwing::export::window::RUN_PAST_END_S,
-            format!("--to {}", spinwing::params::fmt_value(a.to)),
-        )),
-        &[],
-    )?;
-    // Bounded before the run: the window's samples are the animation's keyframes.
-    spinwing::export::check_keyframes(&names, a.from, a.to, robot.file.simulation.output_rate_hz)
-        .map_err(BadInput)?;
+    let robot = a.robot.load(None, &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
-    robot.check(model)?;
-    if let Some(note) = robot.contact_window_note(model, a.from) {
-        eprintln!("{note}");
-    }
-    // A loop needs a drive with a period: refused before the run.
-    let period = if a.looped {
-        Some(
-            spinwing::export::coil_period_ms(&names, &robot.laws.actuator.drive)
-                .map_err(BadInput)?,
-        )
-    } else {
-        None
+    let spec = ExportSpec {
+        from_s: a.from,
+        to_s: a.to,
+        slowmo: a.slowmo,
+        scale: a.scale,
+        looped: a.looped,
+        args: &spinwing::params::CLI_ARGS,
     };
-    let trace = simulate(&robot, model)?;
-    super::args::print_warnings(&robot.run_warnings(&trace));
-    let looped = match period {
-        Some(p) => Some(
-            spinwing::export::choose_loop(&names, &robot.geometry, &trace, p, &mut window)
-                .map_err(BadInput)?,
-        ),
-        None => None,
-    };
-    let bytes = write_glb(&robot.geometry, &trace, &window)?;
-    ensure_parent(&a.out)?;
-    write_bytes(&a.out, &bytes)?;
+    let e = export(super::args::runner(), &robot, model, &spec, &a.out)?;
     println!(
         "wrote {} ({} kB: {} nodes, {:.3}–{:.3} s at {}× slow motion, {} model)",
-        a.out.display(),
-        bytes.len() / 1024,
-        spinwing::export::NODES.len() + robot.geometry.beams.count as usize,
+        e.path.display(),
+        e.bytes / 1024,
+        e.nodes,
         a.from,
-        window.to_ms * 1e-3,
+        e.window.to_ms * 1e-3,
         a.slowmo,
         model
     );
-    if let Some(c) = looped {
+    if let Some(c) = e.looped {
         println!("{}", c.summary());
         if c.wing_seam_deg > LOOP_HINT_DEG {
             println!(
@@ -110,12 +69,12 @@ pub fn run(a: &ExportArgs) -> anyhow::Result<()> {
             );
         }
     }
-    let span_cm = 2.0 * robot.geometry.wings.tip_radius * 0.1 * window.scale;
-    if window.scale == 1.0 {
+    if e.window.scale == 1.0 {
         println!(
-            "the robot is {span_cm:.1} cm across at its real size (glTF's units are metres): a \
+            "the robot is {:.1} cm across at its real size (glTF's units are metres): a \
              viewer that does not frame the scene shows a speck; zoom to it, or export with \
-             --scale 25 for about a metre"
+             --scale 25 for about a metre",
+            e.span_cm
         );
     }
     Ok(())

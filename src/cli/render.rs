@@ -1,15 +1,11 @@
 //! `spinwing render` (one still at time T from a camera preset) and `spinwing snapshots` (the
 //! paper's figures: hero, exploded, ratchet close-ups, and a strip across one coil cycle).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::Context;
-use image::RgbaImage;
-
-use super::args::{simulate, BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs, RunLength};
+use super::args::{BadInput, CameraArg, ImageArgs, ModelArg, RobotArgs};
+use spinwing::commands::render::StillSpec;
 use spinwing::commands::snapshots::SnapshotOptions;
-use spinwing::output::{check_file, ensure_parent, write_bytes, OutputError};
-use spinwing::render::{CameraPreset, Frame, Overlay, RenderOptions, Renderer};
 use spinwing::trace::moment::Moment;
 use spinwing::trace::Trace;
 
@@ -62,29 +58,6 @@ pub struct SnapshotsArgs {
     pub at: Option<String>,
 }
 
-/// Opens the renderer for `robot`.
-pub(super) fn open_renderer(
-    robot: &spinwing::robot::Robot,
-    opts: &RenderOptions,
-) -> anyhow::Result<Renderer> {
-    Ok(Renderer::new(robot, opts)?)
-}
-
-/// Encodes an image as PNG, naming `what` if that fails.
-fn png_bytes(what: &Path, img: &RgbaImage) -> anyhow::Result<Vec<u8>> {
-    spinwing::output::png::encode_rgba(img).map_err(|source| {
-        OutputError::Encode {
-            what: what.display().to_string(),
-            source,
-        }
-        .into()
-    })
-}
-
-fn write_png(path: &Path, img: &RgbaImage) -> anyhow::Result<()> {
-    Ok(write_bytes(path, &png_bytes(path, img)?)?)
-}
-
 /// Checks an image size given on the command line (bad input: exit code 2).
 pub(super) fn check_size(width: u32, height: u32) -> anyhow::Result<()> {
     if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
@@ -100,80 +73,41 @@ pub fn run_render(a: &RenderArgs) -> anyhow::Result<()> {
     let moment: Moment =
         a.at.parse()
             .map_err(|e: String| BadInput(format!("--at {e}")))?;
-    let at_s = match moment {
-        Moment::Seconds(s) => s,
-        Moment::Named { .. } => 0.0,
-    };
-    // The run goes 1 ms past --at (so the sample is interior): --at is bounded by that.
-    super::args::check_seconds(
-        "--at",
-        at_s,
-        0.0,
-        false,
-        spinwing::params::MAX_DURATION_S - 0.002,
-    )?;
     check_size(a.image.width, a.image.height)?;
-    let exposure_ms = a.image.exposure_ms()?;
-    check_file(&a.out)?;
-    if a.out.extension().and_then(|e| e.to_str()) != Some("png") {
-        anyhow::bail!(BadInput(format!(
-            "--out {}: expected a .png file",
-            a.out.display()
-        )));
-    }
-    // Simulate a little past T (and the exposure's second half) so the samples are interior; a
-    // named moment, the whole run (it is found at steady state).
-    let run = match moment {
-        Moment::Seconds(at) => {
-            let duration_s = at.max(0.001) + 0.001 + 0.5e-3 * exposure_ms;
-            let from =
-                spinwing::params::run_flags("--at", at, "--exposure-us", a.image.exposure_us);
-            Some(RunLength::new(duration_s, from))
-        }
-        Moment::Named { .. } => None,
+    let spec = StillSpec {
+        render: a.image.render_options(),
+        camera: a.camera.into(),
+        exposure_ms: a.image.exposure_ms()?,
+        overlay: a.overlay,
+        args: &spinwing::params::CLI_ARGS,
     };
-    let robot = a.robot.load(run, &[])?;
+    let robot = a.robot.load(None, &[])?;
     let model: spinwing::trace::ModelKind = a.model.into();
-    robot.check(model)?;
-    check_file(&a.out)?;
-    a.record.check(&robot)?;
-    let note_at = match moment {
-        Moment::Seconds(at) => at,
-        Moment::Named { .. } => robot.file.simulation.duration_s,
-    };
-    if let Some(note) = robot.contact_window_note(model, note_at) {
-        eprintln!("{note}");
-    }
-    let trace = simulate(&robot, model)?;
-    let t = locate_moment("--at", &robot, &trace, moment)?;
-    super::args::print_warnings(&robot.run_warnings(&trace));
-    super::args::print_warnings(robot.drawn_tips_warning(&trace, &[t]).as_slice());
-    let at_s = t / 1000.0;
-    let mut renderer = open_renderer(&robot, &a.image.render_options())?;
-    let overlay = if a.overlay {
-        Overlay::still(&trace, t)
-    } else {
-        Overlay::default()
-    };
-    let camera = CameraPreset::from(a.camera);
-    let shutter = renderer.shutter();
-    let frame = Frame {
-        subframes: shutter.poses(&trace, t, exposure_ms),
-        ..Frame::of_trace(&trace, t, camera.view(renderer.geometry()), overlay)
-    };
-    let img = renderer.render(&frame).context("rendering")?;
-    ensure_parent(&a.out)?;
-    write_png(&a.out, &img)?;
-    a.record
-        .write(&robot, &trace, &robot.run_warnings(&trace))?;
+    // The recording's size is checked against the run's before the run.
+    a.record.check(&spinwing::commands::render::run_robot(
+        &robot, moment, &spec,
+    )?)?;
+    let still = spinwing::commands::render::render(
+        super::args::runner(),
+        &robot,
+        model,
+        moment,
+        &spec,
+        Some(&a.out),
+    )?;
+    a.record.write(
+        &still.robot,
+        &still.trace,
+        &still.robot.run_warnings(&still.trace),
+    )?;
     println!(
         "wrote {} ({}×{}, camera {}, t = {:.4} s, {})",
         a.out.display(),
         a.image.width,
         a.image.height,
-        camera,
-        at_s,
-        renderer.adapter_name()
+        spec.camera,
+        still.t_ms / 1000.0,
+        still.adapter
     );
     Ok(())
 }

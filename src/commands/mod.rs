@@ -14,7 +14,9 @@ pub mod calibrate;
 pub mod compare;
 pub mod demo;
 pub mod drive;
+pub mod export;
 pub mod figures;
+pub mod render;
 pub mod run_files;
 pub mod snapshots;
 pub mod studies;
@@ -153,6 +155,9 @@ pub enum CommandError {
     /// Rendering (no adapter, a bad size, a frame that failed).
     #[error(transparent)]
     Render(#[from] crate::render::RenderError),
+    /// Writing a glTF export.
+    #[error(transparent)]
+    Export(#[from] crate::export::ExportError),
     /// Making a video.
     #[error(transparent)]
     Video(#[from] crate::video::VideoJobError),
@@ -185,6 +190,7 @@ impl crate::InputError for CommandError {
             Self::Plot(e) => e.is_input_error(),
             Self::Render(e) => e.is_input_error(),
             Self::Video(e) => e.is_input_error(),
+            Self::Export(e) => e.is_input_error(),
             Self::NotReached { .. } => true,
             Self::Calibrate(e) => e.is_input_error(),
             Self::Missing(_) => false,

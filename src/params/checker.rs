@@ -85,6 +85,10 @@ pub struct ArgNames {
     pub tolerance: &'static str,
     /// A calibration's grid points per key.
     pub grid: &'static str,
+    /// An export's scale.
+    pub scale: &'static str,
+    /// An output file or folder.
+    pub out: &'static str,
 }
 
 /// The command line's names.
@@ -105,6 +109,8 @@ pub const CLI_ARGS: ArgNames = ArgNames {
     fit: "--fit",
     tolerance: "--tolerance",
     grid: "--grid",
+    scale: "--scale",
+    out: "--out",
 };
 
 /// Python's names (the keyword arguments of `spinwing.video` and `spinwing.export`).
@@ -125,6 +131,8 @@ pub const PYTHON_ARGS: ArgNames = ArgNames {
     fit: "fit",
     tolerance: "tolerance",
     grid: "grid",
+    scale: "scale",
+    out: "out",
 };
 
 /// Formats a value for a message: short, with an exponent when very large or small (never a

@@ -57,7 +57,7 @@ impl Renderer {
             w,
             h,
             z: -(self.geometry.beams.center as f32),
-            turn: glam::Vec2::from_angle(Self::body_angles(&frame.sample)[2]),
+            turn: glam::Vec2::from_angle(super::uniforms::body_angles(&frame.sample)[2]),
         }
     }
 
@@ -299,7 +299,7 @@ impl Renderer {
         let clip_from_world = frame.view.camera.clip_from_world(w / h);
         let wing_center = self.geometry.wings.center as f32;
         let r = self.geometry.wings.tip_radius as f32 * 0.6;
-        let a0 = Self::body_angles(&frame.sample)[3] + 0.35;
+        let a0 = super::uniforms::body_angles(&frame.sample)[3] + 0.35;
         let project = |a: f32| {
             let p = Vec3::new(r * a.cos(), r * a.sin(), -wing_center);
             project_to_pixel(&clip_from_world, p, w, h)
@@ -361,7 +361,7 @@ impl Renderer {
         let t = &self.targets;
         let (w, h) = (t.width as f32, t.height as f32);
         let clip_from_world = frame.view.camera.clip_from_world(w / h);
-        let angles = Self::body_angles(&frame.sample);
+        let angles = super::uniforms::body_angles(&frame.sample);
         let mut out = Vec::new();
         let mut seen = std::collections::HashSet::new();
         for part in Part::ALL {

@@ -20,6 +20,7 @@ mod annotate;
 mod background;
 mod camera;
 pub mod canvas;
+mod device;
 mod error;
 mod exposure;
 mod frame;

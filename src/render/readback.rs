@@ -3,9 +3,9 @@
 
 use std::sync::mpsc;
 
+use super::device::{check_errors, DeviceErrors, COLOR_FORMAT, DEPTH_FORMAT};
 use super::error::RenderError;
 use super::frame::Frame;
-use super::renderer::{check_errors, Renderer, COLOR_FORMAT, DEPTH_FORMAT};
 
 /// GPU targets of one image size.
 pub(super) struct Targets {
@@ -38,13 +38,9 @@ pub(super) struct Readback {
     pub(super) frame: Frame,
 }
 
-impl Renderer {
-    pub(super) fn make_targets(
-        device: &wgpu::Device,
-        width: u32,
-        height: u32,
-        samples: u32,
-    ) -> Targets {
+impl Targets {
+    /// The targets of a `width` × `height` image with `samples` MSAA samples.
+    pub(super) fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -115,19 +111,24 @@ impl Renderer {
 
     /// Waits for a submitted frame and copies its rows, unpadded, out of the readback buffer
     /// (which is unmapped again, free for the frame after next).
-    pub(super) fn read_back(&self, p: Pending) -> Result<Readback, RenderError> {
-        self.device
+    pub(super) fn read_back(
+        &self,
+        device: &wgpu::Device,
+        errors: &DeviceErrors,
+        p: Pending,
+    ) -> Result<Readback, RenderError> {
+        device
             .poll(wgpu::PollType::Wait {
                 submission_index: Some(p.submission),
                 timeout: None,
             })
             .map_err(|e| RenderError::Device(e.to_string()))?;
-        check_errors(&self.errors)?;
+        check_errors(errors)?;
         p.mapped
             .recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let t = &self.targets;
+        let t = self;
         let buf = &t.readback[p.slot];
         let row = (t.width * 4) as usize;
         let mut pixels = Vec::with_capacity(row * t.height as usize);

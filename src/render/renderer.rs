@@ -8,20 +8,13 @@ use image::RgbaImage;
 
 use super::background::Background;
 use super::camera::View;
+use super::device::DeviceErrors;
 use super::error::RenderError;
 use super::frame::{Frame, Overlay};
 use super::readback::{Pending, Readback, Targets};
-use super::uniforms::PartBounds;
+use super::uniforms::{PartBounds, Scene};
 use crate::geometry::{PartGeometry, RobotMesh};
 use crate::trace::Sample;
-
-/// MSAA samples per pixel where the adapter allows (lavapipe allows 1 or 4, DESIGN.md §7).
-pub(super) const SAMPLES: u32 = 4;
-pub(super) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-pub(super) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Side of the key light's shadow map, texels (chosen: 0.05 mm a texel over the hero view's
-/// caster sphere, about a pixel of the 1280×720 hero view).
-pub(super) const SHADOW_MAP_SIZE: u32 = 1024;
 
 /// The off-screen renderer of one robot at one image size.
 pub struct Renderer {
@@ -46,21 +39,6 @@ pub struct Renderer {
     pub(super) max_steel_deg: f32,
     pub(super) part_bounds: Vec<PartBounds>,
     pub(super) errors: DeviceErrors,
-}
-
-/// The first device error reported by wgpu, if any.
-pub(super) type DeviceErrors = std::sync::Arc<std::sync::Mutex<Option<String>>>;
-
-/// Turns a recorded device error into a [`RenderError::Device`].
-pub(super) fn check_errors(errors: &DeviceErrors) -> Result<(), RenderError> {
-    let first = errors
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
-        .take();
-    match first {
-        Some(e) => Err(RenderError::Device(e)),
-        None => Ok(()),
-    }
 }
 
 impl std::fmt::Debug for Renderer {
@@ -105,10 +83,27 @@ impl Renderer {
         (self.targets.width, self.targets.height)
     }
 
+    /// What a frame's uniforms are computed from: the geometry, the image size, the parts'
+    /// bounds.
+    pub(super) fn scene(&self) -> Scene<'_> {
+        Scene {
+            geometry: &self.geometry,
+            width: self.targets.width,
+            height: self.targets.height,
+            max_steel_deg: self.max_steel_deg,
+            part_bounds: &self.part_bounds,
+        }
+    }
+
+    /// Waits for a submitted frame and reads it back ([`Targets::read_back`]).
+    pub(super) fn read_back(&self, p: Pending) -> Result<Readback, RenderError> {
+        self.targets.read_back(&self.device, &self.errors, p)
+    }
+
     /// Writes the frame's uniforms, records the passes and the copy into readback slot `slot`,
     /// submits, and asks for the slot to be mapped.
     pub(super) fn submit(&self, index: usize, slot: usize, frame: Frame) -> Pending {
-        let g = self.globals_for(&frame);
+        let g = self.scene().globals_for(&frame);
         self.queue
             .write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
         let t = &self.targets;

@@ -3,11 +3,13 @@
 
 use super::adapter::pick_adapter;
 use super::background::Background;
+use super::device::{
+    check_errors, DeviceErrors, COLOR_FORMAT, DEPTH_FORMAT, SAMPLES, SHADOW_MAP_SIZE,
+};
 use super::error::RenderError;
 use super::frame::RenderOptions;
-use super::renderer::{
-    check_errors, DeviceErrors, Renderer, COLOR_FORMAT, DEPTH_FORMAT, SAMPLES, SHADOW_MAP_SIZE,
-};
+use super::readback::Targets;
+use super::renderer::Renderer;
 use super::shaders;
 use super::uniforms::{Globals, PartBounds};
 use crate::geometry::RobotMesh;
@@ -190,7 +192,7 @@ impl Renderer {
             },
             wgpu::MultisampleState::default(),
         );
-        let targets = Self::make_targets(&device, opts.width, opts.height, samples);
+        let targets = Targets::new(&device, opts.width, opts.height, samples);
         // The table pass: everything the scene binds, and the robot pass's resolved colour.
         let table_entries = [
             layout_entry(wgpu::ShaderStages::VERTEX_FRAGMENT),

@@ -6,8 +6,8 @@ use glam::{Mat4, Vec3, Vec4};
 use super::background::Background;
 use super::camera::explode_offset;
 use super::canvas;
+use super::device::SHADOW_MAP_SIZE;
 use super::frame::{Frame, ENGAGED_TINT, FREE_TINT, STOP_TINT};
-use super::renderer::{Renderer, SHADOW_MAP_SIZE};
 use super::stage;
 use crate::geometry::{Body, Material, Part};
 use crate::trace::Sample;
@@ -88,26 +88,40 @@ fn material_table() -> [[f32; 4]; 2 * MAX_MATERIALS] {
     t
 }
 
-impl Renderer {
-    /// Angles of the four bodies for a sample: base, coil rotor, shaft, wings.
-    ///
-    /// The wings' unwrapped angle grows by ~300 rad/s (1.8e5 rad after a 600 s run, where an
-    /// f32 holds only 0.016 rad), so it is reduced modulo 2π in f64 before the cast, and the
-    /// shaft keeps its offset θ_con from the wings (reducing both separately could put a whole
-    /// turn into the steel spring's twist).
-    pub(super) fn body_angles(s: &Sample) -> [f32; 4] {
-        use std::f64::consts::{PI, TAU};
-        let wings = s.theta_wing.rem_euclid(TAU);
-        let shaft = wings + (s.theta_shaft - s.theta_wing);
-        let coil = s.theta_coil.rem_euclid(TAU);
-        let coil = if coil > PI { coil - TAU } else { coil };
-        [0.0, coil as f32, shaft as f32, wings as f32]
-    }
+/// Angles of the four bodies for a sample: base, coil rotor, shaft, wings.
+///
+/// The wings' unwrapped angle grows by ~300 rad/s (1.8e5 rad after a 600 s run, where an f32
+/// holds only 0.016 rad), so it is reduced modulo 2π in f64 before the cast, and the shaft keeps
+/// its offset θ_con from the wings (reducing both separately could put a whole turn into the
+/// steel spring's twist).
+pub(super) fn body_angles(s: &Sample) -> [f32; 4] {
+    use std::f64::consts::{PI, TAU};
+    let wings = s.theta_wing.rem_euclid(TAU);
+    let shaft = wings + (s.theta_shaft - s.theta_wing);
+    let coil = s.theta_coil.rem_euclid(TAU);
+    let coil = if coil > PI { coil - TAU } else { coil };
+    [0.0, coil as f32, shaft as f32, wings as f32]
+}
 
+/// What a frame's uniforms are computed from: the renderer's fixed state.
+pub(super) struct Scene<'a> {
+    /// The parts' geometry (cameras, beams, the ring's profile).
+    pub(super) geometry: &'a crate::geometry::PartGeometry,
+    /// Image width, pixels.
+    pub(super) width: u32,
+    /// Image height, pixels.
+    pub(super) height: u32,
+    /// The steel spring's largest twist the colour scale spans, degrees.
+    pub(super) max_steel_deg: f32,
+    /// Every part's rest extent, by part index.
+    pub(super) part_bounds: &'a [PartBounds],
+}
+
+impl Scene<'_> {
+    /// The uniforms of `frame`.
     pub(super) fn globals_for(&self, frame: &Frame) -> Globals {
-        let t = &self.targets;
         let cam = &frame.view.camera;
-        let aspect = t.width as f32 / t.height as f32;
+        let aspect = self.width as f32 / self.height as f32;
         let (right, up, back) = cam.basis();
         let light = |d: Vec3, w: f32| d.normalize().extend(w).to_array();
         let p = &self.geometry.ring.profile;
@@ -167,7 +181,7 @@ impl Renderer {
         Globals {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             eye: cam.eye.extend(1.0).to_array(),
-            angles: Self::body_angles(s),
+            angles: body_angles(s),
             ratchet: [
                 p.r_hill as f32,
                 p.r_valley as f32,
@@ -187,8 +201,10 @@ impl Renderer {
             ground: Vec4::new(0.22, 0.21, 0.20, 1.0).to_array(),
             light_from_world: light_from_world.to_cols_array_2d(),
             shadow: [texel, 1.0, TABLE_FADE_MM.0, TABLE_FADE_MM.1],
-            backdrop_top: Background::TOP_LINEAR.extend(t.height as f32).to_array(),
-            backdrop_bottom: Background::BOTTOM_LINEAR.extend(t.width as f32).to_array(),
+            backdrop_top: Background::TOP_LINEAR.extend(self.height as f32).to_array(),
+            backdrop_bottom: Background::BOTTOM_LINEAR
+                .extend(self.width as f32)
+                .to_array(),
             world_from_clip: clip_from_world.inverse().to_cols_array_2d(),
             table: [stage::TABLE_Z_MM, stage::TABLE_MATERIAL as f32, 0.0, 0.0],
             beam_pose: [(1.0 - k.prbm_gamma) as f32, k.count as f32, 0.0, 0.0],
@@ -270,7 +286,7 @@ impl Renderer {
         let center = Vec3::new(0.0, 0.0, 0.5 * (z.0 + z.1));
         let mut radius = (r_max * r_max + 0.25 * (z.1 - z.0).powi(2)).sqrt();
         if view.coin {
-            let c = stage::coin_center(&self.geometry);
+            let c = stage::coin_center(self.geometry);
             let reach = Vec3::new(c.x, c.y, 0.0).length() + 0.5 * stage::QUARTER_DIAMETER_MM;
             radius = radius.max((reach * reach + 0.25 * (z.1 - z.0).powi(2)).sqrt());
         }
