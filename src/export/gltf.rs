@@ -181,22 +181,95 @@ pub fn write_glb(
     trace: &Trace,
     window: &GltfWindow,
 ) -> Result<Vec<u8>, ExportError> {
-    let inside = |s: &&Sample| s.t >= window.from_ms && s.t <= window.to_ms;
-    let interpolated: Vec<Sample>;
-    let samples: Vec<&Sample> = if window.looped.is_some() {
-        // The ends at exactly their times, the samples strictly between them.
-        interpolated = vec![trace.at(window.from_ms), trace.at(window.to_ms)];
-        std::iter::once(&interpolated[0])
+    let owned = window_samples(trace, window)?;
+    let samples: Vec<&Sample> = owned.iter().collect();
+    let mesh = RobotMesh::build(g);
+    let span_m = 2.0 * g.wings.tip_radius * 1e-3;
+    let mut root = json::Root {
+        asset: asset(trace, window, span_m)?,
+        ..Default::default()
+    };
+    let materials = push_materials(&mut root);
+    let mut bin = Bin {
+        root: &mut root,
+        bytes: Vec::new(),
+    };
+    let k = &g.beams;
+    let meshes = push_meshes(&mut bin, &node_meshes(g, &mesh), &materials);
+    let deflections = beam_deflections(g, trace, &samples);
+    let beam_nodes: Vec<json::Index<json::Node>> = (0..k.count as usize)
+        .map(|i| {
+            let p = k.pivot(i as u32);
+            bin.root.push(json::Node {
+                mesh: Some(meshes[NODES.len() + i]),
+                name: Some(format!("beam {i}")),
+                translation: Some(to_gltf([p.x as f32, p.y as f32, 0.0])),
+                rotation: Some(json::scene::UnitQuaternion(rotation(deflections[0][i]))),
+                ..Default::default()
+            })
+        })
+        .collect();
+    let mut nodes = Vec::new();
+    for (j, (name, parts)) in NODES.iter().enumerate() {
+        let first = node_angle(parts, samples[0]);
+        nodes.push(
+            bin.root.push(json::Node {
+                mesh: Some(meshes[j]),
+                name: Some((*name).to_string()),
+                rotation: Some(json::scene::UnitQuaternion(rotation(first))),
+                children: (parts.contains(&Part::KaptonBeams) && !beam_nodes.is_empty())
+                    .then(|| beam_nodes.clone()),
+                ..Default::default()
+            }),
+        );
+    }
+    let (channels, samplers) = push_animation(
+        &mut bin,
+        &samples,
+        window,
+        &nodes,
+        &beam_nodes,
+        &deflections,
+    );
+    let bytes = std::mem::take(&mut bin.bytes);
+    root.push(json::Animation {
+        extensions: Default::default(),
+        extras: Default::default(),
+        channels,
+        name: Some(format!(
+            "{:.3}–{:.3} s at {}× slow motion",
+            window.from_ms * 1e-3,
+            window.to_ms * 1e-3,
+            window.slowmo
+        )),
+        samplers,
+    });
+    push_scene(&mut root, nodes, window, span_m, bytes.len());
+    let text = serde_json::to_vec(&root)?;
+    Ok(glb(text, bytes))
+}
+
+/// The window's samples, bounded: a loop's ends interpolated at exactly their times with the
+/// samples strictly between them, else the samples inside the window.
+fn window_samples(trace: &Trace, window: &GltfWindow) -> Result<Vec<Sample>, ExportError> {
+    let samples: Vec<Sample> = if window.looped.is_some() {
+        std::iter::once(trace.at(window.from_ms))
             .chain(
                 trace
                     .samples
                     .iter()
-                    .filter(|s| s.t > window.from_ms && s.t < window.to_ms),
+                    .filter(|s| s.t > window.from_ms && s.t < window.to_ms)
+                    .copied(),
             )
-            .chain(std::iter::once(&interpolated[1]))
+            .chain(std::iter::once(trace.at(window.to_ms)))
             .collect()
     } else {
-        trace.samples.iter().filter(inside).collect()
+        trace
+            .samples
+            .iter()
+            .filter(|s| s.t >= window.from_ms && s.t <= window.to_ms)
+            .copied()
+            .collect()
     };
     if samples.len() > MAX_EXPORT_SAMPLES {
         return Err(ExportError::TooManySamples {
@@ -213,10 +286,12 @@ pub fn write_glb(
             samples: samples.len(),
         });
     }
-    let mesh = RobotMesh::build(g);
-    // What produced the file, in the asset's extras (the metadata glTF tools keep): the run's
-    // provenance, the window, and the units.
-    let span_m = 2.0 * g.wings.tip_radius * 1e-3;
+    Ok(samples)
+}
+
+/// The asset: the generator and, in its extras (the metadata glTF tools keep), what produced
+/// the file — the run's provenance, the window, the units and a loop's seams.
+fn asset(trace: &Trace, window: &GltfWindow, span_m: f64) -> Result<json::Asset, ExportError> {
     let mut extras = serde_json::json!({
         "spinwing": {
             "provenance": trace.provenance,
@@ -233,15 +308,16 @@ pub fn write_glb(
     if let (Some(c), Some(o)) = (window.looped, extras["spinwing"].as_object_mut()) {
         o.insert("loop".into(), c.json());
     }
-    let mut root = json::Root {
-        asset: json::Asset {
-            generator: Some(format!("spinwing {}", env!("CARGO_PKG_VERSION"))),
-            extras: Some(serde_json::value::to_raw_value(&extras)?),
-            ..Default::default()
-        },
+    Ok(json::Asset {
+        generator: Some(format!("spinwing {}", env!("CARGO_PKG_VERSION"))),
+        extras: Some(serde_json::value::to_raw_value(&extras)?),
         ..Default::default()
-    };
-    let materials: Vec<json::Index<json::Material>> = Material::ALL
+    })
+}
+
+/// One glTF material per renderer material, with the renderer's PBR values.
+fn push_materials(root: &mut json::Root) -> Vec<json::Index<json::Material>> {
+    Material::ALL
         .iter()
         .map(|&m| {
             let (color, metallic, roughness) = crate::render::material_pbr(m);
@@ -259,17 +335,17 @@ pub fn write_glb(
                 ..Default::default()
             })
         })
-        .collect();
-    let mut bin = Bin {
-        root: &mut root,
-        bytes: Vec::new(),
-    };
-    let k = &g.beams;
-    let n_beams = k.count as usize;
-    let named = node_meshes(g, &mesh);
-    let mut nodes = Vec::new();
+        .collect()
+}
+
+/// One mesh per node's vertices, a primitive per material it uses.
+fn push_meshes(
+    bin: &mut Bin<'_>,
+    named: &[(String, Vec<crate::geometry::Vertex>)],
+    materials: &[json::Index<json::Material>],
+) -> Vec<json::Index<json::Mesh>> {
     let mut meshes = Vec::new();
-    for (name, vertices) in &named {
+    for (name, vertices) in named {
         let mut primitives = Vec::new();
         for &m in &Material::ALL {
             let (mut pos, mut nrm) = (Vec::new(), Vec::new());
@@ -305,33 +381,19 @@ pub fn write_glb(
             weights: None,
         }));
     }
-    let deflections = beam_deflections(g, trace, &samples);
-    let beam_nodes: Vec<json::Index<json::Node>> = (0..n_beams)
-        .map(|i| {
-            let p = k.pivot(i as u32);
-            bin.root.push(json::Node {
-                mesh: Some(meshes[NODES.len() + i]),
-                name: Some(format!("beam {i}")),
-                translation: Some(to_gltf([p.x as f32, p.y as f32, 0.0])),
-                rotation: Some(json::scene::UnitQuaternion(rotation(deflections[0][i]))),
-                ..Default::default()
-            })
-        })
-        .collect();
-    for (j, (name, parts)) in NODES.iter().enumerate() {
-        let first = node_angle(parts, samples[0]);
-        nodes.push(
-            bin.root.push(json::Node {
-                mesh: Some(meshes[j]),
-                name: Some((*name).to_string()),
-                rotation: Some(json::scene::UnitQuaternion(rotation(first))),
-                children: (parts.contains(&Part::KaptonBeams) && !beam_nodes.is_empty())
-                    .then(|| beam_nodes.clone()),
-                ..Default::default()
-            }),
-        );
-    }
-    // The animation: one time input shared by every moving node.
+    meshes
+}
+
+/// The animation's channels and samplers: one time input shared by every moving node, each
+/// node's rotation keyed at every sample (the beams' deflections too).
+fn push_animation(
+    bin: &mut Bin<'_>,
+    samples: &[&Sample],
+    window: &GltfWindow,
+    nodes: &[json::Index<json::Node>],
+    beam_nodes: &[json::Index<json::Node>],
+    deflections: &[Vec<f64>],
+) -> (Vec<json::animation::Channel>, Vec<json::animation::Sampler>) {
     let times: Vec<f32> = samples
         .iter()
         .map(|s| ((s.t - window.from_ms) * 1e-3 * window.slowmo) as f32)
@@ -376,24 +438,22 @@ pub fn write_glb(
             output,
         });
     }
-    let bytes = std::mem::take(&mut bin.bytes);
-    root.push(json::Animation {
-        extensions: Default::default(),
-        extras: Default::default(),
-        channels,
-        name: Some(format!(
-            "{:.3}–{:.3} s at {}× slow motion",
-            window.from_ms * 1e-3,
-            window.to_ms * 1e-3,
-            window.slowmo
-        )),
-        samplers,
-    });
+    (channels, samplers)
+}
+
+/// The robot's node (its size in the name, so a viewer's outliner says why the scene looks
+/// empty), the scene and the one buffer of `byte_length` bytes.
+fn push_scene(
+    root: &mut json::Root,
+    nodes: Vec<json::Index<json::Node>>,
+    window: &GltfWindow,
+    span_m: f64,
+    byte_length: usize,
+) {
     let size_cm = span_m * window.scale * 100.0;
     let scale = window.scale as f32;
     let robot = root.push(json::Node {
         children: Some(nodes),
-        // The size in the name, so a viewer's outliner says why the scene looks empty.
         name: Some(format!(
             "spinwing robot, {size_cm:.1} cm across (glTF units are metres)"
         )),
@@ -408,14 +468,12 @@ pub fn write_glb(
     });
     root.scene = Some(scene);
     root.push(json::Buffer {
-        byte_length: USize64::from(bytes.len()),
+        byte_length: USize64::from(byte_length),
         name: None,
         uri: None,
         extensions: Default::default(),
         extras: Default::default(),
     });
-    let text = serde_json::to_vec(&root)?;
-    Ok(glb(text, bytes))
 }
 
 /// Frames a JSON chunk and a binary chunk as a GLB container (glTF 2.0 §4.4: a 12-byte
