@@ -285,16 +285,9 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
 /// of `calibrate`'s default `--tolerance`, 1e-3).
 pub const CLOSE_ENOUGH: f64 = 1e-4;
 
-/// Fits `params` so the model's metrics reach `targets`; `grid` points per parameter for the
-/// initial scan (capped so the scan stays under ~400 runs); `tick` is called after each run.
-pub fn calibrate(
-    base: &Robot,
-    params: &[FitParam],
-    targets: &[Target],
-    runner: &Runner<'_>,
-    grid: usize,
-    tick: &(dyn Fn() + Sync),
-) -> Result<FitResult, CalibrateError> {
+/// Refuses an empty fit, a key or target given twice, and a key or bound the robot file does
+/// not take.
+fn check_spec(base: &Robot, params: &[FitParam], targets: &[Target]) -> Result<(), CalibrateError> {
     if params.is_empty() {
         return Err(CalibrateError::Nothing("give at least one --fit key=lo:hi"));
     }
@@ -325,14 +318,13 @@ pub fn calibrate(
             base.with_overrides(&[format!("{}={v}", p.key)])?;
         }
     }
-    let prob = Problem {
-        base,
-        params,
-        targets,
-        runner,
-    };
-    let n = params.len();
-    let mut evals = 0usize;
+    Ok(())
+}
+
+/// The initial scan: `grid` points per parameter (fewer where the grid would pass ~400 runs),
+/// in parallel; returns the best point's cost and normalised coordinates, and the runs made.
+fn grid_scan(prob: &Problem<'_>, grid: usize, tick: &(dyn Fn() + Sync)) -> (f64, Vec<f64>, usize) {
+    let n = prob.params.len();
     let per = grid
         .max(2)
         .min((400f64.powf(1.0 / n as f64)).floor().max(2.0) as usize);
@@ -356,13 +348,39 @@ pub fn calibrate(
             (c, u.clone())
         })
         .collect();
-    evals += scanned.len();
-    let (mut c, mut u) = scanned
+    let runs = scanned.len();
+    let (c, u) = scanned
         .into_iter()
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .unwrap_or((f64::INFINITY, vec![0.5; n]));
-    let mut r = prob.residuals(&u);
-    evals += 1;
+    (c, u, runs)
+}
+
+/// A point of the fit: normalised coordinates, residuals, cost.
+struct Fit {
+    u: Vec<f64>,
+    r: Vec<f64>,
+    c: f64,
+}
+
+/// Where Levenberg–Marquardt ended: the point, the last Jacobian, the runs it made.
+struct Refined {
+    at: Fit,
+    jac: Vec<Vec<f64>>,
+    evaluations: usize,
+}
+
+/// Levenberg–Marquardt from `start` in normalised coordinates (forward differences, the step
+/// clamped to the bounds), until every target is within [`CLOSE_ENOUGH`], no step improves, or
+/// no target moves with any parameter.
+fn refine(prob: &Problem<'_>, start: Fit, tick: &(dyn Fn() + Sync)) -> Refined {
+    let n = prob.params.len();
+    let Fit {
+        mut u,
+        mut r,
+        mut c,
+    } = start;
+    let mut evals = 0usize;
     let mut lambda = 1e-3;
     let h = 1e-4;
     let mut jac = vec![vec![0.0; n]; r.len()];
@@ -432,12 +450,20 @@ pub fn calibrate(
             break;
         }
     }
-    let x = prob.x_of(&u);
-    // Standard errors from (JᵀJ)⁻¹ scaled by the residual variance, when over-determined.
-    let dof = targets.len() as i64 - n as i64;
+    Refined {
+        at: Fit { u, r, c },
+        jac,
+        evaluations: evals,
+    }
+}
+
+/// Standard errors of the fitted values from (JᵀJ)⁻¹ scaled by the residual variance, when
+/// over-determined (`dof` > 0); in the parameters' own units.
+fn standard_errors(jac: &[Vec<f64>], c: f64, dof: i64, params: &[FitParam]) -> Vec<Option<f64>> {
+    let n = params.len();
     let mut errs = vec![None; n];
     if dof > 0 {
-        let jtj = normal_matrix(&jac, n);
+        let jtj = normal_matrix(jac, n);
         let s2 = 2.0 * c / dof as f64;
         for (j, e) in errs.iter_mut().enumerate() {
             let mut unit = vec![0.0; n];
@@ -449,6 +475,34 @@ pub fn calibrate(
             }
         }
     }
+    errs
+}
+
+/// Fits `params` so the model's metrics reach `targets`; `grid` points per parameter for the
+/// initial scan (capped so the scan stays under ~400 runs); `tick` is called after each run.
+pub fn calibrate(
+    base: &Robot,
+    params: &[FitParam],
+    targets: &[Target],
+    runner: &Runner<'_>,
+    grid: usize,
+    tick: &(dyn Fn() + Sync),
+) -> Result<FitResult, CalibrateError> {
+    check_spec(base, params, targets)?;
+    let prob = Problem {
+        base,
+        params,
+        targets,
+        runner,
+    };
+    let n = params.len();
+    let (c, u, scanned) = grid_scan(&prob, grid, tick);
+    let r = prob.residuals(&u);
+    let fit = refine(&prob, Fit { u, r, c }, tick);
+    let (u, c, jac) = (fit.at.u, fit.at.c, fit.jac);
+    let mut evals = scanned + 1 + fit.evaluations;
+    let x = prob.x_of(&u);
+    let errs = standard_errors(&jac, c, targets.len() as i64 - n as i64, params);
     let sets: Vec<String> = params
         .iter()
         .zip(&x)
