@@ -130,6 +130,187 @@ pub struct DebugPanel {
     relative_start: f64,
 }
 
+/// The panel's time axis: the charts' left and right edges, px, over [t0, t1], ms.
+#[derive(Debug, Clone, Copy)]
+struct Axes {
+    left: f32,
+    right: f32,
+    t0: f64,
+    t1: f64,
+}
+
+impl Axes {
+    /// The x of time `t`, px.
+    fn x_of(&self, t: f64) -> f32 {
+        self.left + ((t - self.t0) / (self.t1 - self.t0)) as f32 * (self.right - self.left)
+    }
+}
+
+/// One strip between heights `y0` and `y1`: its frame, time ticks, curves (scaled to their
+/// range, padded 8 %), name and y-limits.
+fn draw_strip(base: &mut RgbaImage, axes: &Axes, strip: &Strip, (y0, y1): (f32, f32)) {
+    let (left, right) = (axes.left, axes.right);
+    let strip_h = y1 - y0;
+    fill_rect(
+        base,
+        left as i32,
+        y0 as i32,
+        (right - left) as i32,
+        strip_h as i32,
+        [255, 255, 255, 255],
+    );
+    for (a, b) in [
+        ((left, y0), (right, y0)),
+        ((left, y1), (right, y1)),
+        ((left, y0), (left, y1)),
+        ((right, y0), (right, y1)),
+    ] {
+        draw_line(base, a, b, [180, 180, 180, 255]);
+    }
+    let (mut lo, mut hi) = strip
+        .curves
+        .iter()
+        .flat_map(|(pts, _)| pts.iter().map(|p| p.1))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(v), h.max(v))
+        });
+    if !(hi.is_finite() && lo.is_finite() && hi > lo) {
+        let mid = if lo.is_finite() { lo } else { 0.0 };
+        (lo, hi) = (mid - 1.0, mid + 1.0);
+    }
+    let pad = 0.08 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
+    let y_of = |v: f64| y1 - ((v - lo) / (hi - lo)) as f32 * (y1 - y0);
+    // Time ticks: faint lines across the strip (labelled under the last strip).
+    for t in time_ticks(axes.t0, axes.t1) {
+        let x = axes.x_of(t);
+        draw_line(base, (x, y0 + 1.0), (x, y1 - 1.0), [225, 225, 225, 255]);
+    }
+    for (pts, color) in &strip.curves {
+        for w in pts.windows(2) {
+            draw_line(
+                base,
+                (axes.x_of(w[0].0), y_of(w[0].1)),
+                (axes.x_of(w[1].0), y_of(w[1].1)),
+                *color,
+            );
+        }
+    }
+    draw_text(
+        base,
+        left + 6.0,
+        y0 + 3.0,
+        14.0,
+        [30, 30, 30, 255],
+        &strip.name,
+    );
+    // The strip's y-limits, inside it at the left edge (the lower one where it fits).
+    draw_text(
+        base,
+        left + 4.0,
+        y0 + 18.0,
+        12.0,
+        [90, 90, 90, 255],
+        &format!("{hi:.1}"),
+    );
+    if strip_h >= 46.0 {
+        draw_text(
+            base,
+            left + 4.0,
+            y1 - 15.0,
+            12.0,
+            [90, 90, 90, 255],
+            &format!("{lo:.1}"),
+        );
+    }
+}
+
+/// The ratchet's events as markers across every strip at their moment (catches in the beams
+/// strip, the last, as short ticks in the beam's colour), with a key under the strips.
+fn draw_events(
+    base: &mut RgbaImage,
+    axes: &Axes,
+    c: &crate::trace::ContactChannels,
+    strips: &[(f32, f32)],
+    height: u32,
+) {
+    let beam_strip = strips.last().copied();
+    for e in c
+        .events
+        .events
+        .iter()
+        .filter(|e| e.t_ms >= axes.t0 && e.t_ms <= axes.t1)
+    {
+        let x = axes.x_of(e.t_ms);
+        match (e.kind, e.beam, beam_strip) {
+            (EventKind::Catch, Some(b), Some((_, y1))) => draw_line(
+                base,
+                (x, y1 - 7.0),
+                (x, y1 - 1.0),
+                beam_color(b as usize, c.beams),
+            ),
+            (kind, _, _) if kind.is_marked() => {
+                for &(y0, y1) in strips {
+                    draw_line(base, (x, y0 + 1.0), (x, y1 - 1.0), event_color(kind));
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut x = axes.left;
+    let y = height as f32 - 32.0;
+    draw_text(base, x, y, 12.0, [60, 60, 60, 255], "events:");
+    x += text_width("events: ", 12.0);
+    for kind in EventKind::ALL.into_iter().filter(|k| k.is_marked()) {
+        let n = c.events.of_kind(kind, axes.t0, axes.t1).count();
+        let label = format!("{} {n}", kind.name());
+        fill_rect(base, x as i32, y as i32 + 3, 10, 10, event_color(kind));
+        draw_text(base, x + 13.0, y, 12.0, [60, 60, 60, 255], &label);
+        x += 13.0 + text_width(&label, 12.0) + 12.0;
+    }
+    draw_text(
+        base,
+        x,
+        y,
+        12.0,
+        [60, 60, 60, 255],
+        "(catches: ticks in the beams strip)",
+    );
+}
+
+/// The time ticks' labels along the bottom (ms from the window's start) and the axis caption.
+fn draw_time_axis(base: &mut RgbaImage, axes: &Axes, last_strip_bottom: f32, height: u32) {
+    // Time tick labels along the bottom, ms from the window's start.
+    for t in time_ticks(axes.t0, axes.t1) {
+        let x = axes.x_of(t);
+        draw_line(
+            base,
+            (x, last_strip_bottom),
+            (x, last_strip_bottom + 4.0),
+            [60, 60, 60, 255],
+        );
+        draw_text(
+            base,
+            x - 10.0,
+            last_strip_bottom + 5.0,
+            12.0,
+            [60, 60, 60, 255],
+            &format!("{:.2}", t - axes.t0),
+        );
+    }
+    draw_text(
+        base,
+        axes.left,
+        height as f32 - 16.0,
+        13.0,
+        [60, 60, 60, 255],
+        &format!(
+            "ms after t = {:.4} s   (cursor: this frame)",
+            axes.t0 / 1000.0
+        ),
+    );
+}
+
 impl DebugPanel {
     /// Draws the charts of `trace` over [t0, t1] (ms) into a `width`×`height` panel.
     #[must_use]
@@ -156,163 +337,24 @@ impl DebugPanel {
             [20, 20, 20, 255],
             &format!("t = {:.3} … {:.3} s", t0 / 1000.0, t1 / 1000.0),
         );
-        let x_of = |t: f64| left + ((t - t0) / (t1 - t0)) as f32 * (right - left);
+        let axes = Axes {
+            left,
+            right,
+            t0,
+            t1,
+        };
         let mut strips = Vec::new();
         for (k, strip) in charts.iter().enumerate() {
             let y0 = top + k as f32 * (strip_h + gap);
             let y1 = y0 + strip_h;
-            fill_rect(
-                &mut base,
-                left as i32,
-                y0 as i32,
-                (right - left) as i32,
-                strip_h as i32,
-                [255, 255, 255, 255],
-            );
-            for (a, b) in [
-                ((left, y0), (right, y0)),
-                ((left, y1), (right, y1)),
-                ((left, y0), (left, y1)),
-                ((right, y0), (right, y1)),
-            ] {
-                draw_line(&mut base, a, b, [180, 180, 180, 255]);
-            }
-            let (mut lo, mut hi) = strip
-                .curves
-                .iter()
-                .flat_map(|(pts, _)| pts.iter().map(|p| p.1))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-                    (l.min(v), h.max(v))
-                });
-            if !(hi.is_finite() && lo.is_finite() && hi > lo) {
-                let mid = if lo.is_finite() { lo } else { 0.0 };
-                (lo, hi) = (mid - 1.0, mid + 1.0);
-            }
-            let pad = 0.08 * (hi - lo);
-            let (lo, hi) = (lo - pad, hi + pad);
-            let y_of = |v: f64| y1 - ((v - lo) / (hi - lo)) as f32 * (y1 - y0);
-            // Time ticks: faint lines across the strip (labelled under the last strip).
-            for t in time_ticks(t0, t1) {
-                let x = x_of(t);
-                draw_line(
-                    &mut base,
-                    (x, y0 + 1.0),
-                    (x, y1 - 1.0),
-                    [225, 225, 225, 255],
-                );
-            }
-            for (pts, color) in &strip.curves {
-                for w in pts.windows(2) {
-                    draw_line(
-                        &mut base,
-                        (x_of(w[0].0), y_of(w[0].1)),
-                        (x_of(w[1].0), y_of(w[1].1)),
-                        *color,
-                    );
-                }
-            }
-            draw_text(
-                &mut base,
-                left + 6.0,
-                y0 + 3.0,
-                14.0,
-                [30, 30, 30, 255],
-                &strip.name,
-            );
-            // The strip's y-limits, inside it at the left edge (the lower one where it fits).
-            draw_text(
-                &mut base,
-                left + 4.0,
-                y0 + 18.0,
-                12.0,
-                [90, 90, 90, 255],
-                &format!("{hi:.1}"),
-            );
-            if strip_h >= 46.0 {
-                draw_text(
-                    &mut base,
-                    left + 4.0,
-                    y1 - 15.0,
-                    12.0,
-                    [90, 90, 90, 255],
-                    &format!("{lo:.1}"),
-                );
-            }
+            draw_strip(&mut base, &axes, strip, (y0, y1));
             strips.push((y0, y1));
         }
-        // The ratchet's events as markers across every strip at their moment (catches in the
-        // beams strip as short ticks in the beam's colour), with a key.
         let last_strip_bottom = strips.last().map_or(top, |s: &(f32, f32)| s.1);
         if let Some(c) = &trace.contact {
-            let beam_strip = strips.last().copied();
-            for e in c
-                .events
-                .events
-                .iter()
-                .filter(|e| e.t_ms >= t0 && e.t_ms <= t1)
-            {
-                let x = x_of(e.t_ms);
-                match (e.kind, e.beam, beam_strip) {
-                    (EventKind::Catch, Some(b), Some((_, y1))) => draw_line(
-                        &mut base,
-                        (x, y1 - 7.0),
-                        (x, y1 - 1.0),
-                        beam_color(b as usize, c.beams),
-                    ),
-                    (kind, _, _) if kind.is_marked() => {
-                        for &(y0, y1) in &strips {
-                            draw_line(&mut base, (x, y0 + 1.0), (x, y1 - 1.0), event_color(kind));
-                        }
-                    }
-                    _ => {}
-                }
-            }
-            let mut x = left;
-            let y = height as f32 - 32.0;
-            draw_text(&mut base, x, y, 12.0, [60, 60, 60, 255], "events:");
-            x += text_width("events: ", 12.0);
-            for kind in EventKind::ALL.into_iter().filter(|k| k.is_marked()) {
-                let n = c.events.of_kind(kind, t0, t1).count();
-                let label = format!("{} {n}", kind.name());
-                fill_rect(&mut base, x as i32, y as i32 + 3, 10, 10, event_color(kind));
-                draw_text(&mut base, x + 13.0, y, 12.0, [60, 60, 60, 255], &label);
-                x += 13.0 + text_width(&label, 12.0) + 12.0;
-            }
-            draw_text(
-                &mut base,
-                x,
-                y,
-                12.0,
-                [60, 60, 60, 255],
-                "(catches: ticks in the beams strip)",
-            );
+            draw_events(&mut base, &axes, c, &strips, height);
         }
-        // Time tick labels along the bottom, ms from the window's start.
-        for t in time_ticks(t0, t1) {
-            let x = x_of(t);
-            draw_line(
-                &mut base,
-                (x, last_strip_bottom),
-                (x, last_strip_bottom + 4.0),
-                [60, 60, 60, 255],
-            );
-            draw_text(
-                &mut base,
-                x - 10.0,
-                last_strip_bottom + 5.0,
-                12.0,
-                [60, 60, 60, 255],
-                &format!("{:.2}", t - t0),
-            );
-        }
-        draw_text(
-            &mut base,
-            left,
-            height as f32 - 16.0,
-            13.0,
-            [60, 60, 60, 255],
-            &format!("ms after t = {:.4} s   (cursor: this frame)", t0 / 1000.0),
-        );
+        draw_time_axis(&mut base, &axes, last_strip_bottom, height);
         Self {
             base,
             t0,
