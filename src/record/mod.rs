@@ -250,7 +250,7 @@ fn record(
         .map_err(sdk)?;
     let samples: Vec<&Sample> = trace.samples.iter().step_by(every.max(1)).collect();
     let times: Vec<f64> = samples.iter().map(|s| s.t / 1000.0).collect();
-    let time = || rerun::TimeColumn::new_duration_secs(TIMELINE, times.iter().copied());
+    let time = || time_column(&times);
 
     rec.log_static("robot", &rerun::ViewCoordinates::RIGHT_HAND_Z_DOWN())
         .map_err(sdk)?;
@@ -266,7 +266,58 @@ fn record(
     )
     .map_err(sdk)?;
 
-    // The parts: one mesh per node, coloured by material, posed over time.
+    log_parts(&rec, g, trace, &samples, &times)?;
+    // Every trace.csv channel as a time series.
+    for c in COLUMNS.iter().skip(1) {
+        rec.send_columns(
+            format!("trace/{}", c.header),
+            [time()],
+            rerun::Scalars::new(samples.iter().map(|s| (c.get)(s)))
+                .columns_of_unit_batches()
+                .map_err(sdk)?,
+        )
+        .map_err(sdk)?;
+    }
+    let mut events = 0;
+    if let Some(ch) = trace
+        .contact
+        .as_ref()
+        .filter(|c| c.samples.len() == trace.samples.len())
+    {
+        events = log_contact(&rec, g, trace, ch, every, &times)?;
+    }
+    rec.set_duration_secs(TIMELINE, times.first().copied().unwrap_or(0.0));
+    for w in warnings {
+        rec.log(
+            "warnings",
+            &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN),
+        )
+        .map_err(sdk)?;
+    }
+    rec.flush_blocking().map_err(sdk)?;
+    drop(rec);
+    Ok(Recorded {
+        samples: samples.len(),
+        every,
+        events,
+    })
+}
+
+/// A time column of the recording's timeline at `times`, s.
+fn time_column(times: &[f64]) -> rerun::TimeColumn {
+    rerun::TimeColumn::new_duration_secs(TIMELINE, times.iter().copied())
+}
+
+/// The parts: one mesh per node, coloured by material, posed over time at `samples`; and each
+/// beam's link at its pivot on the shaft, turned by its deflection.
+fn log_parts(
+    rec: &rerun::RecordingStream,
+    g: &PartGeometry,
+    trace: &Trace,
+    samples: &[&Sample],
+    times: &[f64],
+) -> Result<(), RecordError> {
+    let time = || time_column(times);
     let mesh = RobotMesh::build(g);
     let named = node_meshes(g, &mesh);
     for (i, (name, vertices)) in named.iter().enumerate() {
@@ -310,7 +361,7 @@ fn record(
         .map_err(sdk)?;
     }
     // Each beam's link at its pivot on the shaft, turned by its deflection.
-    let deflections = drawn_deflections(g, trace, &samples);
+    let deflections = drawn_deflections(g, trace, samples);
     for i in 0..g.beams.count as usize {
         let p = g.beams.pivot(i as u32);
         let quats: Vec<rerun::Quaternion> = deflections.iter().map(|d| about_z(d[i])).collect();
@@ -328,104 +379,86 @@ fn record(
         )
         .map_err(sdk)?;
     }
+    Ok(())
+}
 
-    // Every trace.csv channel as a time series.
-    for c in COLUMNS.iter().skip(1) {
+/// A contact run's per-beam channels (every `every`th sample), its tip forces as arrows at the
+/// tips in contact, and its events as a log; returns how many events.
+fn log_contact(
+    rec: &rerun::RecordingStream,
+    g: &PartGeometry,
+    trace: &Trace,
+    ch: &crate::trace::ContactChannels,
+    every: usize,
+    times: &[f64],
+) -> Result<usize, RecordError> {
+    let time = || time_column(times);
+    let mut events = 0;
+    let headers = ch.headers();
+    let idx: Vec<usize> = (0..trace.samples.len()).step_by(every.max(1)).collect();
+    for (j, h) in headers.iter().enumerate() {
         rec.send_columns(
-            format!("trace/{}", c.header),
+            format!("trace/{h}"),
             [time()],
-            rerun::Scalars::new(samples.iter().map(|s| (c.get)(s)))
+            rerun::Scalars::new(idx.iter().map(|&k| ch.value(k, j)))
                 .columns_of_unit_batches()
                 .map_err(sdk)?,
         )
         .map_err(sdk)?;
     }
-    let mut events = 0;
-    if let Some(ch) = trace
-        .contact
-        .as_ref()
-        .filter(|c| c.samples.len() == trace.samples.len())
-    {
-        let headers = ch.headers();
-        let idx: Vec<usize> = (0..trace.samples.len()).step_by(every.max(1)).collect();
-        for (j, h) in headers.iter().enumerate() {
-            rec.send_columns(
-                format!("trace/{h}"),
-                [time()],
-                rerun::Scalars::new(idx.iter().map(|&k| ch.value(k, j)))
-                    .columns_of_unit_batches()
-                    .map_err(sdk)?,
-            )
-            .map_err(sdk)?;
-        }
-        // Tip forces as arrows at the tips in contact (the tip's centre, in the world).
-        let z = PartGeometry::z(g.beams.center) as f32;
-        for (n, &k) in idx.iter().enumerate() {
-            let s = &trace.samples[k];
-            let turn = glam::DVec2::from_angle(s.theta_shaft);
-            let (mut origins, mut vectors) = (Vec::new(), Vec::new());
-            for (i, b) in ch.beams_of(k).iter().enumerate() {
-                if b.contact < 0.5 || b.force_mn() <= 0.0 {
-                    continue;
-                }
-                let tip = turn.rotate(g.beams.tip(i as u32, f64::from(b.deflection)));
-                origins.push([tip.x as f32, tip.y as f32, z]);
-                vectors.push([
-                    b.force[0] * FORCE_MM_PER_MN,
-                    b.force[1] * FORCE_MM_PER_MN,
-                    0.0,
-                ]);
+    // Tip forces as arrows at the tips in contact (the tip's centre, in the world).
+    let z = PartGeometry::z(g.beams.center) as f32;
+    for (n, &k) in idx.iter().enumerate() {
+        let s = &trace.samples[k];
+        let turn = glam::DVec2::from_angle(s.theta_shaft);
+        let (mut origins, mut vectors) = (Vec::new(), Vec::new());
+        for (i, b) in ch.beams_of(k).iter().enumerate() {
+            if b.contact < 0.5 || b.force_mn() <= 0.0 {
+                continue;
             }
-            rec.set_duration_secs(TIMELINE, times[n]);
-            rec.log(
-                "robot/tip_forces",
-                &rerun::Arrows3D::from_vectors(vectors).with_origins(origins),
-            )
-            .map_err(sdk)?;
+            let tip = turn.rotate(g.beams.tip(i as u32, f64::from(b.deflection)));
+            origins.push([tip.x as f32, tip.y as f32, z]);
+            vectors.push([
+                b.force[0] * FORCE_MM_PER_MN,
+                b.force[1] * FORCE_MM_PER_MN,
+                0.0,
+            ]);
         }
-        for e in &ch.events.events {
-            rec.set_duration_secs(TIMELINE, e.t_ms / 1000.0);
-            let level = match e.kind {
-                EventKind::Catch | EventKind::Release => rerun::TextLogLevel::INFO,
-                EventKind::Backswing | EventKind::Overlap => rerun::TextLogLevel::WARN,
-                EventKind::Slip | EventKind::Tunnel => rerun::TextLogLevel::ERROR,
-            };
-            let beam = e.beam.map_or("the shaft".into(), |b| format!("beam {b}"));
-            rec.log(
-                "events",
-                &rerun::TextLog::new(format!(
-                    "{} {beam}: φ {:.2}°, force {:.3} mN, overlap {:.4} mm{}",
-                    e.kind,
-                    e.phi_deg,
-                    e.force_mn,
-                    e.overlap_mm,
-                    if e.kind == EventKind::Backswing {
-                        format!(", {:.2}° back", e.back_deg)
-                    } else {
-                        String::new()
-                    }
-                ))
-                .with_level(level),
-            )
-            .map_err(sdk)?;
-            events += 1;
-        }
-    }
-    rec.set_duration_secs(TIMELINE, times.first().copied().unwrap_or(0.0));
-    for w in warnings {
+        rec.set_duration_secs(TIMELINE, times[n]);
         rec.log(
-            "warnings",
-            &rerun::TextLog::new(w.as_str()).with_level(rerun::TextLogLevel::WARN),
+            "robot/tip_forces",
+            &rerun::Arrows3D::from_vectors(vectors).with_origins(origins),
         )
         .map_err(sdk)?;
     }
-    rec.flush_blocking().map_err(sdk)?;
-    drop(rec);
-    Ok(Recorded {
-        samples: samples.len(),
-        every,
-        events,
-    })
+    for e in &ch.events.events {
+        rec.set_duration_secs(TIMELINE, e.t_ms / 1000.0);
+        let level = match e.kind {
+            EventKind::Catch | EventKind::Release => rerun::TextLogLevel::INFO,
+            EventKind::Backswing | EventKind::Overlap => rerun::TextLogLevel::WARN,
+            EventKind::Slip | EventKind::Tunnel => rerun::TextLogLevel::ERROR,
+        };
+        let beam = e.beam.map_or("the shaft".into(), |b| format!("beam {b}"));
+        rec.log(
+            "events",
+            &rerun::TextLog::new(format!(
+                "{} {beam}: φ {:.2}°, force {:.3} mN, overlap {:.4} mm{}",
+                e.kind,
+                e.phi_deg,
+                e.force_mn,
+                e.overlap_mm,
+                if e.kind == EventKind::Backswing {
+                    format!(", {:.2}° back", e.back_deg)
+                } else {
+                    String::new()
+                }
+            ))
+            .with_level(level),
+        )
+        .map_err(sdk)?;
+        events += 1;
+    }
+    Ok(events)
 }
 
 #[cfg(test)]
