@@ -183,6 +183,167 @@ fn orthonormal_vector(v: DVec3) -> DVec3 {
     DVec3::new(b, sign + v.y * v.y * a, -v.y)
 }
 
+/// The shaft's pose and motion when the beams are built (each link starts with it).
+struct ShaftMotion {
+    pose: Pose,
+    angvel: DVec3,
+    linvel: DVec3,
+    com: DVec3,
+}
+
+/// The ring's colliders on `rotor`: one slab per tooth face, gathered by kind (steep, gentle)
+/// into two compounds with their own friction.
+fn insert_ring(
+    world: &mut PhysicsWorld,
+    rotor: RigidBodyHandle,
+    c: &crate::params::ContactParams,
+    g: &PartGeometry,
+) {
+    let p = g.ring.profile;
+    let pitch = p.pitch();
+    let [hill, valley, next_hill] = p.pitch_corners();
+    let span = g.ring.span;
+    let (z_a, z_b) = (PartGeometry::z(span.low), PartGeometry::z(span.high));
+    let z_mid = 0.5 * (z_a + z_b);
+    let half_height = 0.5 * (z_a - z_b).abs();
+    let backing = c.ring_backing_mm;
+    let mut faces: [Vec<(Pose, SharedShape)>; 2] = [Vec::new(), Vec::new()];
+    for k in 0..p.teeth {
+        let turn = DVec2::from_angle(p.phase + f64::from(k) * pitch);
+        for (kind, (a, b)) in [(hill, valley), (valley, next_hill)]
+            .into_iter()
+            .enumerate()
+        {
+            let (pa, pb) = (turn.rotate(a), turn.rotate(b));
+            let t = (pb - pa).normalize();
+            // Outward (into the ring's material) normal of the face.
+            let mut n = DVec2::new(-t.y, t.x);
+            if n.dot(pa) < 0.0 {
+                n = -n;
+            }
+            let centre = 0.5 * (pa + pb) + n * (0.5 * backing);
+            let pose = Pose::from_parts(
+                DVec3::new(centre.x, centre.y, z_mid),
+                DQuat::from_rotation_z(t.y.atan2(t.x)),
+            );
+            let shape = SharedShape::cuboid(0.5 * (pb - pa).length(), 0.5 * backing, half_height);
+            faces[kind].push((pose, shape));
+        }
+    }
+    let ring_groups = InteractionGroups::new(
+        Group::from_bits_truncate(RING_GROUP),
+        Group::from_bits_truncate(TIP_GROUP),
+        InteractionTestMode::And,
+    );
+    // The colliders sit in the rotor's frame at rest (the robot frame): give them the
+    // rotor's current turn back.
+    let unturn = Pose::from_parts(DVec3::ZERO, DQuat::IDENTITY);
+    for (kind, (parts, mu)) in [
+        (std::mem::take(&mut faces[0]), c.friction_steep),
+        (std::mem::take(&mut faces[1]), c.friction_gentle),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let collider = ColliderBuilder::new(SharedShape::compound(parts))
+            .position(unturn)
+            .density(0.0)
+            .friction(mu)
+            .friction_combine_rule(CoefficientCombineRule::Multiply)
+            .restitution(c.restitution)
+            .restitution_combine_rule(CoefficientCombineRule::Multiply)
+            .collision_groups(ring_groups)
+            .user_data((TAG << 64) | kind as u128)
+            .build();
+        world
+            .colliders
+            .insert_with_parent(collider, rotor, &mut world.bodies);
+    }
+}
+
+/// The beams on `shaft`: each a link body pinned at its pivot with a tip ball, bent from its
+/// rest direction just clear of the teeth at `ring_minus_shaft`, moving with the shaft.
+fn insert_beams(
+    world: &mut PhysicsWorld,
+    shaft: RigidBodyHandle,
+    f: &RobotFile,
+    g: &PartGeometry,
+    mechanism: &Mechanism,
+    ring_minus_shaft: f64,
+    m: &ShaftMotion,
+) -> Result<Vec<Beam>, RigidError> {
+    let c = &f.contact;
+    let tip_groups = InteractionGroups::new(
+        Group::from_bits_truncate(TIP_GROUP),
+        Group::from_bits_truncate(RING_GROUP),
+        InteractionTestMode::And,
+    );
+    let b = &g.beams;
+    let l = mechanism.link_length_mm;
+    let p = g.ring.profile;
+    let pitch = p.pitch();
+    let (shaft_pose, shaft_w, shaft_v, shaft_com) = (m.pose, m.angvel, m.linvel, m.com);
+    let half = DVec3::new(0.5 * l, 0.5 * b.thickness, 0.5 * b.height);
+    let link_mp = MassProperties::from_cuboid(c.density_mg_per_mm3, half);
+    let z_beams = PartGeometry::z(b.center);
+    let mut beams = Vec::with_capacity(b.count as usize);
+    for i in 0..b.count {
+        let delta = g
+            .clear_deflection(i, ring_minus_shaft)
+            .ok_or_else(|| RigidError::Invalid {
+                key: "ratchet.beam_lean_deg".into(),
+                value: fmt_value(f.ratchet.beam_lean_deg),
+                reason: format!("beam {i} cannot bend clear of the ring's teeth"),
+            })?;
+        let rest = b.rest_direction(i);
+        let pivot = b.pivot(i);
+        let ang = rest + delta;
+        let com_shaft = pivot + DVec2::from_angle(ang) * (0.5 * l);
+        let com_world = shaft_pose.transform_point(DVec3::new(com_shaft.x, com_shaft.y, z_beams));
+        let rot_world = shaft_pose.rotation * DQuat::from_rotation_z(ang);
+        let v = shaft_v + shaft_w.cross(com_world - shaft_com);
+        let rb = RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(com_world, rot_world))
+            .additional_mass_properties(link_mp)
+            .linvel(v)
+            .angvel(shaft_w)
+            .can_sleep(false)
+            .build();
+        let h = world.bodies.insert(rb);
+        let tip_local = DVec3::new(0.5 * l, 0.0, 0.0);
+        let tip = ColliderBuilder::ball(c.tip_radius_mm)
+            .translation(tip_local)
+            .density(0.0)
+            .friction(1.0)
+            .restitution(1.0)
+            .collision_groups(tip_groups)
+            .build();
+        let tip = world
+            .colliders
+            .insert_with_parent(tip, h, &mut world.bodies);
+        let joint = RevoluteJointBuilder::new(DVec3::Z)
+            .local_anchor1(DVec3::new(pivot.x, pivot.y, z_beams))
+            .local_anchor2(DVec3::new(-0.5 * l, 0.0, 0.0))
+            .contacts_enabled(false)
+            .build();
+        world.impulse_joints.insert(shaft, h, joint, true);
+        // Where the tip is among the teeth (ring frame), for the tunnelling counter.
+        let tip_ring = DVec2::from_angle(-ring_minus_shaft).rotate(b.tip(i, delta));
+        let psi = tip_ring.y.atan2(tip_ring.x);
+        let x = (psi - p.phase) / pitch;
+        beams.push(Beam {
+            body: h,
+            tip,
+            rest,
+            tip_local,
+            psi,
+            psi_wrapped: psi,
+            seat: x.floor() as i64,
+        });
+    }
+    Ok(beams)
+}
+
 impl ContactRatchet {
     /// Builds the ring's colliders on `rotor` and the beams (bodies, pins, tip balls) on `shaft`,
     /// both bodies spinning about z through the origin. Tips off a valley (the ring turned from
@@ -213,137 +374,15 @@ impl ContactRatchet {
             shaft_rb.center_of_mass(),
         );
         let p = g.ring.profile;
-        let pitch = p.pitch();
-        let [hill, valley, next_hill] = p.pitch_corners();
-
-        // --- ring: one slab per face, gathered by kind into two compounds ---
-        let span = g.ring.span;
-        let (z_a, z_b) = (PartGeometry::z(span.low), PartGeometry::z(span.high));
-        let z_mid = 0.5 * (z_a + z_b);
-        let half_height = 0.5 * (z_a - z_b).abs();
-        let backing = c.ring_backing_mm;
-        let mut faces: [Vec<(Pose, SharedShape)>; 2] = [Vec::new(), Vec::new()];
-        for k in 0..p.teeth {
-            let turn = DVec2::from_angle(p.phase + f64::from(k) * pitch);
-            for (kind, (a, b)) in [(hill, valley), (valley, next_hill)]
-                .into_iter()
-                .enumerate()
-            {
-                let (pa, pb) = (turn.rotate(a), turn.rotate(b));
-                let t = (pb - pa).normalize();
-                // Outward (into the ring's material) normal of the face.
-                let mut n = DVec2::new(-t.y, t.x);
-                if n.dot(pa) < 0.0 {
-                    n = -n;
-                }
-                let centre = 0.5 * (pa + pb) + n * (0.5 * backing);
-                let pose = Pose::from_parts(
-                    DVec3::new(centre.x, centre.y, z_mid),
-                    DQuat::from_rotation_z(t.y.atan2(t.x)),
-                );
-                let shape =
-                    SharedShape::cuboid(0.5 * (pb - pa).length(), 0.5 * backing, half_height);
-                faces[kind].push((pose, shape));
-            }
-        }
-        let ring_groups = InteractionGroups::new(
-            Group::from_bits_truncate(RING_GROUP),
-            Group::from_bits_truncate(TIP_GROUP),
-            InteractionTestMode::And,
-        );
-        // The colliders sit in the rotor's frame at rest (the robot frame): give them the
-        // rotor's current turn back.
-        let unturn = Pose::from_parts(DVec3::ZERO, DQuat::IDENTITY);
-        for (kind, (parts, mu)) in [
-            (std::mem::take(&mut faces[0]), c.friction_steep),
-            (std::mem::take(&mut faces[1]), c.friction_gentle),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let collider = ColliderBuilder::new(SharedShape::compound(parts))
-                .position(unturn)
-                .density(0.0)
-                .friction(mu)
-                .friction_combine_rule(CoefficientCombineRule::Multiply)
-                .restitution(c.restitution)
-                .restitution_combine_rule(CoefficientCombineRule::Multiply)
-                .collision_groups(ring_groups)
-                .user_data((TAG << 64) | kind as u128)
-                .build();
-            world
-                .colliders
-                .insert_with_parent(collider, rotor, &mut world.bodies);
-        }
-
-        // --- beams ---
-        let tip_groups = InteractionGroups::new(
-            Group::from_bits_truncate(TIP_GROUP),
-            Group::from_bits_truncate(RING_GROUP),
-            InteractionTestMode::And,
-        );
-        let b = &g.beams;
-        let l = mechanism.link_length_mm;
-        let half = DVec3::new(0.5 * l, 0.5 * b.thickness, 0.5 * b.height);
-        let link_mp = MassProperties::from_cuboid(c.density_mg_per_mm3, half);
-        let z_beams = PartGeometry::z(b.center);
+        insert_ring(world, rotor, c, g);
         let ring_minus_shaft = wrap(ring_angle - shaft_angle);
-        let mut beams = Vec::with_capacity(b.count as usize);
-        for i in 0..b.count {
-            let delta =
-                g.clear_deflection(i, ring_minus_shaft)
-                    .ok_or_else(|| RigidError::Invalid {
-                        key: "ratchet.beam_lean_deg".into(),
-                        value: fmt_value(f.ratchet.beam_lean_deg),
-                        reason: format!("beam {i} cannot bend clear of the ring's teeth"),
-                    })?;
-            let rest = b.rest_direction(i);
-            let pivot = b.pivot(i);
-            let ang = rest + delta;
-            let com_shaft = pivot + DVec2::from_angle(ang) * (0.5 * l);
-            let com_world =
-                shaft_pose.transform_point(DVec3::new(com_shaft.x, com_shaft.y, z_beams));
-            let rot_world = shaft_pose.rotation * DQuat::from_rotation_z(ang);
-            let v = shaft_v + shaft_w.cross(com_world - shaft_com);
-            let rb = RigidBodyBuilder::dynamic()
-                .pose(Pose::from_parts(com_world, rot_world))
-                .additional_mass_properties(link_mp)
-                .linvel(v)
-                .angvel(shaft_w)
-                .can_sleep(false)
-                .build();
-            let h = world.bodies.insert(rb);
-            let tip_local = DVec3::new(0.5 * l, 0.0, 0.0);
-            let tip = ColliderBuilder::ball(c.tip_radius_mm)
-                .translation(tip_local)
-                .density(0.0)
-                .friction(1.0)
-                .restitution(1.0)
-                .collision_groups(tip_groups)
-                .build();
-            let tip = world
-                .colliders
-                .insert_with_parent(tip, h, &mut world.bodies);
-            let joint = RevoluteJointBuilder::new(DVec3::Z)
-                .local_anchor1(DVec3::new(pivot.x, pivot.y, z_beams))
-                .local_anchor2(DVec3::new(-0.5 * l, 0.0, 0.0))
-                .contacts_enabled(false)
-                .build();
-            world.impulse_joints.insert(shaft, h, joint, true);
-            // Where the tip is among the teeth (ring frame), for the tunnelling counter.
-            let tip_ring = DVec2::from_angle(-ring_minus_shaft).rotate(b.tip(i, delta));
-            let psi = tip_ring.y.atan2(tip_ring.x);
-            let x = (psi - p.phase) / pitch;
-            beams.push(Beam {
-                body: h,
-                tip,
-                rest,
-                tip_local,
-                psi,
-                psi_wrapped: psi,
-                seat: x.floor() as i64,
-            });
-        }
+        let moving = ShaftMotion {
+            pose: shaft_pose,
+            angvel: shaft_w,
+            linvel: shaft_v,
+            com: shaft_com,
+        };
+        let beams = insert_beams(world, shaft, f, g, &mechanism, ring_minus_shaft, &moving)?;
         Ok(Self {
             mechanism,
             load_threshold_unm: c.load_threshold_unm,
