@@ -85,6 +85,113 @@ const COLOURS: [RGBColor; 3] = [
     RGBColor(44, 160, 44),
 ];
 
+/// The overlay's one-line caption: what produced the runs (robot, overrides, each model and its
+/// step, version), a long list of overrides cut to fit `width` px (the files say them all).
+fn overlay_caption(traces: &[&Trace], width: u32) -> Option<String> {
+    let first = traces.first()?;
+    let models: Vec<String> = traces
+        .iter()
+        .map(|t| format!("{} ({})", t.provenance.model, t.provenance.step))
+        .collect();
+    let p = &first.provenance;
+    let mut caption = format!(
+        "robot {}{}; {}; {} s; spinwing {}",
+        p.robot_origin,
+        p.overrides
+            .iter()
+            .map(|o| format!(" --set {o}"))
+            .collect::<String>(),
+        models.join(" against "),
+        crate::params::fmt_value(p.duration_s),
+        p.spinwing_version
+    );
+    let max_chars = (width as usize / 7).max(20);
+    if caption.chars().count() > max_chars {
+        caption = caption.chars().take(max_chars - 1).collect::<String>() + "…";
+    }
+    Some(caption)
+}
+
+/// The range of channel `ch` over every trace: per coil cycle over the whole run (`whole`), or
+/// sample by sample over [t0, t1]; [0, 1] where nothing is finite.
+fn value_range(
+    traces: &[&Trace],
+    ch: &Channel,
+    whole: bool,
+    (t0, t1): (f64, f64),
+    period: f64,
+) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for tr in traces {
+        if whole {
+            for (_, v) in per_cycle(tr, ch, period).into_iter().flatten() {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        } else {
+            for s in tr.samples.iter().filter(|s| s.t >= t0 && s.t <= t1) {
+                let v = (ch.get)(s);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        (0.0, 1.0)
+    } else {
+        (lo, hi)
+    }
+}
+
+/// A panel's title: what the whole-run column shows of each coil cycle, or the zoom's span.
+fn panel_caption(ch: &Channel, whole: bool, zoom_cycles: f64) -> String {
+    if whole {
+        match ch.per_cycle {
+            PerCycle::Envelope => format!(
+                "{} ({}), whole run: max and min of each coil cycle",
+                ch.title, ch.unit
+            ),
+            PerCycle::Mean => format!(
+                "{} ({}), whole run: mean of each coil cycle",
+                ch.title, ch.unit
+            ),
+            PerCycle::EngagedShare => {
+                "ratchet engaged: share of each coil cycle's time (engaged_fraction)".into()
+            }
+        }
+    } else if ch.per_cycle == PerCycle::EngagedShare {
+        format!("ratchet state at each sample (0/1), last {zoom_cycles} coil cycles")
+    } else {
+        format!("{} ({}), last {zoom_cycles} coil cycles", ch.title, ch.unit)
+    }
+}
+
+/// A trace's lines in a panel: per coil cycle over the whole run, or its samples in [t0, t1];
+/// times scaled by `scale`.
+fn panel_lines(
+    tr: &Trace,
+    ch: &Channel,
+    whole: bool,
+    (t0, t1): (f64, f64),
+    period: f64,
+    scale: f64,
+) -> Vec<Vec<(f64, f64)>> {
+    if whole {
+        per_cycle(tr, ch, period)
+            .into_iter()
+            .map(|l| l.into_iter().map(|(t, v)| (t * scale, v)).collect())
+            .collect()
+    } else {
+        vec![tr
+            .samples
+            .iter()
+            .filter(|s| s.t >= t0 && s.t <= t1)
+            .map(|s| (s.t * scale, (ch.get)(s)))
+            .collect()]
+    }
+}
+
 /// Renders the overlay of `traces` (labelled by their model) as PNG bytes.
 pub fn compare_overlay_png(
     traces: &[&Trace],
@@ -102,28 +209,7 @@ pub fn compare_overlay_png(
         // The caption: what produced the runs (robot, overrides, each model and its step,
         // version), as every plot's.
         let (band, body) = root.split_vertically(30);
-        if let Some(first) = traces.first() {
-            let models: Vec<String> = traces
-                .iter()
-                .map(|t| format!("{} ({})", t.provenance.model, t.provenance.step))
-                .collect();
-            let p = &first.provenance;
-            let mut caption = format!(
-                "robot {}{}; {}; {} s; spinwing {}",
-                p.robot_origin,
-                p.overrides
-                    .iter()
-                    .map(|o| format!(" --set {o}"))
-                    .collect::<String>(),
-                models.join(" against "),
-                crate::params::fmt_value(p.duration_s),
-                p.spinwing_version
-            );
-            // Kept to one line: a long list of overrides is cut, the files say them all.
-            let max_chars = (w as usize / 7).max(20);
-            if caption.chars().count() > max_chars {
-                caption = caption.chars().take(max_chars - 1).collect::<String>() + "…";
-            }
+        if let Some(caption) = overlay_caption(traces, w) {
             band.draw(&Text::new(
                 caption,
                 (10, 8),
@@ -139,52 +225,9 @@ pub fn compare_overlay_png(
             let (t0, t1) = if whole { (0.0, t_end) } else { (zoom0, t_end) };
             // Times in s for the whole run, in ms for the zoom.
             let scale = if whole { 1e-3 } else { 1.0 };
-            let mut lo = f64::INFINITY;
-            let mut hi = f64::NEG_INFINITY;
-            for tr in traces {
-                if whole {
-                    for (_, v) in per_cycle(tr, ch, period).into_iter().flatten() {
-                        lo = lo.min(v);
-                        hi = hi.max(v);
-                    }
-                } else {
-                    for s in tr.samples.iter().filter(|s| s.t >= t0 && s.t <= t1) {
-                        let v = (ch.get)(s);
-                        lo = lo.min(v);
-                        hi = hi.max(v);
-                    }
-                }
-            }
-            if !lo.is_finite() || !hi.is_finite() {
-                lo = 0.0;
-                hi = 1.0;
-            }
+            let (lo, hi) = value_range(traces, ch, whole, (t0, t1), period);
             let pad = 0.05 * (hi - lo).max(1e-9);
-            let caption = if whole {
-                match ch.per_cycle {
-                    PerCycle::Envelope => format!(
-                        "{} ({}), whole run: max and min of each coil cycle",
-                        ch.title, ch.unit
-                    ),
-                    PerCycle::Mean => format!(
-                        "{} ({}), whole run: mean of each coil cycle",
-                        ch.title, ch.unit
-                    ),
-                    PerCycle::EngagedShare => {
-                        "ratchet engaged: share of each coil cycle's time (engaged_fraction)".into()
-                    }
-                }
-            } else if ch.per_cycle == PerCycle::EngagedShare {
-                format!(
-                    "ratchet state at each sample (0/1), last {} coil cycles",
-                    style.zoom_cycles
-                )
-            } else {
-                format!(
-                    "{} ({}), last {} coil cycles",
-                    ch.title, ch.unit, style.zoom_cycles
-                )
-            };
+            let caption = panel_caption(ch, whole, style.zoom_cycles);
             let mut chart = ChartBuilder::on(area)
                 .caption(caption, ("sans-serif", 18))
                 .margin(8)
@@ -203,19 +246,7 @@ pub fn compare_overlay_png(
                 let colour = COLOURS[i % COLOURS.len()];
                 // The first trace drawn wider, so that it shows where the second covers it.
                 let stroke = colour.stroke_width(if i == 0 { 3 } else { 1 });
-                let lines: Vec<Vec<(f64, f64)>> = if whole {
-                    per_cycle(tr, ch, period)
-                        .into_iter()
-                        .map(|l| l.into_iter().map(|(t, v)| (t * scale, v)).collect())
-                        .collect()
-                } else {
-                    vec![tr
-                        .samples
-                        .iter()
-                        .filter(|s| s.t >= t0 && s.t <= t1)
-                        .map(|s| (s.t * scale, (ch.get)(s)))
-                        .collect()]
-                };
+                let lines = panel_lines(tr, ch, whole, (t0, t1), period, scale);
                 let mut drawn = None;
                 for line in lines {
                     drawn = Some(
