@@ -49,6 +49,58 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The segments between cells that pass the constraints and cells that do not (cells centred
+/// on whole numbers), row by row.
+fn boundary(passes: &[Vec<bool>], nx: usize, ny: usize) -> Vec<Vec<(f64, f64)>> {
+    let pass = |ix: usize, iy: usize| passes.get(iy).and_then(|r| r.get(ix)).copied();
+    let mut out = Vec::new();
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let here = pass(ix, iy);
+            if ix + 1 < nx && here != pass(ix + 1, iy) {
+                let x = ix as f64 + 0.5;
+                out.push(vec![(x, iy as f64 - 0.5), (x, iy as f64 + 0.5)]);
+            }
+            if iy + 1 < ny && here != pass(ix, iy + 1) {
+                let y = iy as f64 + 0.5;
+                out.push(vec![(ix as f64 - 0.5, y), (ix as f64 + 0.5, y)]);
+            }
+        }
+    }
+    out
+}
+
+/// The colour bar over [vmin, vmin + span] with labelled round ticks, in a panel of an image
+/// `h` px high.
+fn colour_bar<DB: DrawingBackend>(
+    bar: &DrawingArea<DB, plotters::coord::Shift>,
+    h: u32,
+    vmin: f64,
+    span: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (top, bh) = (70, h as i32 - 180);
+    for k in 0..bh {
+        let v = vmin + span * (1.0 - f64::from(k) / f64::from(bh));
+        bar.draw(&Rectangle::new(
+            [(20, top + k), (50, top + k + 1)],
+            viridis((v - vmin) / span).filled(),
+        ))?;
+    }
+    for t in ticks(vmin, vmin + span) {
+        let y = top + ((1.0 - (t - vmin) / span) * f64::from(bh)).round() as i32;
+        bar.draw(&PathElement::new(
+            vec![(50, y), (58, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        bar.draw(&Text::new(
+            format!("{t}"),
+            (62, y - 7),
+            ("sans-serif", 13).into_font(),
+        ))?;
+    }
+    Ok(())
+}
+
 /// Renders a heatmap to PNG bytes.
 pub fn heatmap_png(m: &Heatmap<'_>) -> Result<Vec<u8>, PlotError> {
     register_font();
@@ -141,30 +193,11 @@ pub fn heatmap_png(m: &Heatmap<'_>) -> Result<Vec<u8>, PlotError> {
             }
         }
         // The constraints' boundary: a thick white line between a passing and a failing cell.
-        let pass = |ix: usize, iy: usize| m.passes.get(iy).and_then(|r| r.get(ix)).copied();
         let edge = WHITE.stroke_width(4);
-        for iy in 0..ny {
-            for ix in 0..nx {
-                let here = pass(ix, iy);
-                if ix + 1 < nx && here != pass(ix + 1, iy) {
-                    let x = ix as f64 + 0.5;
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            vec![(x, iy as f64 - 0.5), (x, iy as f64 + 0.5)],
-                            edge,
-                        )))
-                        .map_err(err)?;
-                }
-                if iy + 1 < ny && here != pass(ix, iy + 1) {
-                    let y = iy as f64 + 0.5;
-                    chart
-                        .draw_series(std::iter::once(PathElement::new(
-                            vec![(ix as f64 - 0.5, y), (ix as f64 + 0.5, y)],
-                            edge,
-                        )))
-                        .map_err(err)?;
-                }
-            }
+        for segment in boundary(&m.passes, nx, ny) {
+            chart
+                .draw_series(std::iter::once(PathElement::new(segment, edge)))
+                .map_err(err)?;
         }
         if let Some((bx, by)) = m.best {
             let (x, y) = (bx as f64, by as f64);
@@ -175,30 +208,7 @@ pub fn heatmap_png(m: &Heatmap<'_>) -> Result<Vec<u8>, PlotError> {
                 )))
                 .map_err(err)?;
         }
-        // Colour bar with labelled ticks.
-        let (top, bh) = (70, h as i32 - 180);
-        for k in 0..bh {
-            let v = vmin + span * (1.0 - f64::from(k) / f64::from(bh));
-            bar.draw(&Rectangle::new(
-                [(20, top + k), (50, top + k + 1)],
-                color(v).filled(),
-            ))
-            .map_err(err)?;
-        }
-        for t in ticks(vmin, vmin + span) {
-            let y = top + ((1.0 - (t - vmin) / span) * f64::from(bh)).round() as i32;
-            bar.draw(&PathElement::new(
-                vec![(50, y), (58, y)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(err)?;
-            bar.draw(&Text::new(
-                format!("{t}"),
-                (62, y - 7),
-                ("sans-serif", 13).into_font(),
-            ))
-            .map_err(err)?;
-        }
+        colour_bar(&bar, h, vmin, span).map_err(err)?;
         root.present().map_err(err)?;
     }
     super::super::png_of_rgb(w, h, buf)
