@@ -8,6 +8,62 @@ use crate::params::RatchetKind as Kind;
 use crate::study::lockin::Outcome;
 use crate::trace::Metrics;
 
+/// A panel against the drive voltage.
+fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "drive voltage (V)".into(),
+        y_label: y_label.into(),
+        series,
+        ..Panel::default()
+    }
+}
+
+/// Each tooth count's lock speeds nearest its points' speeds (the whole numbers of pitches either
+/// side of each spinning point) as thin grey lines across the voltages [v0, v1].
+fn lock_lines(outcomes: &[Outcome], (v0, v1): (f64, f64)) -> Vec<Series> {
+    let mut out = Vec::new();
+    // Each tooth count's locks nearest its points' speeds (the whole numbers of pitches either
+    // side of each spinning point): thin grey lines across the voltages.
+    let mut seen = Vec::new();
+    for o in outcomes {
+        if o.point.kind == Kind::Ideal || o.lock_1_rev_s <= 0.0 || seen.contains(&o.point.teeth) {
+            continue;
+        }
+        seen.push(o.point.teeth);
+        let f_1 = o.lock_1_rev_s;
+        let mut ns: Vec<u32> = outcomes
+            .iter()
+            .filter(|x| x.point.teeth == o.point.teeth && x.point.kind != Kind::Ideal)
+            .filter_map(|x| x.result.as_ref().ok())
+            .filter(|m| m.f_wing_rev_s > 1.0)
+            .flat_map(|m| {
+                let n = m.f_wing_rev_s / f_1;
+                [n.floor().max(1.0) as u32, n.ceil().max(1.0) as u32]
+            })
+            .collect();
+        ns.sort_unstable();
+        ns.dedup();
+        for (k, n) in ns.into_iter().enumerate() {
+            let f = f64::from(n) * f_1;
+            out.push(Series {
+                label: if k == 0 {
+                    format!(
+                        "locks n·{:.0}°·f_coil ({} teeth)",
+                        o.pitch_deg, o.point.teeth
+                    )
+                } else {
+                    String::new()
+                },
+                color: colors::GREY,
+                points: vec![(v0, f), (v1, f)],
+                markers: false,
+            });
+        }
+    }
+    out
+}
+
 /// Six panels against the drive voltage.
 #[must_use]
 pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
@@ -60,44 +116,7 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
             (a.min(v), b.max(v))
         });
     let mut f_series = series(&|m| m.f_wing_rev_s);
-    // Each tooth count's locks nearest its points' speeds (the whole numbers of pitches either
-    // side of each spinning point): thin grey lines across the voltages.
-    let mut seen = Vec::new();
-    for o in outcomes {
-        if o.point.kind == Kind::Ideal || o.lock_1_rev_s <= 0.0 || seen.contains(&o.point.teeth) {
-            continue;
-        }
-        seen.push(o.point.teeth);
-        let f_1 = o.lock_1_rev_s;
-        let mut ns: Vec<u32> = outcomes
-            .iter()
-            .filter(|x| x.point.teeth == o.point.teeth && x.point.kind != Kind::Ideal)
-            .filter_map(|x| x.result.as_ref().ok())
-            .filter(|m| m.f_wing_rev_s > 1.0)
-            .flat_map(|m| {
-                let n = m.f_wing_rev_s / f_1;
-                [n.floor().max(1.0) as u32, n.ceil().max(1.0) as u32]
-            })
-            .collect();
-        ns.sort_unstable();
-        ns.dedup();
-        for (k, n) in ns.into_iter().enumerate() {
-            let f = f64::from(n) * f_1;
-            f_series.push(Series {
-                label: if k == 0 {
-                    format!(
-                        "locks n·{:.0}°·f_coil ({} teeth)",
-                        o.pitch_deg, o.point.teeth
-                    )
-                } else {
-                    String::new()
-                },
-                color: colors::GREY,
-                points: vec![(v0, f), (v1, f)],
-                markers: false,
-            });
-        }
-    }
+    f_series.extend(lock_lines(outcomes, (v0, v1)));
     // The range holds every point drawn, the stalled ones and the locks too.
     let (f0, f1) = f_series
         .iter()
@@ -118,41 +137,31 @@ pub fn figure(outcomes: &[Outcome], caption: &str) -> Figure {
                 y_range: (f0.is_finite() && f1 >= f0).then_some((f0 - pad, f1 + pad)),
                 ..Panel::default()
             },
-            Panel {
-                title: "the coil's swing (max |θ_coil|; the stop at 30°)".into(),
-                x_label: "drive voltage (V)".into(),
-                y_label: "max |θ_coil| (°)".into(),
-                series: series(&|m| m.theta_coil_max_deg.max(-m.theta_coil_min_deg)),
-                ..Panel::default()
-            },
-            Panel {
-                title: "engaged fraction of a cycle".into(),
-                x_label: "drive voltage (V)".into(),
-                y_label: "engaged".into(),
-                series: series(&|m| m.engaged_fraction),
-                ..Panel::default()
-            },
-            Panel {
-                title: "catches (engagements) per coil cycle".into(),
-                x_label: "drive voltage (V)".into(),
-                y_label: "catches per cycle".into(),
-                series: series(&|m| m.engagements_per_cycle),
-                ..Panel::default()
-            },
-            Panel {
-                title: "the shaft's backswing per coil cycle".into(),
-                x_label: "drive voltage (V)".into(),
-                y_label: "backswing (°)".into(),
-                series: series(&|m| m.backswing_deg_per_cycle),
-                ..Panel::default()
-            },
-            Panel {
-                title: "the coil's hits on its stop".into(),
-                x_label: "drive voltage (V)".into(),
-                y_label: "hits per second".into(),
-                series: series(&|m| m.stop_hits_per_s),
-                ..Panel::default()
-            },
+            panel(
+                "the coil's swing (max |θ_coil|; the stop at 30°)",
+                "max |θ_coil| (°)",
+                series(&|m| m.theta_coil_max_deg.max(-m.theta_coil_min_deg)),
+            ),
+            panel(
+                "engaged fraction of a cycle",
+                "engaged",
+                series(&|m| m.engaged_fraction),
+            ),
+            panel(
+                "catches (engagements) per coil cycle",
+                "catches per cycle",
+                series(&|m| m.engagements_per_cycle),
+            ),
+            panel(
+                "the shaft's backswing per coil cycle",
+                "backswing (°)",
+                series(&|m| m.backswing_deg_per_cycle),
+            ),
+            panel(
+                "the coil's hits on its stop",
+                "hits per second",
+                series(&|m| m.stop_hits_per_s),
+            ),
         ],
         width: 1200,
         height: 1180,
