@@ -114,98 +114,61 @@ pub fn plan(
         caption: Some(s.to_string()),
         ..Overlay::default()
     };
-    let mut jobs: Vec<(String, Frame)> = vec![
+    // Each overview still: file, camera, instant, caption, exposure (the blurred hero's own).
+    let overview = [
         (
-            "hero.png".into(),
-            still(
-                CameraPreset::Hero,
-                t_hero,
-                caption("spinwing: the paper's robot"),
-            ),
+            "hero.png",
+            CameraPreset::Hero,
+            t_hero,
+            Some("spinwing: the paper's robot"),
+            exposure_ms,
         ),
         (
-            "bottom.png".into(),
-            still(
-                CameraPreset::Bottom,
-                t_hero,
-                caption("from below: wings turn anticlockwise"),
-            ),
+            "bottom.png",
+            CameraPreset::Bottom,
+            t_hero,
+            Some("from below: wings turn anticlockwise"),
+            exposure_ms,
+        ),
+        ("side.png", CameraPreset::Side, t_side, None, exposure_ms),
+        (
+            "hero-blurred.png",
+            CameraPreset::Hero,
+            t_hero,
+            Some("1/1000 s exposure: the wings blur"),
+            HERO_EXPOSURE_MS,
         ),
         (
-            "side.png".into(),
-            still(CameraPreset::Side, t_side, Overlay::default()),
+            "scale.png",
+            CameraPreset::Scale,
+            t_hero,
+            Some("for scale: a US quarter dollar, 24.26 mm (cf. Fig. 1)"),
+            exposure_ms,
         ),
         (
-            "hero-blurred.png".into(),
-            Frame {
-                subframes: shutter.poses(trace, t_hero, HERO_EXPOSURE_MS),
-                ..still(
-                    CameraPreset::Hero,
-                    t_hero,
-                    caption("1/1000 s exposure: the wings blur"),
-                )
-            },
-        ),
-        (
-            "scale.png".into(),
-            still(
-                CameraPreset::Scale,
-                t_hero,
-                caption("for scale: a US quarter dollar, 24.26 mm (cf. Fig. 1)"),
-            ),
-        ),
-        (
-            "exploded.png".into(),
-            still(
-                CameraPreset::Exploded,
-                t_hero,
-                caption("parts (cf. Fig. 2)"),
-            ),
+            "exploded.png",
+            CameraPreset::Exploded,
+            t_hero,
+            Some("parts (cf. Fig. 2)"),
+            exposure_ms,
         ),
     ];
-    for (name, t, what) in [
-        ("ratchet-engaged.png", t_engaged, "ENGAGED"),
-        ("ratchet-free.png", t_free, "free"),
-    ] {
-        let overlay = Overlay {
-            engagement: true,
-            hud: true,
-            caption: Some(format!("ratchet {what} (cf. Fig. 4)")),
-            timeline: timeline(t),
-            marks: Overlay::marks_at(trace, t - MARK_MS, t),
-            ..Overlay::default()
-        };
-        jobs.push((name.into(), still(CameraPreset::Ratchet, t, overlay)));
-    }
-    let spring = Overlay {
-        engagement: true,
-        spring: true,
-        hud: true,
-        timeline: timeline(t_engaged),
-        caption: Some("steel spring, colour = θ_con".into()),
-        marks: Overlay::marks_at(trace, t_engaged - MARK_MS, t_engaged),
-    };
-    jobs.push((
-        "steel-spring.png".into(),
-        still(CameraPreset::SteelSpring, t_engaged, spring),
-    ));
+    let mut jobs: Vec<(String, Frame)> = overview
+        .into_iter()
+        .map(|(name, camera, t, text, exposure)| {
+            let overlay = text.map_or_else(Overlay::default, caption);
+            let frame = Frame {
+                subframes: shutter.poses(trace, t, exposure),
+                ..Frame::of_trace(trace, t, camera.view(layout), overlay)
+            };
+            (name.to_string(), frame)
+        })
+        .collect();
+    jobs.extend(close_ups(trace, &still, &timeline, t_engaged, t_free));
 
     // The strip across one cycle (cf. Fig. 7).
     let n = frames;
-    let letters = "abcdefghijklmnopqrstuvwx";
-    let strip_labels: Vec<String> = (0..n)
-        .map(|i| {
-            let t = t0 + p * i as f64 / n as f64;
-            let s = trace.at(t);
-            format!(
-                "({}) t0+{:.2} ms {} θ_con {:.0}°",
-                &letters[i..=i],
-                t - t0,
-                if s.engaged > 0.5 { "ENGAGED" } else { "free" },
-                s.theta_con.to_degrees()
-            )
-        })
-        .collect();
+    let strip_labels = strip_labels(trace, t0, p, n);
     for (i, label) in strip_labels.iter().enumerate() {
         let t = t0 + p * i as f64 / n as f64;
         let overlay = Overlay {
@@ -233,6 +196,64 @@ pub fn plan(
         strip_labels,
         first_strip,
     }
+}
+
+/// The ratchet close-ups engaged and free and the steel spring coloured by θ_con, with the
+/// debug overlays, drawn by `still` at the cycle's mid-engaged and mid-free instants.
+fn close_ups(
+    trace: &Trace,
+    still: &dyn Fn(CameraPreset, f64, Overlay) -> Frame,
+    timeline: &dyn Fn(f64) -> Option<Timeline>,
+    t_engaged: f64,
+    t_free: f64,
+) -> Vec<(String, Frame)> {
+    let mut out = Vec::new();
+    for (name, t, what) in [
+        ("ratchet-engaged.png", t_engaged, "ENGAGED"),
+        ("ratchet-free.png", t_free, "free"),
+    ] {
+        let overlay = Overlay {
+            engagement: true,
+            hud: true,
+            caption: Some(format!("ratchet {what} (cf. Fig. 4)")),
+            timeline: timeline(t),
+            marks: Overlay::marks_at(trace, t - MARK_MS, t),
+            ..Overlay::default()
+        };
+        out.push((name.into(), still(CameraPreset::Ratchet, t, overlay)));
+    }
+    let spring = Overlay {
+        engagement: true,
+        spring: true,
+        hud: true,
+        timeline: timeline(t_engaged),
+        caption: Some("steel spring, colour = θ_con".into()),
+        marks: Overlay::marks_at(trace, t_engaged - MARK_MS, t_engaged),
+    };
+    out.push((
+        "steel-spring.png".into(),
+        still(CameraPreset::SteelSpring, t_engaged, spring),
+    ));
+    out
+}
+
+/// The labels of the coil-cycle strip's `n` frames from `t0` over one period `p`: letter,
+/// time after `t0`, the ratchet's state and θ_con.
+fn strip_labels(trace: &Trace, t0: f64, p: f64, n: usize) -> Vec<String> {
+    let letters = "abcdefghijklmnopqrstuvwx";
+    (0..n)
+        .map(|i| {
+            let t = t0 + p * i as f64 / n as f64;
+            let s = trace.at(t);
+            format!(
+                "({}) t0+{:.2} ms {} θ_con {:.0}°",
+                &letters[i..=i],
+                t - t0,
+                if s.engaged > 0.5 { "ENGAGED" } else { "free" },
+                s.theta_con.to_degrees()
+            )
+        })
+        .collect()
 }
 
 /// Lays frames out in a grid of `columns` at half size, each under its label.
