@@ -112,86 +112,11 @@ impl Renderer {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
-        {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.shadow_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.shadow_pipeline);
-            pass.set_bind_group(0, &self.shadow_bind, &[]);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.draw(0..self.vertex_count, 0..1);
-        }
-        {
-            let (view, resolve_target) = if self.samples > 1 {
-                (&t.msaa_view, Some(&t.resolve_view))
-            } else {
-                (&t.resolve_view, None)
-            };
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("robot"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        // Transparent: the background is composited on the CPU, where the
-                        // robot's (MSAA-resolved) alpha is below 1.
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        // Discarding the multisampled colour (only the resolve is read) measured
-                        // no faster on lavapipe (11–13 vs 11–14 fps), so it is simply stored.
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &t.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.scene_pipeline);
-            pass.set_bind_group(0, &self.scene_bind, &[]);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.draw(0..self.vertex_count, 0..1);
-        }
+        self.shadow_pass(&mut enc);
+        self.robot_pass(&mut enc);
         let table = frame.view.table;
         if table {
-            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("table"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &t.composed_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.table_pipeline);
-            pass.set_bind_group(0, &self.table_bind, &[]);
-            pass.draw(0..3, 0..1);
+            self.table_pass(&mut enc);
         }
         enc.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
@@ -228,6 +153,92 @@ impl Renderer {
             mapped: rx,
             frame,
         }
+    }
+
+    /// The shadow pass: the robot's depth from the key light into the shadow map.
+    fn shadow_pass(&self, enc: &mut wgpu::CommandEncoder) {
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("shadow"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.shadow_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.shadow_pipeline);
+        pass.set_bind_group(0, &self.shadow_bind, &[]);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.draw(0..self.vertex_count, 0..1);
+    }
+
+    /// The robot pass: the robot (and the coin) over transparency, multisampled and resolved.
+    fn robot_pass(&self, enc: &mut wgpu::CommandEncoder) {
+        let (view, resolve_target) = if self.samples > 1 {
+            (&self.targets.msaa_view, Some(&self.targets.resolve_view))
+        } else {
+            (&self.targets.resolve_view, None)
+        };
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("robot"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    // Transparent: the background is composited on the CPU, where the
+                    // robot's (MSAA-resolved) alpha is below 1.
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    // Discarding the multisampled colour (only the resolve is read) measured
+                    // no faster on lavapipe (11–13 vs 11–14 fps), so it is simply stored.
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.targets.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.scene_pipeline);
+        pass.set_bind_group(0, &self.scene_bind, &[]);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.draw(0..self.vertex_count, 0..1);
+    }
+
+    /// The table pass: the table and the background with the resolved robot composed over them.
+    fn table_pass(&self, enc: &mut wgpu::CommandEncoder) {
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("table"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.targets.composed_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.table_pipeline);
+        pass.set_bind_group(0, &self.table_bind, &[]);
+        pass.draw(0..3, 0..1);
     }
 
     /// Renders one frame and reads it back.
