@@ -208,32 +208,22 @@ fn num(s: &str) -> Option<f64> {
     s.parse::<f64>().ok()
 }
 
-/// Writes every plot of a sweep into the set of files `out`; returns the files written.
-/// `caption` says what produced the sweep.
-pub fn write_plots(
-    out: &mut FileSet,
-    caption: &str,
-    varies: &[Vary],
-    rows: &[Row],
-    sel: &Selection,
-) -> Result<Vec<PathBuf>, PlotError> {
-    let mut written = Vec::new();
-    let best_label = |r: &Row| {
-        format!(
-            "--best: {}",
-            r.point
-                .values
-                .iter()
-                .map(|(k, v)| format!("{k}={v}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    };
-    // Lines: x = the drive frequency if swept, else the first key; one line per other combination.
-    let xi = varies
-        .iter()
-        .position(|v| v.key == "drive.frequency_hz")
-        .unwrap_or(0);
+/// `--best: key=value, …` for a row.
+fn best_label(r: &Row) -> String {
+    format!(
+        "--best: {}",
+        r.point
+            .values
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// The wing-speed curves against swept key `xi`, one line per combination of the other keys,
+/// and the best point.
+fn curve_lines(rows: &[Row], sel: &Selection, xi: usize) -> (Vec<CurveLine>, Option<Highlight>) {
     let mut lines: Vec<CurveLine> = Vec::new();
     let mut best_pt = None;
     for (k, r) in rows.iter().enumerate() {
@@ -264,6 +254,74 @@ pub fn write_plots(
             });
         }
     }
+    (lines, best_pt)
+}
+
+/// The heatmaps of f_wing and lift-to-power over a two-key grid of numbers (none when a key's
+/// values are not all numbers).
+fn write_heatmaps(
+    out: &mut FileSet,
+    caption: &str,
+    varies: &[Vary],
+    rows: &[Row],
+    sel: &Selection,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let mut written = Vec::new();
+    let xs: Vec<f64> = varies[1].values.iter().filter_map(|v| num(v)).collect();
+    let ys: Vec<f64> = varies[0].values.iter().filter_map(|v| num(v)).collect();
+    if xs.len() == varies[1].values.len() && ys.len() == varies[0].values.len() {
+        let nx = xs.len();
+        let at = |iy: usize, ix: usize| iy * nx + ix;
+        for (metric, stem, title) in [
+            ("f_wing_rev_s", "heatmap-f-wing", "f_wing (rev/s)"),
+            (
+                "lift_to_power_g_per_w",
+                "heatmap-lift-to-power",
+                "lift-to-power (g/W)",
+            ),
+        ] {
+            let (xl, yl) = (axis_label(&varies[1].key), axis_label(&varies[0].key));
+            let map = Heatmap {
+                title,
+                caption,
+                xs: &xs,
+                ys: &ys,
+                x_label: &xl,
+                y_label: &yl,
+                values: (0..ys.len())
+                    .map(|iy| {
+                        (0..nx)
+                            .map(|ix| row_value(&rows[at(iy, ix)], metric))
+                            .collect()
+                    })
+                    .collect(),
+                passes: (0..ys.len())
+                    .map(|iy| (0..nx).map(|ix| sel.passes[at(iy, ix)]).collect())
+                    .collect(),
+                best: sel.best.map(|b| (b % nx, b / nx)),
+            };
+            written.push(out.write_bytes(&format!("{stem}.png"), &heatmap_png(&map)?)?);
+        }
+    }
+    Ok(written)
+}
+
+/// Writes every plot of a sweep into the set of files `out`; returns the files written.
+/// `caption` says what produced the sweep.
+pub fn write_plots(
+    out: &mut FileSet,
+    caption: &str,
+    varies: &[Vary],
+    rows: &[Row],
+    sel: &Selection,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let mut written = Vec::new();
+    // Lines: x = the drive frequency if swept, else the first key; one line per other combination.
+    let xi = varies
+        .iter()
+        .position(|v| v.key == "drive.frequency_hz")
+        .unwrap_or(0);
+    let (lines, best_pt) = curve_lines(rows, sel, xi);
     let key = &varies[xi].key;
     let (stem, title) = if key == "drive.frequency_hz" {
         (
@@ -299,42 +357,7 @@ pub fn write_plots(
     }
     written.extend(lift_vs_power(caption, &pts, best_lp).write_into(out, "lift-vs-power")?);
     if varies.len() == 2 {
-        let xs: Vec<f64> = varies[1].values.iter().filter_map(|v| num(v)).collect();
-        let ys: Vec<f64> = varies[0].values.iter().filter_map(|v| num(v)).collect();
-        if xs.len() == varies[1].values.len() && ys.len() == varies[0].values.len() {
-            let nx = xs.len();
-            let at = |iy: usize, ix: usize| iy * nx + ix;
-            for (metric, stem, title) in [
-                ("f_wing_rev_s", "heatmap-f-wing", "f_wing (rev/s)"),
-                (
-                    "lift_to_power_g_per_w",
-                    "heatmap-lift-to-power",
-                    "lift-to-power (g/W)",
-                ),
-            ] {
-                let (xl, yl) = (axis_label(&varies[1].key), axis_label(&varies[0].key));
-                let map = Heatmap {
-                    title,
-                    caption,
-                    xs: &xs,
-                    ys: &ys,
-                    x_label: &xl,
-                    y_label: &yl,
-                    values: (0..ys.len())
-                        .map(|iy| {
-                            (0..nx)
-                                .map(|ix| row_value(&rows[at(iy, ix)], metric))
-                                .collect()
-                        })
-                        .collect(),
-                    passes: (0..ys.len())
-                        .map(|iy| (0..nx).map(|ix| sel.passes[at(iy, ix)]).collect())
-                        .collect(),
-                    best: sel.best.map(|b| (b % nx, b / nx)),
-                };
-                written.push(out.write_bytes(&format!("{stem}.png"), &heatmap_png(&map)?)?);
-            }
-        }
+        written.extend(write_heatmaps(out, caption, varies, rows, sel)?);
     }
     Ok(written)
 }
