@@ -319,6 +319,122 @@ fn range_of(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     (xr, yr)
 }
 
+/// The chart type of a panel: f64 by f64.
+type PanelChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// One panel in `area`: its axes, its marks and, where any is labelled, the legend.
+fn draw_panel<DB: DrawingBackend>(
+    panel: &Panel,
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let ((x0, x1), (y0, y1)) = range_of(panel);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(&panel.title, ("sans-serif", 16).into_font())
+        .margin(8)
+        .x_label_area_size(36)
+        .y_label_area_size(62)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .label_style(("sans-serif", 12).into_font())
+        .axis_desc_style(("sans-serif", 13).into_font())
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    draw_marks(&mut chart, panel, (x0, x1))?;
+    if panel
+        .series
+        .iter()
+        .chain(&panel.scatter)
+        .chain(&panel.hollow)
+        .any(|s| !s.label.is_empty())
+        || panel.highlight.is_some()
+    {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 12).into_font())
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// A panel's lines (with their markers), hollow and filled points and highlight, each labelled
+/// for the legend; points outside [x0, x1] or not finite left out.
+fn draw_marks<DB: DrawingBackend>(
+    chart: &mut PanelChart<'_, DB>,
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for s in &panel.series {
+        let color = s.color;
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|&(x, y)| x >= x0 && x <= x1 && y.is_finite())
+            .collect();
+        // Thick polylines through dense zig-zags (ripple envelopes) grow miter spikes: draw
+        // dense series one pixel wide.
+        let width = if pts.len() > 1500 { 1 } else { 2 };
+        if s.markers {
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))?;
+        }
+        let drawn = chart.draw_series(LineSeries::new(pts, color.stroke_width(width)))?;
+        if !s.label.is_empty() {
+            drawn.label(&s.label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        }
+    }
+    for s in &panel.hollow {
+        let color = s.color;
+        let drawn = chart.draw_series(
+            s.points
+                .iter()
+                .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
+                .map(|&p| Circle::new(p, 5, color.stroke_width(2))),
+        )?;
+        if !s.label.is_empty() {
+            drawn
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 5, color.stroke_width(2)));
+        }
+    }
+    for s in &panel.scatter {
+        let color = s.color;
+        let drawn = chart.draw_series(
+            s.points
+                .iter()
+                .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
+                .map(|&p| Circle::new(p, 4, color.filled())),
+        )?;
+        if !s.label.is_empty() {
+            drawn
+                .label(&s.label)
+                .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
+        }
+    }
+    if let Some(h) = &panel.highlight {
+        let c = RGBColor(0, 0, 0);
+        chart
+            .draw_series([
+                Circle::new(h.at, 9, c.stroke_width(3)),
+                Circle::new(h.at, 3, c.filled()),
+            ])?
+            .label(&h.label)
+            .legend(move |(x, y)| Circle::new((x + 9, y), 6, c.stroke_width(2)));
+    }
+    Ok(())
+}
+
 fn draw<DB: DrawingBackend>(
     fig: &Figure,
     root: DrawingArea<DB, plotters::coord::Shift>,
@@ -342,108 +458,7 @@ where
     }
     let areas = root.split_evenly((fig.rows, fig.cols));
     for (panel, area) in fig.panels.iter().zip(areas) {
-        let ((x0, x1), (y0, y1)) = range_of(panel);
-        let mut chart = ChartBuilder::on(&area)
-            .caption(&panel.title, ("sans-serif", 16).into_font())
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(62)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(&panel.x_label)
-            .y_desc(&panel.y_label)
-            .label_style(("sans-serif", 12).into_font())
-            .axis_desc_style(("sans-serif", 13).into_font())
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
-        for s in &panel.series {
-            let color = s.color;
-            let pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|&(x, y)| x >= x0 && x <= x1 && y.is_finite())
-                .collect();
-            // Thick polylines through dense zig-zags (ripple envelopes) grow miter spikes: draw
-            // dense series one pixel wide.
-            let width = if pts.len() > 1500 { 1 } else { 2 };
-            if s.markers {
-                chart
-                    .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                    .map_err(err)?;
-            }
-            let drawn = chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(width)))
-                .map_err(err)?;
-            if !s.label.is_empty() {
-                drawn.label(&s.label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                });
-            }
-        }
-        for s in &panel.hollow {
-            let color = s.color;
-            let drawn = chart
-                .draw_series(
-                    s.points
-                        .iter()
-                        .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
-                        .map(|&p| Circle::new(p, 5, color.stroke_width(2))),
-                )
-                .map_err(err)?;
-            if !s.label.is_empty() {
-                drawn
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + 9, y), 5, color.stroke_width(2)));
-            }
-        }
-        for s in &panel.scatter {
-            let color = s.color;
-            let drawn = chart
-                .draw_series(
-                    s.points
-                        .iter()
-                        .filter(|p| p.0 >= x0 && p.0 <= x1 && p.1.is_finite())
-                        .map(|&p| Circle::new(p, 4, color.filled())),
-                )
-                .map_err(err)?;
-            if !s.label.is_empty() {
-                drawn
-                    .label(&s.label)
-                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, color.filled()));
-            }
-        }
-        if let Some(h) = &panel.highlight {
-            let c = RGBColor(0, 0, 0);
-            chart
-                .draw_series([
-                    Circle::new(h.at, 9, c.stroke_width(3)),
-                    Circle::new(h.at, 3, c.filled()),
-                ])
-                .map_err(err)?
-                .label(&h.label)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 6, c.stroke_width(2)));
-        }
-        if panel
-            .series
-            .iter()
-            .chain(&panel.scatter)
-            .chain(&panel.hollow)
-            .any(|s| !s.label.is_empty())
-            || panel.highlight.is_some()
-        {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(180, 180, 180))
-                .label_font(("sans-serif", 12).into_font())
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()
-                .map_err(err)?;
-        }
+        draw_panel(panel, &area).map_err(err)?;
     }
     root.present().map_err(err)?;
     Ok(())
