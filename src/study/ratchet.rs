@@ -116,25 +116,10 @@ fn num(v: Option<f64>, digits: usize) -> String {
     v.map_or("—".into(), |x| format!("{x:.digits$}"))
 }
 
-/// The report: one table per study, with what it shows in words (Markdown).
-#[must_use]
-pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
+/// The redesign table: the reference's 2 mm / 6-beam ratchet against the paper's, and how much
+/// less the paper's loads a tip.
+fn redesign_section(s: &mut String, outcomes: &[Outcome]) {
     use std::fmt::Write as _;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# The contact ratchet: redesign, tooth count and cost (§II-E)\n"
-    );
-    let _ = writeln!(
-        s,
-        "Base robot: {provenance}. Each case is the base with the overrides of `ratchet.csv`, \
-         run from rest with the rigid model; metrics over its steady window.\n"
-    );
-    for o in outcomes {
-        if let Err(e) = &o.result {
-            let _ = writeln!(s, "- **{}** failed: {e}", o.case.name);
-        }
-    }
     let _ = writeln!(
         s,
         "## Redesign: the reference's 2 mm / 6-beam ratchet against the paper's 2.8 mm / 10\n"
@@ -178,6 +163,11 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
             );
         }
     }
+}
+
+/// The tooth-count table: catch positions, loading, backswing, speed and loss.
+fn teeth_section(s: &mut String, outcomes: &[Outcome]) {
+    use std::fmt::Write as _;
     let _ = writeln!(s, "\n## Tooth count and beam phasing\n");
     let _ = writeln!(
         s,
@@ -202,6 +192,11 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
             num(c.friction_loss_mw, 3),
         );
     }
+}
+
+/// What the ratchet costs against the ideal clutch.
+fn cost_section(s: &mut String, outcomes: &[Outcome]) {
+    use std::fmt::Write as _;
     let _ = writeln!(s, "\n## What the ratchet costs\n");
     if let (Some(i), Some(p)) = (find(outcomes, "ideal"), find(outcomes, "paper")) {
         let _ = writeln!(s, "| | ideal clutch | contact ratchet |");
@@ -245,6 +240,30 @@ pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
             100.0 * p.p_ratchet_mw / 6.0,
         );
     }
+}
+
+/// The report: one table per study, with what it shows in words (Markdown).
+#[must_use]
+pub fn markdown(outcomes: &[Outcome], provenance: &str) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# The contact ratchet: redesign, tooth count and cost (§II-E)\n"
+    );
+    let _ = writeln!(
+        s,
+        "Base robot: {provenance}. Each case is the base with the overrides of `ratchet.csv`, \
+         run from rest with the rigid model; metrics over its steady window.\n"
+    );
+    for o in outcomes {
+        if let Err(e) = &o.result {
+            let _ = writeln!(s, "- **{}** failed: {e}", o.case.name);
+        }
+    }
+    redesign_section(&mut s, outcomes);
+    teeth_section(&mut s, outcomes);
+    cost_section(&mut s, outcomes);
     let _ = writeln!(
         s,
         "\nSetting-dependent (they move with the contact softness and the step; DESIGN §7): {}.",
