@@ -18,7 +18,7 @@
 //! | air density, C_L, C_D, p̂, α, A_r, remanence | 1 | same air, same shapes |
 //! | part dimensions (`[geometry]`, the ratchet's ring, shaft and beams) | s | geometric similarity |
 
-use crate::params::BScale;
+use crate::params::{BScale, RobotFile};
 use crate::robot::{Robot, RobotError};
 
 /// Returns the robot scaled to `mass_factor` times the mass, with the drive voltage scaled by
@@ -45,12 +45,29 @@ pub fn scale_robot(
         .into());
     }
     let s = mass_factor.cbrt();
-    let (s3, s5) = (s.powi(3), s.powi(5));
     let mut f = base.file.clone();
     f.name = format!(
         "{} × {mass_factor} mass (geometric scaling, s = {s:.4})",
         f.name
     );
+    scale_actuator(
+        &mut f,
+        s,
+        voltage_exponent,
+        base.laws.actuator.coupling.scale(),
+    );
+    scale_mechanism(&mut f, s);
+    scale_drawing(&mut f.geometry, s);
+    let mut scaled = Robot::from_file(&format!("{} scaled ×{mass_factor}", base.origin), f)?;
+    scaled.overrides = base.overrides.clone();
+    Ok(scaled)
+}
+
+/// The wings' length, the coil, the magnet, the drive and the field fit scaled by `s` (lengths
+/// s, masses s³, resistance and frequencies 1/s, voltage s^`voltage_exponent`), keeping the base
+/// robot's fitted field factor `b_scale` (a property of the field model, not of size).
+fn scale_actuator(f: &mut RobotFile, s: f64, voltage_exponent: f64, b_scale: f64) {
+    let s3 = s.powi(3);
     f.aero.wing_length_mm *= s;
     let c = &mut f.coil;
     c.wire_diameter_mm *= s;
@@ -68,11 +85,16 @@ pub fn scale_robot(
     m.mass_mg *= s3;
     f.drive.frequency_hz /= s;
     f.drive.voltage_v *= s.powf(voltage_exponent);
-    // Keep the fitted field factor of the base robot (a property of the field model, not of size).
-    f.field_fit.b_scale = BScale::Value(base.laws.actuator.coupling.scale());
+    f.field_fit.b_scale = BScale::Value(b_scale);
     f.field_fit.y_max_mm *= s;
     f.field_fit.coil_frequency_hz /= s;
     f.field_fit.table_half_range_mm *= s;
+}
+
+/// The springs (stiffness s³), the flywheel (inertia s⁵), the ratchet, the losses and the
+/// structure scaled by `s`.
+fn scale_mechanism(f: &mut RobotFile, s: f64) {
+    let (s3, s5) = (s.powi(3), s.powi(5));
     let t = &mut f.titanium_spring;
     t.stiffness *= s3;
     t.beam_length_mm *= s;
@@ -114,8 +136,10 @@ pub fn scale_robot(
     if f.rigid.shaft_inertia_mg_mm2 > 0.0 {
         f.rigid.shaft_inertia_mg_mm2 *= s5;
     }
-    // Drawing dimensions: every length ×s (counts, fractions and angles stay).
-    let g = &mut f.geometry;
+}
+
+/// The drawing's dimensions: every length ×`s` (counts, fractions and angles stay).
+fn scale_drawing(g: &mut crate::params::GeometryParams, s: f64) {
     for len in [
         &mut g.cf_rod_diameter_mm,
         &mut g.kapton_tube_length_mm,
@@ -137,9 +161,6 @@ pub fn scale_robot(
     ] {
         *len *= s;
     }
-    let mut scaled = Robot::from_file(&format!("{} scaled ×{mass_factor}", base.origin), f)?;
-    scaled.overrides = base.overrides.clone();
-    Ok(scaled)
 }
 
 /// Both robots run with the reduced model and set side by side, as `spinwing scale` reports
