@@ -13,8 +13,10 @@
 //! files, [`plot`]s, [`study`] sweeps and fits. For pictures, [`geometry`] builds every part's
 //! mesh from the robot file and [`render::Renderer`] draws trace samples off-screen with wgpu
 //! (Mesa's CPU drivers where there is no GPU); [`video`] turns streams of them into image
-//! sequences and videos. The command line (`src/main.rs`, `src/cli/`) sits on top and is the
-//! only place that knows clap or anyhow.
+//! sequences and videos. [`commands`] sits above them all: each command's work as one library
+//! call (checked, run, written as one set of files, typed results back), which the command line
+//! (`src/main.rs`, `src/cli/`, the only place that knows clap or anyhow) and the Python module
+//! call alike.
 //!
 //! ## Units
 //! Everything inside is in the mm–mg–ms house system: millimetre, milligram, millisecond, radian;

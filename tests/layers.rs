@@ -24,6 +24,8 @@ const LAYERS: &[&[&str]] = &[
     // window.
     &["record"],
     &["video"],
+    // Each command's work as one library call (the CLI and Python call them): above everything.
+    &["commands"],
 ];
 
 fn layer_of(module: &str) -> Option<usize> {
