@@ -3,7 +3,7 @@
 //! ratchet beside the compliant law, or the law beside the contacts).
 
 use super::{run_files::write_run, CommandError, Runner};
-use crate::output::{check_dir, FileSet};
+use crate::output::FileSet;
 use crate::plot::{compare_overlay_png, OverlayStyle};
 use crate::robot::Robot;
 use crate::study::compare::{self, Row};
@@ -48,10 +48,7 @@ pub fn compare(
     robot: &Robot,
     out: Option<&Path>,
 ) -> Result<Comparison, CommandError> {
-    robot.check(ModelKind::Rigid)?;
-    if let Some(dir) = out {
-        check_dir(dir)?;
-    }
+    super::check_run(robot, ModelKind::Rigid, out)?;
     let third_robot = match compare::third_kind(robot.file.ratchet.kind) {
         Some(kind) => {
             let r = robot.with_overrides(&[format!("ratchet.kind={}", kind.name())])?;

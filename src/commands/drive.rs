@@ -3,7 +3,7 @@
 //! `control.target_f_wing_rev_s`).
 
 use super::{run_files::write_run, CommandError, Runner};
-use crate::output::{check_dir, FileSet};
+use crate::output::FileSet;
 use crate::robot::Robot;
 use crate::sim::control::ControlRun;
 use crate::study::resonance::{self, Resonance};
@@ -53,10 +53,7 @@ pub fn resonance(
 ) -> Result<ResonanceSearch, CommandError> {
     let freqs = resonance::frequencies(band.from_hz, band.to_hz, band.step_hz)
         .map_err(CommandError::Input)?;
-    robot.check(model)?;
-    if let Some(dir) = out {
-        check_dir(dir)?;
-    }
+    super::check_run(robot, model, out)?;
     let what = format!("{model}, {} frequencies", freqs.len());
     let done = AtomicU64::new(0);
     let report = runner.report();
@@ -106,10 +103,7 @@ pub fn control(
     model: ModelKind,
     out: Option<&Path>,
 ) -> Result<ControlOutcome, CommandError> {
-    robot.check(model)?;
-    if let Some(dir) = out {
-        check_dir(dir)?;
-    }
+    super::check_run(robot, model, out)?;
     let report = runner.report();
     let what = format!("{model}, closed loop");
     let run = crate::sim::control::hold_f_wing(robot, model, &mut |f| {

@@ -117,6 +117,20 @@ impl<'a> Runner<'a> {
     }
 }
 
+/// The checks every command makes before its work: `robot`'s settings for `model`, then the
+/// output folder when one is given (bad input fails fast, before any run).
+pub(crate) fn check_run(
+    robot: &Robot,
+    model: ModelKind,
+    out: Option<&std::path::Path>,
+) -> Result<(), CommandError> {
+    robot.check(model)?;
+    if let Some(dir) = out {
+        crate::output::check_dir(dir)?;
+    }
+    Ok(())
+}
+
 /// `wrote PATH` lines, one per file.
 #[must_use]
 pub fn wrote(paths: &[std::path::PathBuf]) -> String {

@@ -53,10 +53,7 @@ pub fn ratchet_study(
     base: &Robot,
     out: Option<&Path>,
 ) -> Result<Study<ratchet::Outcome>, CommandError> {
-    base.check(ModelKind::Rigid)?;
-    if let Some(dir) = out {
-        check_dir(dir)?;
-    }
+    super::check_run(base, ModelKind::Rigid, out)?;
     let cases = ratchet::cases();
     let outcomes = ratchet::run(base, &cases, &ticker(runner, "ratchet cases", cases.len()))?;
     runner.report().finished("ratchet cases");
@@ -89,10 +86,7 @@ pub fn lockin_study(
     teeth: &[u32],
     out: Option<&Path>,
 ) -> Result<Study<lockin::Outcome>, CommandError> {
-    base.check(ModelKind::Rigid)?;
-    if let Some(dir) = out {
-        check_dir(dir)?;
-    }
+    super::check_run(base, ModelKind::Rigid, out)?;
     let points = lockin::points(voltages, teeth, base.file.ratchet.ring_teeth);
     let outcomes = lockin::run(
         base,

@@ -3,7 +3,7 @@
 //! contact ratchet (`--contact-check`).
 
 use super::{CommandError, Runner};
-use crate::output::{check_dir, FileSet};
+use crate::output::FileSet;
 use crate::params::ArgNames;
 use crate::robot::Robot;
 use crate::study::contact_check::{self, Checked};
@@ -105,10 +105,7 @@ pub fn sweep(
     out: Option<&Path>,
 ) -> Result<Swept, CommandError> {
     spec.check()?;
-    base.check(model)?;
-    if let Some(dir) = out {
-        check_dir(dir)?;
-    }
+    super::check_run(base, model, out)?;
     let report = runner.report();
     let n_points = sweep::grid(&spec.varies)
         .iter()
