@@ -8,6 +8,7 @@ mod actuator;
 mod aero;
 pub mod field;
 mod field_presets;
+pub mod flight;
 mod losses;
 pub mod pawl;
 mod ratchet;
