@@ -3,9 +3,9 @@
 //! robot keeps Eq. (1)–(4) as printed. No model on main calls them yet: the free base that does
 //! (`flight.mode = "free"`) is on the branch `wip/untethered-free-base`, unfinished.
 //!
-//! **Inflow.** The paper's C_L and C_D (§II-A Eq. 2) are revolving-wing coefficients measured on a
-//! wing turning in its own wake (§II-A, after Whitney & Wood 2010, the paper's `passive_rot`, a fit to Dickinson's robotic-wing data): they already hold
-//! the hover inflow. What changes when the body climbs at V_c is the inflow: momentum theory
+//! **Inflow.** The paper's C_L and C_D (§II-A Eq. 2, after Whitney & Wood 2010, its reference
+//! `passive_rot`, a fit to Dickinson's robotic-wing data) are coefficients of a wing turning in
+//! its own wake: they already hold the hover inflow. What changes when the body climbs at V_c is the inflow: momentum theory
 //! (Leishman, *Principles of Helicopter Aerodynamics*, 2nd ed., 2006, §2.13–2.14) gives the
 //! hover induced velocity `v_h = √(T / 2ρA)` over the disk A = πR², and in climb
 //! `v_i = −V_c/2 + √((V_c/2)² + v_h²)`; in descent faster than 2·v_h the windmill branch
