@@ -48,7 +48,7 @@ fn rigid_one_second(c: &mut Criterion) {
     let n_steps = (set.duration_ms / set.dt_ms).round() as usize;
     g.bench_function("bare_scene_1s", |b| {
         b.iter(|| {
-            let mut scene = RapierScene::new(&inertias, &set, &ratchet);
+            let mut scene = RapierScene::new(&inertias, &set, &ratchet, None);
             let k = robot.laws.titanium_spring.stiffness;
             for _ in 0..n_steps {
                 for &h in &scene.bodies {

@@ -7,6 +7,7 @@ mod debugging;
 mod demo;
 mod drive;
 mod export;
+mod flight;
 mod fuzz;
 mod laws;
 mod layers;

@@ -125,11 +125,16 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
         print!("{}", events_table(&trace, &m));
     }
     a.record.write(&robot, &trace, &m.warnings)?;
-    if trace.contact.is_some() {
+    if trace.contact.is_some() || trace.flight.is_some() {
+        let second = if trace.contact.is_some() {
+            "events.csv"
+        } else {
+            "flight.csv"
+        };
         println!(
             "wrote {}, {} and {}",
             a.out.join("trace.csv").display(),
-            a.out.join("events.csv").display(),
+            a.out.join(second).display(),
             a.out.join("metrics.json").display()
         );
     } else {

@@ -22,6 +22,16 @@ pub fn metrics_table(m: &Metrics) -> String {
         ("spin-up t95", m.t95_s.map_or("never (the wings do not spin up)".into(), |t| format!("{t:.3} s"))),
         ("energy ledger", format!("in {:.2} µJ = heat {:.2} + aero {:.2} + losses {:.2} + ratchet {:.3} + stop {:.3} + Δkin {:.3} + Δspring {:.3}; residual {:.2e} ({:.1e} of in)", m.ledger.e_in_uj, m.ledger.e_heat_uj, m.ledger.e_aero_uj, m.ledger.e_loss_uj, m.ledger.e_ratchet_uj, m.ledger.e_stop_uj, m.ledger.d_kinetic_uj, m.ledger.d_spring_uj, m.ledger.residual_uj, m.ledger.residual_relative)),
     ]);
+    if let Some(f) = &m.flight {
+        rows.extend([
+            ("liftoff", match f.liftoff_s {
+                Some(t) => format!("at {t:.3} s (lift over weight at most {:.3}, margin {:+.1} mg)", f.max_lift_to_weight, f.max_margin_mg),
+                None => format!("never (lift over weight at most {:.3}, margin {:+.1} mg)", f.max_lift_to_weight, f.max_margin_mg),
+            }),
+            ("height", format!("max {:.3} mm, at the end {:.3} mm, fastest climb {:.3} m/s", f.max_height_mm, f.final_height_mm, f.max_climb_m_per_s)),
+            ("body yaw", format!("{:+.3} rev/s at the end (largest |rate| {:.3} rev/s); wings in the air {:.3} rev/s", f.final_yaw_rate_rev_s, f.max_abs_yaw_rate_rev_s, f.final_wing_air_rev_s)),
+        ]);
+    }
     let w = rows
         .iter()
         .map(|(k, _)| k.chars().count())
@@ -46,6 +56,12 @@ pub fn write_run(
         let comment = trace.provenance.comment_lines();
         set.write(&format!("{prefix}events.csv"), |w| {
             c.events.write_csv(&comment, w)
+        })?;
+    }
+    if let Some(f) = &trace.flight {
+        let comment = trace.provenance.comment_lines();
+        set.write(&format!("{prefix}flight.csv"), |w| {
+            crate::trace::write_flight_csv(&comment, f, w)
         })?;
     }
     set.write_json(&format!("{prefix}metrics.json"), m)?;

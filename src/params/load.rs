@@ -278,6 +278,10 @@ fn fill_optional_tables(value: &mut toml::Value) {
             "control",
             toml::Value::try_from(super::file::ControlParams::default()),
         ),
+        (
+            "flight",
+            toml::Value::try_from(super::file::FlightParams::default()),
+        ),
     ] {
         if let (false, Ok(d)) = (root.contains_key(name), default) {
             root.insert(name.to_string(), d);

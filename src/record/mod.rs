@@ -332,6 +332,7 @@ mod tests {
             drive_frequency_hz: 500.0,
             samples: samples.clone(),
             contact: None,
+            flight: None,
         };
         let table = drawn_deflections(g, &trace, &refs);
         let exact = beam_deflections(g, &trace, &refs);

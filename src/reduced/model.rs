@@ -55,6 +55,13 @@ pub enum ReducedError {
         /// When.
         t_ms: f64,
     },
+    /// A free body asked of the reduced model, which is the clamped robot.
+    #[error(
+        "key `flight.mode` = \"free\": the reduced model is the clamped robot of Eq. (10)–(13), \
+         with no body to move; run the free body with the rigid model (--model rigid), or set \
+         flight.mode = \"clamped\""
+    )]
+    FreeFlight,
     /// The integrator could not keep the error in bounds.
     #[error("the integrator's step fell below {h_ms:e} ms at t = {t_ms:.6} ms (a stiff or non-finite state); loosen simulation.rtol or check the parameters")]
     StepUnderflow {

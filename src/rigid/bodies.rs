@@ -160,6 +160,64 @@ impl BodyInertias {
     }
 }
 
+/// The support base as a free body (`flight.mode = "free"`): everything of Table III's total
+/// that is not in a moving body — the magnet at the coil's neutral position, the hollow square
+/// box (its four 50 µm walls), and the rest (the titanium and steel springs, massless springs in
+/// the models, whose mass the frame carries) as a rod on the axis through the box. Its mass is
+/// `structure.total_mass_mg` less the moving bodies', so the free robot weighs Table III's
+/// 133 mg.
+#[must_use]
+pub fn free_base(f: &RobotFile, g: &PartGeometry) -> MassProperties {
+    let moving = f.coil.mass_mg
+        + f.coil.dead_coil_mass_mg
+        + f.ratchet.ring_mass_mg
+        + f.ratchet.shaft_mass_mg
+        + f.flywheel.assembly_mass_mg;
+    let b = &g.base;
+    let c = &g.coil;
+    let magnet = cylinder(f.magnet.mass_mg, b.magnet_length, b.magnet_radius).transform_by(
+        &Pose::from_parts(
+            PartGeometry::point(c.arc_radius, c.angles[0], c.center),
+            DQuat::from_rotation_z(c.angles[0]),
+        ),
+    );
+    let box_mass = f.structure.support_base_mass_mg;
+    let (a, height) = (b.half_side, b.span.length());
+    let wall = MassProperties::from_cuboid(
+        0.25 * box_mass / (2.0 * a * b.wall * height),
+        DVec3::new(a, 0.5 * b.wall, 0.5 * height),
+    );
+    let mut walls = MassProperties::default();
+    for k in 0..4 {
+        let angle = f64::from(k) * FRAC_PI_2;
+        walls += wall.transform_by(&Pose::from_parts(
+            PartGeometry::point(a, angle + FRAC_PI_2, b.span.middle()),
+            DQuat::from_rotation_z(angle),
+        ));
+    }
+    let rest = (f.structure.total_mass_mg - moving - f.magnet.mass_mg - box_mass).max(0.0);
+    let springs = if rest > 0.0 {
+        let rod = cylinder(rest, height, 0.5 * g.shaft.radius.max(0.05));
+        rod.transform_by(&Pose::from_parts(
+            PartGeometry::point(0.0, 0.0, b.span.middle()),
+            DQuat::from_rotation_x(FRAC_PI_2),
+        ))
+    } else {
+        MassProperties::default()
+    };
+    let base = magnet + walls + springs;
+    match f.flight.base_yaw_inertia_mg_mm2 {
+        j if j > 0.0 => scaled_to(&base, j),
+        _ => base,
+    }
+}
+
+/// The yaw (z) inertia of `mp` about the spin axis, mg·mm².
+#[must_use]
+pub fn yaw_inertia(mp: &MassProperties) -> f64 {
+    izz_about_axis(mp)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -204,5 +262,17 @@ mod tests {
         let b = BodyInertias::new(&file, &laws, &geometry);
         // Solid cylinder: ½·7·1.4² = 6.86.
         assert!((b.izz[1] - 6.86).abs() < 1e-9);
+    }
+
+    /// The free base weighs Table III's total less the moving bodies (133 − 81 = 52 mg); its
+    /// yaw inertia is the magnet's 24·4² = 384 mg·mm² about the axis, its own ½·m·r² + m·h²/12
+    /// across its 1 mm length, the box's four walls m·a²·4/3 = 39, and a little for the rod.
+    #[test]
+    fn the_free_base_carries_the_rest_of_table_iii() {
+        let (file, _, geometry) = parts(&[]);
+        let base = free_base(&file, &geometry);
+        assert!((base.mass() - 52.0).abs() < 1e-9, "{}", base.mass());
+        let izz = yaw_inertia(&base);
+        assert!(izz > 384.0 + 39.0 && izz < 440.0, "{izz}");
     }
 }

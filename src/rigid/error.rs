@@ -20,6 +20,19 @@ pub enum RigidError {
     /// The coil swung past the end of the B(y) table.
     #[error(transparent)]
     CoilOutOfRange(#[from] CoilOutOfRange),
+    /// The free body rose to the top of its arena.
+    #[error(
+        "the free body rose to the arena's top, {} mm above the table, at t = {t_ms:.3} ms \
+         (key `flight.arena_height_mm`): raise it, shorten simulation.duration_s, or lower \
+         drive.voltage_v",
+        crate::params::fmt_value(*arena_mm)
+    )]
+    LeftArena {
+        /// When.
+        t_ms: f64,
+        /// The arena's height, mm.
+        arena_mm: f64,
+    },
     /// The state became non-finite (a step far too large for the parameters).
     #[error("the rigid-body state became non-finite (NaN or infinite) at t = {t_ms:.3} ms")]
     NonFinite {

@@ -33,7 +33,7 @@ mod state;
 
 pub use self::bodies::BodyInertias;
 pub use self::run::{simulate, RigidDiagnostics, RigidRun};
-pub use self::scene::RapierScene;
+pub use self::scene::{FreeBase, RapierScene};
 pub use self::settings::{check, RigidError, RigidSettings};
 
 /// Index of the coil rotor among the moving bodies.

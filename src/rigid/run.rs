@@ -29,11 +29,15 @@
 //!
 //! The step loop and its phases, one method each on `Run` in the order a step takes them (the
 //! order of springs, ratchet, contact measurement and sampling within a step is the physics):
-//! the torques in `torques.rs`, the step's energies in `ledger.rs`, the samples in `record.rs`.
+//! the torques in `torques.rs`, the step's energies in `ledger.rs`, the samples and the finished
+//! run in `record.rs`, the free base (`flight.mode = "free"`) in `flight.rs`.
 
+mod flight;
 mod ledger;
 mod record;
 mod torques;
+
+pub(crate) use self::flight::BaseState;
 
 use super::contact::{ContactRatchet, Mechanism};
 use super::ratchet::RatchetLimit;
@@ -45,7 +49,7 @@ use crate::geometry::PartGeometry;
 use crate::laws::pawl::PawlLaw;
 use crate::laws::Laws;
 use crate::params::{RatchetKind, RobotFile};
-use crate::trace::{BeamSample, ContactChannels, ContactSample, ModelKind, Sample, Trace};
+use crate::trace::{BeamSample, ContactChannels, ContactSample, Sample, Trace};
 use glam::{DQuat, DVec3};
 use rapier3d_f64::prelude::*;
 use std::sync::Arc;
@@ -164,6 +168,8 @@ pub(crate) struct Run {
     max_off_axis_sq: f64,
     stuck: bool,
     diag: RigidDiagnostics,
+    /// The free base (`flight.mode = "free"`).
+    flight: Option<flight::Flight>,
 }
 
 /// What a step starts from: its time and length, the supply, the coil's electrical state and
@@ -183,6 +189,10 @@ struct StepInputs {
     /// The compliant-pawl law's torque on the shaft (the ring feels its opposite; not in
     /// `torques`, so the limit's energy check stays the ratchet's).
     pawl: f64,
+    /// Free base only: the torque on the base (the reactions, the table's friction), µN·m, and
+    /// the lift on the wings, mN.
+    base_torque: f64,
+    lift: f64,
 }
 
 impl Run {
@@ -220,7 +230,8 @@ impl Run {
             Some(law) => RatchetLimit::with_law(law, -theta0),
             None => RatchetLimit::new(limit_kind, g.catches_per_turn(), -theta0),
         };
-        let world = RapierScene::new(&inertias, set, &ratchet);
+        let (free_base, flight) = flight::Flight::setup(f, g, &inertias, contact)?;
+        let world = RapierScene::new(&inertias, set, &ratchet, free_base);
         let (n1, dt2, n2) = if contact {
             let n1 = (f.contact.start_s * 1000.0 / dt1).round() as u64;
             let dt2 = f.contact.step_us / 1000.0;
@@ -234,6 +245,7 @@ impl Run {
         let n_samples = set.clock.count(t_end) as usize;
         let beams = g.beams.count as usize;
         let s = State {
+            base: flight.as_ref().map(|fl| fl.state),
             theta: [theta0, 0.0, 0.0],
             v_s: l.actuator.supply(0.5 * dt1),
             beam_spring: pawl
@@ -253,6 +265,11 @@ impl Run {
         // Capacity capped: the count is bounded by the caller's checks, and a larger one grows.
         let mut samples = Vec::with_capacity(n_samples.min(1 << 20));
         samples.push(sample(l, &izz, &s));
+        let mut flight = flight;
+        if let (Some(fl), Some(b)) = (&mut flight, s.base) {
+            let first = fl.sample(&b, &b, 0.0, 0.0, 0.0);
+            fl.samples.push(first);
+        }
         let rest = vec![BeamSample::default(); beams];
         let mut channels = contact.then(|| ContactChannels::new(beams, t_switch));
         if let Some(c) = &mut channels {
@@ -290,6 +307,7 @@ impl Run {
                 izz,
                 ..RigidDiagnostics::default()
             },
+            flight,
         })
     }
 
@@ -338,6 +356,24 @@ impl Run {
         let scene = &mut self.world;
         scene.world.step();
         let (h, izz) = (scene.bodies, self.izz);
+        // The free base's turn and yaw rate, and its rise (the bodies' angles and speeds are
+        // kept relative to it; 0 when clamped).
+        let (base_turn, base_rate, base_dz) =
+            match (&mut self.flight, scene.world.bodies.get(scene.base)) {
+                (Some(fl), Some(rb)) => {
+                    let q = rb.position().rotation;
+                    let turn = spin_increment(fl.last_q, q);
+                    fl.last_q = q;
+                    let st = &mut fl.state;
+                    st.yaw += turn;
+                    st.yaw_rate = rb.angvel().z;
+                    st.height = -rb.position().translation.z;
+                    st.climb = -rb.linvel().z;
+                    st.on_table = st.height < 1e-6;
+                    (turn, st.yaw_rate, -st.height)
+                }
+                _ => (0.0, 0.0, 0.0),
+            };
         let mut theta = [0.0; 3];
         let mut omega = [0.0; 3];
         for i in 0..3 {
@@ -348,15 +384,23 @@ impl Run {
             theta[i] = self.s.theta[i] + spin_increment(self.last_q[i], q);
             self.last_q[i] = q;
             omega[i] = rb.angvel().z;
+            if self.flight.is_some() {
+                theta[i] -= base_turn;
+                omega[i] -= base_rate;
+            }
             let com = rb.center_of_mass();
             self.max_tilt_sq = self.max_tilt_sq.max(q.x * q.x + q.y * q.y);
             self.max_off_axis_sq = self.max_off_axis_sq.max(com.x * com.x + com.y * com.y);
             self.diag.max_axial_mm = self
                 .diag
                 .max_axial_mm
-                .max((com.z - self.rest_com_z[i]).abs());
+                .max((com.z - base_dz - self.rest_com_z[i]).abs());
         }
         let ww = self.s.omega[WINGS];
+        if self.flight.is_some() {
+            self.stick_to_free_base(&mut omega);
+            return (theta, omega);
+        }
         if !self.stuck && ww > 0.0 && omega[WINGS] <= 0.0 {
             // The wheel stopped within the step: it sticks (the reduced model's ω_wing ↓ 0).
             if let Some(rb) = scene.world.bodies.get_mut(h[WINGS]) {
@@ -399,6 +443,14 @@ impl Run {
             return Err(RigidError::NonFinite { t_ms: s.t });
         }
         self.l.actuator.check_coil_angle(s.t, theta[ROTOR])?;
+        if let Some(fl) = &self.flight {
+            if fl.state.height >= fl.arena - 1e-9 {
+                return Err(RigidError::LeftArena {
+                    t_ms: s.t,
+                    arena_mm: fl.arena,
+                });
+            }
+        }
         self.record(&prev, &step);
         self.diag.steps = n + 1;
         self.n = n + 1;
@@ -422,46 +474,5 @@ impl Run {
     /// The sample of every channel at the last step's end.
     pub(crate) fn sample_now(&self) -> Sample {
         sample(&self.l, &self.izz, &self.s)
-    }
-
-    /// The trace so far (a copy of the samples, the contact channels left out).
-    pub(crate) fn trace_so_far(&self) -> Trace {
-        Trace {
-            model: ModelKind::Rigid,
-            provenance: Default::default(),
-            drive_frequency_hz: self.l.actuator.drive.frequency_at(self.set.duration_ms) * 1000.0,
-            samples: self.samples.clone(),
-            contact: None,
-        }
-    }
-
-    /// The finished run: the axis-hold figures, the contact channels' RMS figures, the trace.
-    pub(crate) fn finish(mut self) -> RigidRun {
-        let diag = &mut self.diag;
-        diag.max_tilt_rad = 2.0 * self.max_tilt_sq.sqrt().min(1.0).asin();
-        diag.max_off_axis_mm = self.max_off_axis_sq.sqrt();
-        let contact_channels = match self.contact_run {
-            Some(c) => {
-                if c.steps > 0 {
-                    diag.rms_torque_mismatch_unm = (c.mismatch_sq / c.steps as f64).sqrt();
-                    diag.rms_transmitted_torque_unm = (c.transmitted_sq / c.steps as f64).sqrt();
-                }
-                let mut ch = c.channels;
-                ch.events = c.events.log;
-                Some(ch)
-            }
-            None => self.channels,
-        };
-        RigidRun {
-            trace: Trace {
-                model: ModelKind::Rigid,
-                provenance: Default::default(),
-                drive_frequency_hz: self.l.actuator.drive.frequency_at(self.set.duration_ms)
-                    * 1000.0,
-                samples: self.samples,
-                contact: contact_channels,
-            },
-            diagnostics: self.diag,
-        }
     }
 }

@@ -18,12 +18,33 @@ pub struct RapierScene {
     pub bodies: [RigidBodyHandle; 3],
     /// The ring→shaft limit joint (absent when `RigidSettings::ratchet` is off).
     pub ratchet: Option<ImpulseJointHandle>,
+    /// The support base: fixed, or (`flight.mode = "free"`) a dynamic body.
+    pub base: RigidBodyHandle,
+    /// The free base's joint to the table (absent when clamped): rise and yaw free, drift and
+    /// tilt held, the table a limit the base cannot pass below.
+    pub table: Option<ImpulseJointHandle>,
+}
+
+/// The support base as a free body: its mass properties and the arena's height above the
+/// table, mm.
+#[derive(Debug, Clone, Copy)]
+pub struct FreeBase {
+    /// Mass properties in the robot frame.
+    pub mass: MassProperties,
+    /// How high the base may rise, mm.
+    pub arena_mm: f64,
 }
 
 impl RapierScene {
     /// Builds the scene with the rotor at `set.initial_coil_angle` and the ratchet in contact.
+    /// With `free`, the base is a dynamic body standing on a table (see [`Self::table`]).
     #[must_use]
-    pub fn new(inertias: &BodyInertias, set: &RigidSettings, ratchet: &RatchetLimit) -> Self {
+    pub fn new(
+        inertias: &BodyInertias,
+        set: &RigidSettings,
+        ratchet: &RatchetLimit,
+        free: Option<FreeBase>,
+    ) -> Self {
         let mut world = PhysicsWorld::new();
         // The robot frame's +z points down the robot.
         world.gravity = DVec3::new(0.0, 0.0, STANDARD_GRAVITY_MM_PER_MS2);
@@ -36,7 +57,29 @@ impl RapierScene {
         // No colliders, so nothing for CCD to do; 0 also skips its per-body fast-motion checks.
         ip.max_ccd_substeps = 0;
 
-        let base = world.bodies.insert(RigidBodyBuilder::fixed().build());
+        let (base, table) = match free {
+            None => (world.bodies.insert(RigidBodyBuilder::fixed().build()), None),
+            Some(free) => {
+                let table = world.bodies.insert(RigidBodyBuilder::fixed().build());
+                let base = world.bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .additional_mass_properties(free.mass)
+                        .can_sleep(false)
+                        .build(),
+                );
+                // Rise (−z, up the robot) and yaw free; +z (into the table) stops at 0.
+                let joint = GenericJointBuilder::new(
+                    JointAxesMask::LIN_X
+                        | JointAxesMask::LIN_Y
+                        | JointAxesMask::ANG_X
+                        | JointAxesMask::ANG_Y,
+                )
+                .limits(JointAxis::LinZ, [-free.arena_mm, 0.0])
+                .build();
+                let j = world.impulse_joints.insert(table, base, joint, true);
+                (base, Some(j))
+            }
+        };
         let dynamic = |mp: MassProperties, angle: f64| {
             RigidBodyBuilder::dynamic()
                 .rotation(DVec3::new(0.0, 0.0, angle))
@@ -71,6 +114,8 @@ impl RapierScene {
             world,
             bodies,
             ratchet,
+            base,
+            table,
         }
     }
 }

@@ -2,6 +2,7 @@
 //! the contact mechanism's run, and the helpers that turn them into trace samples.
 
 use super::contact::ContactRatchet;
+use super::run::BaseState;
 use super::{ROTOR, SHAFT, WINGS};
 use crate::laws::Laws;
 use crate::trace::{BeamSample, ContactChannels, ContactSample, Sample};
@@ -34,6 +35,8 @@ pub(super) struct State {
     pub(super) beam_spring: f64,
     /// The contact channels' per-step values.
     pub(super) contact: ContactSample,
+    /// The free base (`flight.mode = "free"`); `None` clamped.
+    pub(super) base: Option<BaseState>,
 }
 
 impl State {
@@ -87,6 +90,14 @@ pub(super) fn sample(l: &Laws, izz: &[f64; 3], s: &State) -> Sample {
     if s.link_kinetic != 0.0 || s.beam_spring != 0.0 {
         x.e_kinetic += s.link_kinetic;
         x.e_spring += s.beam_spring;
+    }
+    if let Some(b) = &s.base {
+        // The air's lift and drag, energies in the air's frame, the height stored with the
+        // springs (see run/flight.rs).
+        x.lift = b.lift;
+        x.drag_torque = b.drag;
+        x.e_kinetic += b.extra_kinetic;
+        x.e_spring += b.potential;
     }
     x
 }

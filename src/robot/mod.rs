@@ -26,7 +26,7 @@ pub use self::error::{RobotError, SimError};
 
 use crate::geometry::PartGeometry;
 use crate::laws::Laws;
-use crate::params::{read_robot, RobotFile};
+use crate::params::{read_robot, FlightMode, RobotFile};
 use crate::reduced::{ReducedError, ReducedSettings};
 use crate::rigid::{RigidError, RigidRun, RigidSettings};
 use crate::trace::{ModelKind, Provenance, SampleClock, Trace};
@@ -192,6 +192,9 @@ impl Robot {
     /// model's step and ratchet settings; the reduced model needs nothing beyond the file's own
     /// checks).
     pub fn check(&self, model: ModelKind) -> Result<(), SimError> {
+        if model == ModelKind::Reduced && self.file.flight.mode == FlightMode::Free {
+            return Err(SimError::Reduced(ReducedError::FreeFlight));
+        }
         if model == ModelKind::Rigid {
             crate::rigid::check(
                 &self.file,
@@ -400,6 +403,9 @@ impl Robot {
         settings: &ReducedSettings,
         progress: &mut dyn FnMut(f64),
     ) -> Result<Trace, ReducedError> {
+        if self.file.flight.mode == FlightMode::Free {
+            return Err(ReducedError::FreeFlight);
+        }
         let mut trace = match self.reduced_shaft() {
             Some(shaft) => {
                 crate::reduced::shafted::simulate(&self.laws, &shaft, settings, progress)?

@@ -308,7 +308,22 @@ impl Robot {
             .tunnelling_events
             .is_some_and(|n| n > u64::from(self.file.contact.max_tunnelling_events));
         if !m.spun_up && long_enough && !slipped {
-            m.warnings.insert(0, self.no_spin_warning(&m));
+            let why = match &m.flight {
+                Some(f) => self.recoil_warning(&m, f),
+                None => self.no_spin_warning(&m),
+            };
+            m.warnings.insert(0, why);
+        }
+        if let Some(f) = &m.flight {
+            if m.spun_up && f.liftoff_s.is_none() {
+                m.warnings.push(format!(
+                    "the free robot never leaves the table: its lift peaks at {:.3} of its weight \
+                     ({:+.1} mg short of lifting it; ground effect included, \
+                     flight.ground_effect); raise drive.voltage_v or lighten the robot \
+                     (structure.total_mass_mg, flywheel.assembly_mass_mg)",
+                    f.max_lift_to_weight, f.max_margin_mg
+                ));
+            }
         }
         self.spring_and_sense_warnings(&mut m);
         for w in m.warnings.iter_mut().chain(&mut m.window_warnings) {
@@ -319,6 +334,42 @@ impl Robot {
 }
 
 /// The coil rotor's resonance on a spring of stiffness `k` (µN·m/rad) with the laws' I_coil, Hz.
+impl Robot {
+    /// Why a free robot's wings stay still: the base turns with the coil's reaction, and the
+    /// coil's resonance moves to that of two bodies on the titanium spring.
+    fn recoil_warning(&self, m: &Metrics, f: &crate::trace::FlightMetrics) -> String {
+        let l = &self.laws;
+        let base = crate::rigid::bodies::yaw_inertia(&crate::rigid::bodies::free_base(
+            &self.file,
+            &self.geometry,
+        ));
+        let k = l.titanium_spring.stiffness;
+        let clamped = resonance_hz(l, k);
+        let free = clamped * (1.0 + l.i_coil / base).sqrt();
+        let at_stop = k * self.file.structure.max_coil_angle_deg.to_radians();
+        format!(
+            "the wings do not spin up (f_wing {:.3} rev/s) because the free base turns with the \
+             coil's reaction (its yaw rate reached {:.3} rev/s): the titanium spring and the \
+             Lorentz torque push the base as hard as the coil ({} µN·m at the stop angle), and \
+             the table's friction (flight.table_friction) holds it only while the coil barely \
+             moves, so the coil swings against a base of yaw inertia {} mg·mm² \
+             (flight.base_yaw_inertia_mg_mm2) beside its own {} mg·mm², and its resonance moves \
+             from {:.2} Hz (clamped) towards {:.2} Hz, away from the drive's {:.2} Hz; give the \
+             base a yaw inertia far above the coil's, or balance the coil's reaction (a drive \
+             tuned to the free base does not start either: the table holds the base while the \
+             swing is small)",
+            m.f_wing_rev_s,
+            f.max_abs_yaw_rate_rev_s,
+            crate::params::fmt_sig(at_stop),
+            crate::params::fmt_sig(base),
+            crate::params::fmt_sig(l.i_coil),
+            clamped,
+            free,
+            m.drive_coil_frequency_hz,
+        )
+    }
+}
+
 fn resonance_hz(l: &Laws, k: f64) -> f64 {
     1000.0 / crate::laws::TorsionSpring { stiffness: k }.period(l.i_coil)
 }

@@ -74,6 +74,7 @@ impl Simulation {
                 drive_frequency_hz: self.drive().frequency_at(self.horizon) * 1000.0,
                 samples: Vec::new(),
                 contact: None,
+                flight: None,
             },
         };
         t.provenance = self.robot.provenance(self.model);

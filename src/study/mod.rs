@@ -115,6 +115,7 @@ pub fn metric_names() -> Vec<String> {
         drive_frequency_hz: 500.0,
         samples,
         contact: None,
+        flight: None,
     };
     flatten_metrics(&trace.metrics(1, 30.0))
         .into_iter()

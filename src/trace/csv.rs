@@ -256,6 +256,7 @@ mod tests {
                 })
                 .collect(),
             contact: None,
+            flight: None,
         }
     }
 

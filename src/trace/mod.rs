@@ -4,6 +4,7 @@ mod clock;
 mod contact;
 mod csv;
 pub mod events;
+mod flight;
 mod float_text;
 mod metrics;
 pub mod moment;
@@ -12,6 +13,7 @@ mod sample;
 
 pub use self::clock::{FineWindow, SampleClock};
 pub use self::contact::{BeamSample, ContactChannels, ContactMetrics, ContactSample};
+pub use self::flight::{write_flight_csv, FlightMetrics, FlightSample, FLIGHT_COLUMNS};
 pub use self::metrics::{Ledger, Metrics, SteadyState};
 pub use self::provenance::Provenance;
 pub use self::sample::{unit_of, Column, Sample, COLUMNS};
@@ -50,6 +52,9 @@ pub struct Trace {
     /// The contact ratchet's per-beam channels, one set per sample (rigid model with
     /// `ratchet.kind = "contact"` only).
     pub contact: Option<ContactChannels>,
+    /// The free body's channels, one per sample (rigid model with `flight.mode = "free"`
+    /// only).
+    pub flight: Option<Vec<FlightSample>>,
 }
 
 impl Trace {
@@ -137,9 +142,11 @@ impl Trace {
     pub fn since(&self, t: f64) -> Self {
         let i0 = self.samples.partition_point(|x| x.t < t);
         let contact = self.contact.as_ref().map(|c| c.since(i0, t));
+        let flight = self.flight.as_ref().map(|f| f[i0.min(f.len())..].to_vec());
         Self {
             samples: self.samples[i0..].to_vec(),
             contact,
+            flight,
             provenance: self.provenance.clone(),
             ..*self
         }

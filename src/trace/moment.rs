@@ -208,6 +208,7 @@ mod tests {
             drive_frequency_hz: 500.0,
             samples,
             contact: None,
+            flight: None,
         }
     }
 

@@ -8,8 +8,10 @@
 //! drive, the field fit) here, its mechanism (springs, flywheel, ratchet, structure) and the
 //! models' settings (simulation, rigid, contact, geometry) in `mechanism`.
 
+mod flight;
 mod mechanism;
 
+pub use self::flight::{FlightMode, FlightParams};
 pub use self::mechanism::*;
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +46,9 @@ pub struct RobotFile {
     /// The f_wing controller of `spinwing control`; absent means the defaults.
     #[serde(default)]
     pub control: ControlParams,
+    /// Clamped to the stand or a free body on a table; absent means clamped.
+    #[serde(default)]
+    pub flight: FlightParams,
 }
 
 /// `spinwing control`: a PI loop on the drive voltage that holds f_wing at a target (none of

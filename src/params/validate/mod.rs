@@ -10,7 +10,7 @@ mod sections;
 
 pub use self::sections::MAX_DRIVE_TABLE_ROWS;
 use self::sections::{
-    check_contact, check_geometry, check_ratchet, check_simulation, control, drive,
+    check_contact, check_geometry, check_ratchet, check_simulation, control, drive, flight,
 };
 use super::checker::{fmt_sig, fmt_value, not_at_least, Checker};
 use super::file::{BScale, RobotFile};
@@ -154,6 +154,7 @@ fn drive_and_control(c: &mut Checker, f: &RobotFile) {
     c.positive("drive.frequency_hz", f.drive.frequency_hz);
     drive(c, &f.drive);
     control(c, &f.control);
+    flight(c, &f.flight);
 }
 
 /// The B(y) fit and its table.

@@ -422,3 +422,18 @@ pub(super) fn control(c: &mut Checker, k: &crate::params::file::ControlParams) {
         ),
     );
 }
+
+/// `[flight]`: a friction coefficient and an arena the free body can use.
+pub(super) fn flight(c: &mut Checker, k: &crate::params::file::FlightParams) {
+    c.non_negative("flight.table_friction", k.table_friction);
+    c.at_most("flight.table_friction", k.table_friction, 10.0, "");
+    c.positive("flight.arena_height_mm", k.arena_height_mm);
+    c.at_most("flight.arena_height_mm", k.arena_height_mm, 1.0e6, " mm");
+    let j = k.base_yaw_inertia_mg_mm2;
+    c.require(
+        j == -1.0 || (j.is_finite() && j > 0.0 && j <= 1.0e9),
+        "flight.base_yaw_inertia_mg_mm2",
+        || fmt_value(j),
+        "-1 (from the parts) or a finite inertia > 0 and ≤ 1e9 mg·mm²",
+    );
+}

@@ -332,6 +332,7 @@ impl Core {
             drive_frequency_hz: l.actuator.drive.frequency_at(set.duration_ms) * 1000.0,
             samples,
             contact: None,
+            flight: None,
         }
     }
 }

@@ -3,7 +3,7 @@
 //! joint-limit ratchet each torque's work with the step's mean speed and the limit's impulse
 //! times the mean slip (the module doc of [`super`] gives the formulation).
 
-use super::{Run, StepInputs};
+use super::{BaseState, Run, StepInputs};
 use crate::rigid::state::beam_sample;
 use crate::rigid::{ROTOR, SHAFT, WINGS};
 use crate::trace::ContactSample;
@@ -103,12 +103,50 @@ impl Run {
             work_user += torques[i] * mean(i, omega) * dt;
             d_kin += 0.5 * izz[i] * (omega[i] * omega[i] - s.omega[i] * s.omega[i]);
         }
+        // A free base: the same balance in the air's frame (every torque's work at the bodies'
+        // speeds in it, the base's torque and the lift and weight on the rising body, and the
+        // kinetic energy of every body in that frame); `extra` is what the air's frame adds.
+        let extra = self.flight.as_ref().map(|fl| {
+            let (a, b) = (s.base.unwrap_or_default(), fl.state);
+            let yaw_mean = 0.5 * (a.yaw_rate + b.yaw_rate);
+            let climb_mean = 0.5 * (a.climb + b.climb);
+            let work = (torques.iter().sum::<f64>() + step.base_torque) * yaw_mean * dt
+                + (step.lift - fl.weight) * climb_mean * dt;
+            let kinetic = |w: &[f64; 3], base: &BaseState| {
+                let spin: f64 = (0..3)
+                    .map(|i| 0.5 * izz[i] * ((w[i] + base.yaw_rate).powi(2) - w[i] * w[i]))
+                    .sum();
+                spin + 0.5 * fl.izz * base.yaw_rate * base.yaw_rate
+                    + 0.5 * fl.mass * base.climb * base.climb
+            };
+            let (k0, k1) = (kinetic(&s.omega, &a), kinetic(omega, &b));
+            (work, k1 - k0, k1, yaw_mean, climb_mean)
+        });
+        if let Some((work, dk, ..)) = extra {
+            work_user += work;
+            d_kin += dk;
+        }
         self.diag.e_ratchet_uj += work_user - d_kin;
         let w_mean = mean(WINGS, omega);
         s.e_in += e.p_net * dt;
         s.e_heat += e.p_heat * dt;
         s.e_aero += drag * w_mean * dt;
         s.e_loss -= friction * w_mean * dt + step.coil_loss * mean(ROTOR, omega) * dt;
+        if let (Some((_, _, kinetic, yaw_mean, climb_mean)), Some(fl)) = (extra, &self.flight) {
+            // The air's torques at the speeds in its frame; the air's lift does work on the
+            // rising body (booked against the aero work); the table's friction is a loss.
+            let table = step.base_torque + (step.torques[ROTOR] - step.coil_loss) + friction;
+            s.e_aero += drag * yaw_mean * dt - step.lift * climb_mean * dt;
+            s.e_loss -= step.coil_loss * yaw_mean * dt + table * yaw_mean * dt;
+            s.base = Some(BaseState {
+                lift: step.lift,
+                drag,
+                extra_kinetic: kinetic,
+                potential: fl.weight * fl.state.height,
+                ground: fl.ground_factor(),
+                ..fl.state
+            });
+        }
         // The stop's work on the rotor (with the mean speed, as the other torques') less what
         // its contact holds elastically is what it dissipated.
         let stop = &self.l.coil_stop;

@@ -1,8 +1,9 @@
 //! The trace samples that fall in a step, interpolated between its two ends.
 
-use super::{Run, StepInputs};
+use super::{RigidRun, Run, StepInputs};
 use crate::rigid::state::{blend_beams, sample, State};
 use crate::trace::{ContactSample, Sample};
+use crate::trace::{ModelKind, Trace};
 use std::sync::Arc;
 
 impl Run {
@@ -25,6 +26,10 @@ impl Run {
             }
             let u = ((t_s - t0) / dt).clamp(0.0, 1.0);
             // Discrete channels from the step's end: the state the step ended in.
+            if let (Some(fl), Some(pa), Some(pb)) = (&mut self.flight, prev.base, s.base) {
+                let fs = fl.sample(&pa, &pb, t_s, u, Sample::lerp(&a, &b, u).omega_wing);
+                fl.samples.push(fs);
+            }
             self.samples.push(Sample {
                 t: t_s,
                 engaged: b.engaged,
@@ -49,6 +54,49 @@ impl Run {
                 }
             }
             self.next_sample += 1;
+        }
+    }
+
+    /// The trace so far (a copy of the samples, the contact channels left out).
+    pub(crate) fn trace_so_far(&self) -> Trace {
+        Trace {
+            model: ModelKind::Rigid,
+            provenance: Default::default(),
+            drive_frequency_hz: self.l.actuator.drive.frequency_at(self.set.duration_ms) * 1000.0,
+            samples: self.samples.clone(),
+            contact: None,
+            flight: self.flight.as_ref().map(|f| f.samples.clone()),
+        }
+    }
+
+    /// The finished run: the axis-hold figures, the contact channels' RMS figures, the trace.
+    pub(crate) fn finish(mut self) -> RigidRun {
+        let diag = &mut self.diag;
+        diag.max_tilt_rad = 2.0 * self.max_tilt_sq.sqrt().min(1.0).asin();
+        diag.max_off_axis_mm = self.max_off_axis_sq.sqrt();
+        let contact_channels = match self.contact_run {
+            Some(c) => {
+                if c.steps > 0 {
+                    diag.rms_torque_mismatch_unm = (c.mismatch_sq / c.steps as f64).sqrt();
+                    diag.rms_transmitted_torque_unm = (c.transmitted_sq / c.steps as f64).sqrt();
+                }
+                let mut ch = c.channels;
+                ch.events = c.events.log;
+                Some(ch)
+            }
+            None => self.channels,
+        };
+        RigidRun {
+            trace: Trace {
+                model: ModelKind::Rigid,
+                provenance: Default::default(),
+                drive_frequency_hz: self.l.actuator.drive.frequency_at(self.set.duration_ms)
+                    * 1000.0,
+                samples: self.samples,
+                contact: contact_channels,
+                flight: self.flight.map(|f| f.samples),
+            },
+            diagnostics: self.diag,
         }
     }
 }

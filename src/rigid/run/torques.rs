@@ -2,7 +2,7 @@
 //! the coil stop and the compliant pawls, applied to the bodies before rapier's step.
 
 use super::{Run, StepInputs};
-use crate::rigid::{ROTOR, SHAFT};
+use crate::rigid::{ROTOR, SHAFT, WINGS};
 use glam::DVec3;
 use rapier3d_f64::prelude::*;
 use std::sync::Arc;
@@ -28,6 +28,8 @@ impl Run {
         };
         let [tc, ts, tw] = self.s.theta;
         let [wc, ws, ww] = self.s.omega;
+        // A free base turns the wings' and the coil's speeds in the air by its yaw rate.
+        let yaw_rate = self.flight.as_ref().map_or(0.0, |fl| fl.state.yaw_rate);
         let scene = &mut self.world;
         if let Some(j) = scene.ratchet {
             let before = self.ratchet.lower();
@@ -59,7 +61,14 @@ impl Run {
         };
         // The steel spring's torque on the wings; the shaft feels its opposite.
         let tau_con = -l.steel_spring.torque(con_s);
-        let drag = l.aero.drag_torque(ww);
+        let (lift, drag) = match &self.flight {
+            None => (0.0, l.aero.drag_torque(ww)),
+            Some(fl) => {
+                let w_air = ww + yaw_rate;
+                let (lift, drag, _) = fl.air(l.aero.lift(w_air), l.aero.drag_torque(w_air), w_air);
+                (lift, drag)
+            }
+        };
         let applied = tau_con - drag;
         // Stick rule (§II-F): a wheel at rest stays at rest until the drive exceeds τ_losses.
         if self.stuck && l.losses.breakaway_margin(applied) > 0.0 {
@@ -68,7 +77,11 @@ impl Run {
         let friction = l.losses.friction(ww, applied, self.stuck);
         // The arm on the support base past θ_stop (§II-F): the shared contact law.
         let stop = l.coil_stop.torque(tc_s, wc);
-        let coil_loss = l.losses.coil_torque(wc);
+        let coil_loss = if self.flight.is_some() {
+            l.losses.coil_torque(wc + yaw_rate)
+        } else {
+            l.losses.coil_torque(wc)
+        };
         let torques = [
             l.titanium_spring.torque(tc_s) + e.torque + stop + coil_loss,
             -tau_con,
@@ -100,6 +113,26 @@ impl Run {
                 rb.add_torque(DVec3::new(0.0, 0.0, *torque + extra), false);
             }
         }
+        // The free base: the reactions of the rotor's and the wings' torques on it (the coil's
+        // damping is the air's, the steel spring's and the pawls' are between moving bodies),
+        // the table's friction, and the lift on the wings.
+        let base_torque = match &self.flight {
+            Some(fl) => {
+                let others = -(torques[ROTOR] - coil_loss) - friction;
+                others + fl.table_torque(others, lift, dt)
+            }
+            None => 0.0,
+        };
+        if self.flight.is_some() {
+            if let Some(rb) = scene.world.bodies.get_mut(scene.base) {
+                rb.reset_torques(false);
+                rb.add_torque(DVec3::new(0.0, 0.0, base_torque), false);
+            }
+            if let Some(rb) = scene.world.bodies.get_mut(scene.bodies[WINGS]) {
+                rb.reset_forces(false);
+                rb.add_force(DVec3::new(0.0, 0.0, -lift), false);
+            }
+        }
         if let Some(c) = &mut self.contact_run {
             c.ratchet.apply_beam_springs(&mut scene.world, c.alpha);
             c.ratchet.begin_step(&scene.world);
@@ -115,6 +148,8 @@ impl Run {
             coil_loss,
             torques,
             pawl,
+            base_torque,
+            lift,
         }
     }
 }

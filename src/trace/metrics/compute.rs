@@ -327,5 +327,9 @@ pub(crate) fn compute(trace: &Trace, steady_cycles: u32, max_coil_angle_deg: f64
         steady_state,
         ledger,
         contact,
+        flight: trace
+            .flight
+            .as_deref()
+            .and_then(super::super::FlightMetrics::of),
     }
 }

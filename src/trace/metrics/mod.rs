@@ -156,6 +156,10 @@ pub struct Metrics {
     pub ledger: Ledger,
     /// The contact ratchet's metrics (all absent for other ratchets and the reduced model).
     pub contact: super::ContactMetrics,
+    /// The free body's metrics (`flight.mode = "free"` only; absent from metrics.json
+    /// otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flight: Option<super::FlightMetrics>,
 }
 
 impl Metrics {
@@ -171,13 +175,17 @@ impl Metrics {
     }
 
     /// The first metric that is NaN or infinite (`t95_s` may be absent: the wings never spun
-    /// up), by its flattened name.
+    /// up; `flight.liftoff_s` too: the robot never left the table), by its flattened name.
     #[must_use]
     pub fn first_non_finite(&self) -> Option<String> {
         fn walk(prefix: &str, v: &serde_json::Value) -> Option<String> {
             match v {
                 // serde writes a non-finite f64 as null.
-                serde_json::Value::Null if prefix != "t95_s" && !prefix.starts_with("contact.") => {
+                serde_json::Value::Null
+                    if prefix != "t95_s"
+                        && prefix != "flight.liftoff_s"
+                        && !prefix.starts_with("contact.") =>
+                {
                     Some(prefix.to_string())
                 }
                 serde_json::Value::Array(items) => items

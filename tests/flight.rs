@@ -1,0 +1,192 @@
+//! The robot let go (the issue "Untethered"): `[flight] mode = "free"` in the rigid model — the
+//! support base a free body on a table, rising and yawing. Clamped runs are untouched (the
+//! byte-identity of every clamped output was checked against the build before it); these
+//! tests hold what the free body does and how it refuses what it cannot do.
+
+use spinwing::robot::Robot;
+use spinwing::trace::ModelKind;
+use std::process::Command;
+
+fn spinwing() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_spinwing"))
+}
+
+fn free(extra: &[&str]) -> (Robot, spinwing::trace::Trace, spinwing::trace::Metrics) {
+    let mut o: Vec<String> = vec!["flight.mode=free".into()];
+    o.extend(extra.iter().map(|s| s.to_string()));
+    let robot = Robot::load("calibrated", &o).unwrap();
+    let trace = robot.simulate(ModelKind::Rigid, &mut |_| {}).unwrap();
+    let m = robot.metrics(&trace).unwrap();
+    (robot, trace, m)
+}
+
+/// A `[flight]` table that says "clamped" (with its other keys changed) is the clamped robot:
+/// the same trace to the last bit.
+#[test]
+fn clamped_is_the_robot_without_the_table() {
+    let run = |o: &[&str]| {
+        let o: Vec<String> = o.iter().map(|s| s.to_string()).collect();
+        let r = Robot::load("calibrated", &o).unwrap();
+        r.simulate(ModelKind::Rigid, &mut |_| {}).unwrap()
+    };
+    let plain = run(&["simulation.duration_s=0.05"]);
+    let clamped = run(&[
+        "simulation.duration_s=0.05",
+        "flight.mode=clamped",
+        "flight.table_friction=0.9",
+        "flight.base_yaw_inertia_mg_mm2=1e6",
+        "flight.ground_effect=false",
+    ]);
+    assert!(clamped.flight.is_none());
+    assert_eq!(plain.samples.len(), clamped.samples.len());
+    for (a, b) in plain.samples.iter().zip(&clamped.samples) {
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    }
+}
+
+/// With its base held in yaw (a yaw inertia far above the coil's), the free robot spins up as
+/// clamped, its lift passes its 133 mg weight (Table III) in ground effect, and it lifts off and
+/// climbs; the energy ledger, now with the body's rise and its kinetic and potential energy,
+/// still closes.
+#[test]
+fn a_base_held_in_yaw_lifts_off_and_climbs() {
+    let (_, trace, m) = free(&[
+        "flight.base_yaw_inertia_mg_mm2=1e7",
+        "simulation.duration_s=0.5",
+    ]);
+    let f = m.flight.expect("a free run has flight metrics");
+    let samples = trace.flight.as_ref().unwrap();
+    assert_eq!(samples.len(), trace.samples.len());
+    // Table III: 133 mg.
+    let weight_mg = spinwing::units::milligrams_force_from_mn(samples[0].weight_mn);
+    assert!((weight_mg - 133.0).abs() < 1e-6, "{weight_mg}");
+    let t = f.liftoff_s.expect("it lifts off");
+    assert!(t > 0.05 && t < 0.4, "liftoff at {t} s");
+    assert!(
+        f.max_lift_to_weight > 1.0 && f.final_height_mm > 1.0,
+        "{f:?}"
+    );
+    // On the table before liftoff: the table (a joint limit) holds the base to within a few
+    // nanometres of its top under the coil's vibration.
+    let before = samples.iter().filter(|s| s.t_ms < 1000.0 * t - 1.0);
+    assert!(before
+        .clone()
+        .all(|s| s.on_table == 1.0 && s.height_mm.abs() < 1e-5));
+    // Ground effect: 4/3 on the table (the rotor within half a radius of it), less as it rises.
+    assert!((samples[1].ground_factor - 4.0 / 3.0).abs() < 1e-12);
+    assert!(samples.last().unwrap().ground_factor < samples[1].ground_factor);
+    assert!(
+        m.ledger.residual_relative.abs() < 1e-4,
+        "ledger residual {} of the input",
+        m.ledger.residual_relative
+    );
+}
+
+/// The robot as the paper built it, let go on the table: the coil's reaction turns the base
+/// (its 24 mg magnet 4 mm out gives it about the coil's yaw inertia), the coil's resonance
+/// moves off the drive, the wings do not spin up, and the warning says why with the numbers.
+#[test]
+fn the_paper_base_turns_with_the_coil_and_says_why() {
+    let (_, _, m) = free(&["simulation.duration_s=0.5"]);
+    assert!(!m.spun_up, "f_wing {}", m.f_wing_rev_s);
+    assert!(
+        m.theta_coil_abs_max_deg < 10.0,
+        "{}",
+        m.theta_coil_abs_max_deg
+    );
+    let f = m.flight.unwrap();
+    assert!(
+        f.liftoff_s.is_none() && f.max_abs_yaw_rate_rev_s > 0.1,
+        "{f:?}"
+    );
+    assert!(
+        m.warnings[0].contains("the free base turns with the coil's reaction")
+            && m.warnings[0].contains("flight.base_yaw_inertia_mg_mm2"),
+        "{:?}",
+        m.warnings
+    );
+}
+
+/// The CLI writes flight.csv beside trace.csv and prints the liftoff; what the free body cannot
+/// do is refused with the key, exit 2 and nothing written.
+#[test]
+fn the_cli_writes_flight_csv_and_refuses_what_it_cannot_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("free");
+    let o = spinwing()
+        .args(["simulate", "--model", "rigid", "--duration", "0.3"])
+        .args(["--set", "flight.mode=free"])
+        .args(["--set", "flight.base_yaw_inertia_mg_mm2=1e7"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("liftoff         at 0."), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("flight.csv")).unwrap();
+    assert!(
+        csv.contains("t_ms,height_mm,climb_m_per_s,yaw_deg"),
+        "{csv:.300}"
+    );
+    let metrics = std::fs::read_to_string(out.join("metrics.json")).unwrap();
+    assert!(metrics.contains("\"liftoff_s\""));
+
+    for (args, key) in [
+        (vec!["--set", "flight.mode=free"], "flight.mode"),
+        (
+            vec!["--model", "rigid", "--set", "flight.table_friction=-1"],
+            "flight.table_friction",
+        ),
+        (
+            vec![
+                "--model",
+                "rigid",
+                "--set",
+                "flight.base_yaw_inertia_mg_mm2=0",
+            ],
+            "flight.base_yaw_inertia_mg_mm2",
+        ),
+        (
+            vec!["--model", "rigid", "--set", "flight.mode=hovering"],
+            "flight.mode",
+        ),
+        (
+            vec![
+                "--model",
+                "rigid",
+                "--set",
+                "flight.mode=free",
+                "--set",
+                "flight.base_yaw_inertia_mg_mm2=1e7",
+                "--set",
+                "flight.arena_height_mm=2",
+            ],
+            "flight.arena_height_mm",
+        ),
+        (
+            vec![
+                "--model",
+                "rigid",
+                "--robot",
+                "mechanism",
+                "--set",
+                "flight.mode=free",
+            ],
+            "flight.mode",
+        ),
+    ] {
+        let out = dir.path().join("refused");
+        let o = spinwing()
+            .args(["simulate", "--duration", "0.3"])
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(key), "{args:?}: {stderr}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
