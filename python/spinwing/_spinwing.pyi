@@ -71,6 +71,9 @@ class Trace:
         """Every channel's name (``trace.csv``'s columns, in order, a contact-ratchet trace's
         per-beam ones too) → unit."""
     @property
+    def flight(self) -> Optional[Dict[str, npt.NDArray[np.float64]]]:
+        """A free run's ``flight.csv`` channels (``flight.mode = "free"``); ``None`` clamped."""
+    @property
     def model(self) -> Model: ...
     @property
     def duration_s(self) -> float: ...
@@ -86,7 +89,8 @@ class Trace:
     def record(self, path: StrPath, every: Optional[int] = None) -> Path:
         """Writes the run as a Rerun recording (``--record``); returns the path."""
     def save(self, out: StrPath) -> Tuple[Path, Path]:
-        """Writes ``trace.csv`` and ``metrics.json`` into the folder ``out``."""
+        """Writes ``trace.csv`` and ``metrics.json`` (a free run's ``flight.csv`` too) into the
+        folder ``out``."""
 
 def render(
     robot: Robot,

@@ -121,6 +121,37 @@ impl PyTrace {
         Ok(d)
     }
 
+    /// The free body's channels (``flight.csv``'s columns → float64 arrays, one value per
+    /// sample) for a rigid run with ``flight.mode = "free"``; ``None`` for a clamped robot.
+    #[getter]
+    fn flight<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(f) = &self.trace.flight else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        for (i, name) in spinwing::trace::FLIGHT_COLUMNS.iter().enumerate() {
+            let column: Vec<f64> = f
+                .iter()
+                .map(|s| {
+                    [
+                        s.t_ms,
+                        s.height_mm,
+                        s.climb_m_per_s,
+                        s.yaw_deg,
+                        s.yaw_rate_rev_s,
+                        s.wing_air_rev_s,
+                        s.lift_mn,
+                        s.weight_mn,
+                        s.ground_factor,
+                        s.on_table,
+                    ][i]
+                })
+                .collect();
+            d.set_item(*name, PyArray1::from_vec(py, column))?;
+        }
+        Ok(Some(d))
+    }
+
     /// ``"reduced"`` or ``"rigid"``.
     #[getter]
     fn model(&self) -> String {
@@ -193,7 +224,8 @@ impl PyTrace {
         Ok(path)
     }
 
-    /// Writes ``trace.csv`` and ``metrics.json`` (and a contact run's ``events.csv``) into the
+    /// Writes ``trace.csv`` and ``metrics.json`` (and a contact run's ``events.csv``, a free
+    /// run's ``flight.csv``) into the
     /// folder ``out`` as ``spinwing simulate --out DIR`` does (together, or neither); returns
     /// the paths of the first two.
     fn save(&self, py: Python<'_>, out: PathBuf) -> PyResult<(PathBuf, PathBuf)> {
@@ -207,6 +239,12 @@ impl PyTrace {
             if let Some(c) = &trace.contact {
                 let comment = trace.provenance.comment_lines();
                 set.write("events.csv", |w| c.events.write_csv(&comment, w))?;
+            }
+            if let Some(f) = &trace.flight {
+                let comment = trace.provenance.comment_lines();
+                set.write("flight.csv", |w| {
+                    spinwing::trace::write_flight_csv(&comment, f, w)
+                })?;
             }
             set.write_bytes("metrics.json", json.as_bytes())?;
             set.commit().map(drop)

@@ -1,0 +1,33 @@
+"""The robot let go (flight.mode = "free", rigid model): the free body's channels from Python."""
+
+import numpy as np
+import pytest
+
+import spinwing
+
+
+def test_a_held_base_lifts_off_and_python_reads_its_flight():
+    r = spinwing.Robot(
+        "calibrated",
+        set={
+            "flight.mode": "free",
+            "flight.base_yaw_inertia_mg_mm2": 1e7,
+            "simulation.duration_s": 0.3,
+        },
+    )
+    t = r.simulate(model="rigid")
+    f = t.flight
+    assert f is not None and len(f["height_mm"]) == len(t)
+    assert f["height_mm"][-1] > 1.0 and np.all(f["weight_mn"] == f["weight_mn"][0])
+    m = t.metrics()["flight"]
+    assert m["liftoff_s"] is not None and 0.05 < m["liftoff_s"] < 0.3
+    clamped = spinwing.Robot("calibrated", set={"simulation.duration_s": 0.01}).simulate(
+        model="rigid"
+    )
+    assert clamped.flight is None and "flight" not in clamped.metrics()
+
+
+def test_the_reduced_model_refuses_a_free_body():
+    r = spinwing.Robot("calibrated", set={"flight.mode": "free", "simulation.duration_s": 0.01})
+    with pytest.raises(ValueError, match="flight.mode"):
+        r.simulate()
