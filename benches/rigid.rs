@@ -13,6 +13,10 @@
 //! `compliant_1s_mechanism`: 1 s of the mechanism preset from rest with the compliant-pawl law
 //! (`ratchet.kind = "compliant"`, no beam bodies) at its auto step. Target ≥ 3× real time
 //! (≤ 0.33 s).
+//!
+//! `free_rotor_2s`: 2 s of the calibrated robot let go on its table (`flight.mode = "free"`,
+//! ideal clutch) with its base held in yaw, so that it spins up, lifts off and climbs (issue
+//! "Untethered"). Target ≤ 2 s.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
@@ -107,5 +111,23 @@ fn contact(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rigid_one_second, contact);
+fn flight(c: &mut Criterion) {
+    let mut g = c.benchmark_group("flight");
+    g.sample_size(10);
+    let free = robot(&[
+        "simulation.duration_s=2",
+        "flight.mode=free",
+        "flight.base_yaw_inertia_mg_mm2=1e7",
+        "flight.arena_height_mm=1e5",
+    ]);
+    g.bench_function("free_rotor_2s", |b| {
+        b.iter(|| {
+            free.simulate(ModelKind::Rigid, &mut |_| {})
+                .expect("the free rotor runs")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, rigid_one_second, contact, flight);
 criterion_main!(benches);

@@ -96,6 +96,9 @@ fn unit_of(key: &str) -> &'static str {
         "ring_steep_fraction" => "fraction of a pitch",
         "min_steps_per_spring_period" => "steps",
         "period_cycles" => "coil cycles",
+        "mode" => "clamped | free",
+        "ground_effect" => "true | false",
+        "table_friction" => "coefficient",
         "rtol" => "relative",
         _ => "1",
     }

@@ -287,14 +287,17 @@ mod tests {
         ]
         .map(String::from)
         .to_vec();
-        let robot = crate::robot::Robot::load("calibrated", &sets).unwrap();
-        let mut run = Run::new(
-            Arc::new(robot.file.clone()),
-            Arc::clone(&robot.laws),
-            Arc::clone(&robot.geometry),
-            robot.rigid_settings(),
+        // Built here, below `crate::robot` (the layers point one way).
+        let f = crate::params::RobotFile::from_toml(
+            "calibrated",
+            crate::params::CALIBRATED_TOML,
+            &sets,
         )
         .unwrap();
+        let l = crate::laws::Laws::new(&f).unwrap();
+        let g = crate::geometry::PartGeometry::new(&f);
+        let set = crate::rigid::RigidSettings::new(&f, &l, &g);
+        let mut run = Run::new(Arc::new(f), Arc::new(l), Arc::new(g), set).unwrap();
         let mut scale = 0.0_f64;
         while run.n < run.n_steps {
             run.step().unwrap();
