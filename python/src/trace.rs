@@ -130,23 +130,7 @@ impl PyTrace {
         };
         let d = PyDict::new(py);
         for (i, name) in spinwing::trace::FLIGHT_COLUMNS.iter().enumerate() {
-            let column: Vec<f64> = f
-                .iter()
-                .map(|s| {
-                    [
-                        s.t_ms,
-                        s.height_mm,
-                        s.climb_m_per_s,
-                        s.yaw_deg,
-                        s.yaw_rate_rev_s,
-                        s.wing_air_rev_s,
-                        s.lift_mn,
-                        s.weight_mn,
-                        s.ground_factor,
-                        s.on_table,
-                    ][i]
-                })
-                .collect();
+            let column: Vec<f64> = f.iter().map(|s| s.values()[i]).collect();
             d.set_item(*name, PyArray1::from_vec(py, column))?;
         }
         Ok(Some(d))

@@ -29,6 +29,25 @@ pub struct FlightSample {
     pub on_table: f64,
 }
 
+impl FlightSample {
+    /// The values in [`FLIGHT_COLUMNS`]' order.
+    #[must_use]
+    pub fn values(&self) -> [f64; 10] {
+        [
+            self.t_ms,
+            self.height_mm,
+            self.climb_m_per_s,
+            self.yaw_deg,
+            self.yaw_rate_rev_s,
+            self.wing_air_rev_s,
+            self.lift_mn,
+            self.weight_mn,
+            self.ground_factor,
+            self.on_table,
+        ]
+    }
+}
+
 /// The CSV header of [`FlightSample`]'s columns, in order.
 pub const FLIGHT_COLUMNS: [&str; 10] = [
     "t_ms",
@@ -52,20 +71,8 @@ pub fn write_flight_csv(
     w.write_all(comment.as_bytes())?;
     writeln!(w, "{}", FLIGHT_COLUMNS.join(","))?;
     for s in samples {
-        writeln!(
-            w,
-            "{},{},{},{},{},{},{},{},{},{}",
-            s.t_ms,
-            s.height_mm,
-            s.climb_m_per_s,
-            s.yaw_deg,
-            s.yaw_rate_rev_s,
-            s.wing_air_rev_s,
-            s.lift_mn,
-            s.weight_mn,
-            s.ground_factor,
-            s.on_table
-        )?;
+        let row: Vec<String> = s.values().iter().map(f64::to_string).collect();
+        writeln!(w, "{}", row.join(","))?;
     }
     Ok(())
 }
