@@ -1,7 +1,7 @@
 //! Lift that knows the robot moves (issue "Untethered"): the inflow through the rotor disk from
 //! momentum theory, and the ground effect near the table. Both are for a free body; a clamped
-//! robot keeps Eq. (1)–(4) as printed. No model on main calls them yet: the free base that does
-//! (`flight.mode = "free"`) is on the branch `wip/untethered-free-base`, unfinished.
+//! robot keeps Eq. (1)–(4) as printed. The rigid model's free base (`flight.mode = "free"`,
+//! src/rigid/run/flight.rs) applies them at the wings' speed in the air.
 //!
 //! **Inflow.** The paper's C_L and C_D (§II-A Eq. 2, after Whitney & Wood 2010, its reference
 //! `passive_rot`, a fit to Dickinson's robotic-wing data) are coefficients of a wing turning in
