@@ -128,9 +128,14 @@ impl PyTrace {
         let Some(f) = &self.trace.flight else {
             return Ok(None);
         };
+        let mut columns = vec![Vec::with_capacity(f.len()); spinwing::trace::FLIGHT_COLUMNS.len()];
+        for sample in f {
+            for (column, v) in columns.iter_mut().zip(sample.values()) {
+                column.push(v);
+            }
+        }
         let d = PyDict::new(py);
-        for (i, name) in spinwing::trace::FLIGHT_COLUMNS.iter().enumerate() {
-            let column: Vec<f64> = f.iter().map(|s| s.values()[i]).collect();
+        for (name, column) in spinwing::trace::FLIGHT_COLUMNS.iter().zip(columns) {
             d.set_item(*name, PyArray1::from_vec(py, column))?;
         }
         Ok(Some(d))

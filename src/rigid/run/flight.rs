@@ -21,7 +21,7 @@
 
 use super::Run;
 use crate::geometry::PartGeometry;
-use crate::laws::flight::{Inflow, InflowFactors};
+use crate::laws::flight::Inflow;
 use crate::params::{FlightMode, RobotFile};
 use crate::rigid::bodies::BodyInertias;
 use crate::rigid::scene::FreeBase;
@@ -104,28 +104,25 @@ impl Flight {
         }
     }
 
+    /// The rotor's height above the table now, mm, for the ground effect (`None` with
+    /// `flight.ground_effect = false`).
+    fn rotor_height(&self) -> Option<f64> {
+        self.ground_effect
+            .then_some(self.state.height + self.wing_height)
+    }
+
     /// The air's lift (mN) and drag torque (µN·m) on wings turning at `w_air` rad/ms relative
-    /// to the air, with Eq. (1)'s lift and Eq. (3)'s drag at that speed; and the factors.
-    pub(crate) fn air(
-        &self,
-        lift_eq1: f64,
-        drag_eq3: f64,
-        w_air: f64,
-    ) -> (f64, f64, InflowFactors) {
-        let s = &self.state;
-        let height = self.ground_effect.then_some(s.height + self.wing_height);
-        let k = self.inflow.factors(w_air, lift_eq1, s.climb, height);
-        (lift_eq1 * k.lift, drag_eq3 * k.drag, k)
+    /// to the air, with Eq. (1)'s lift and Eq. (3)'s drag at that speed.
+    pub(crate) fn air(&self, lift_eq1: f64, drag_eq3: f64, w_air: f64) -> (f64, f64) {
+        let h = self.rotor_height();
+        let k = self.inflow.factors(w_air, lift_eq1, self.state.climb, h);
+        (lift_eq1 * k.lift, drag_eq3 * k.drag)
     }
 
     /// The ground effect's factor on the lift now (1 with `flight.ground_effect = false`).
     pub(crate) fn ground_factor(&self) -> f64 {
-        if self.ground_effect {
-            self.inflow
-                .ground_effect(self.state.height + self.wing_height)
-        } else {
-            1.0
-        }
+        self.rotor_height()
+            .map_or(1.0, |h| self.inflow.ground_effect(h))
     }
 
     /// The table's Coulomb torque on the base this step (µN·m): what would stop its yaw over

@@ -25,18 +25,19 @@ impl Run {
                 break;
             }
             let u = ((t_s - t0) / dt).clamp(0.0, 1.0);
-            // Discrete channels from the step's end: the state the step ended in.
+            let between = Sample::lerp(&a, &b, u);
             if let (Some(fl), Some(pa), Some(pb)) = (&mut self.flight, prev.base, s.base) {
-                let fs = fl.sample(&pa, &pb, t_s, u, Sample::lerp(&a, &b, u).omega_wing);
+                let fs = fl.sample(&pa, &pb, t_s, u, between.omega_wing);
                 fl.samples.push(fs);
             }
+            // Discrete channels from the step's end: the state the step ended in.
             self.samples.push(Sample {
                 t: t_s,
                 engaged: b.engaged,
                 v_s: b.v_s,
                 engagements: b.engagements,
                 stop_hits: b.stop_hits,
-                ..Sample::lerp(&a, &b, u)
+                ..between
             });
             let ch = match &mut self.contact_run {
                 Some(c) => Some((&mut c.channels, Some((&c.prev, &c.now)))),

@@ -65,8 +65,7 @@ impl Run {
             None => (0.0, l.aero.drag_torque(ww)),
             Some(fl) => {
                 let w_air = ww + yaw_rate;
-                let (lift, drag, _) = fl.air(l.aero.lift(w_air), l.aero.drag_torque(w_air), w_air);
-                (lift, drag)
+                fl.air(l.aero.lift(w_air), l.aero.drag_torque(w_air), w_air)
             }
         };
         let applied = tau_con - drag;
