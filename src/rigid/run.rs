@@ -192,6 +192,8 @@ struct StepInputs {
     /// Free base only: the torque on the base (the reactions, the table's friction), µN·m, and
     /// the lift on the wings, mN.
     base_torque: f64,
+    /// Free base only: the table's friction torque on it (part of `base_torque`), µN·m.
+    table: f64,
     lift: f64,
 }
 

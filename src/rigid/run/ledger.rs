@@ -135,9 +135,8 @@ impl Run {
         if let (Some((_, _, kinetic, yaw_mean, climb_mean)), Some(fl)) = (extra, &self.flight) {
             // The air's torques at the speeds in its frame; the air's lift does work on the
             // rising body (booked against the aero work); the table's friction is a loss.
-            let table = step.base_torque + (step.torques[ROTOR] - step.coil_loss) + friction;
             s.e_aero += drag * yaw_mean * dt - step.lift * climb_mean * dt;
-            s.e_loss -= step.coil_loss * yaw_mean * dt + table * yaw_mean * dt;
+            s.e_loss -= step.coil_loss * yaw_mean * dt + step.table * yaw_mean * dt;
             s.base = Some(BaseState {
                 lift: step.lift,
                 drag,

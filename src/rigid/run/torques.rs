@@ -115,12 +115,13 @@ impl Run {
         // The free base: the reactions of the rotor's and the wings' torques on it (the coil's
         // damping is the air's, the steel spring's and the pawls' are between moving bodies),
         // the table's friction, and the lift on the wings.
-        let base_torque = match &self.flight {
+        let (base_torque, table) = match &self.flight {
             Some(fl) => {
                 let others = -(torques[ROTOR] - coil_loss) - friction;
-                others + fl.table_torque(others, lift, dt)
+                let table = fl.table_torque(others, lift, dt);
+                (others + table, table)
             }
-            None => 0.0,
+            None => (0.0, 0.0),
         };
         if self.flight.is_some() {
             if let Some(rb) = scene.world.bodies.get_mut(scene.base) {
@@ -148,6 +149,7 @@ impl Run {
             torques,
             pawl,
             base_torque,
+            table,
             lift,
         }
     }
