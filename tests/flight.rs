@@ -60,6 +60,9 @@ fn a_base_held_in_yaw_lifts_off_and_climbs() {
     // Table III: 133 mg.
     let weight_mg = spinwing::units::milligrams_force_from_mn(samples[0].weight_mn);
     assert!((weight_mg - 133.0).abs() < 1e-6, "{weight_mg}");
+    // Lift grows as f_wing², so it passes the weight well into the flywheel's spin-up (t95
+    // ≈ 0.3 s clamped; measured 0.211 s) and not in its first 50 ms, when the wings have barely
+    // started: a band that holds the physics, not the digits.
     let t = f.liftoff_s.expect("it lifts off");
     assert!(t > 0.05 && t < 0.4, "liftoff at {t} s");
     assert!(
@@ -75,6 +78,8 @@ fn a_base_held_in_yaw_lifts_off_and_climbs() {
     // Ground effect: 4/3 on the table (the rotor within half a radius of it), less as it rises.
     assert!((samples[1].ground_factor - 4.0 / 3.0).abs() < 1e-12);
     assert!(samples.last().unwrap().ground_factor < samples[1].ground_factor);
+    // The clamped rigid ledgers close to 3–9e-5 of the input with this step (README, "The
+    // rigid-body model"); the free body's booking must not open it further (measured 1.4e-5).
     assert!(
         m.ledger.residual_relative.abs() < 1e-4,
         "ledger residual {} of the input",
@@ -89,6 +94,8 @@ fn a_base_held_in_yaw_lifts_off_and_climbs() {
 fn the_paper_base_turns_with_the_coil_and_says_why() {
     let (_, _, m) = free(&["simulation.duration_s=0.5"]);
     assert!(!m.spun_up, "f_wing {}", m.f_wing_rev_s);
+    // Clamped, the coil swings to ≈ 25°; detuned by the recoiling base it stays a few degrees
+    // (measured 2.5°), and the base yaws at up to ≈ 5 rev/s.
     assert!(
         m.theta_coil_abs_max_deg < 10.0,
         "{}",
