@@ -27,7 +27,7 @@ use crate::rigid::bodies::BodyInertias;
 use crate::rigid::scene::FreeBase;
 use crate::rigid::{RigidError, ROTOR, SHAFT, WINGS};
 use crate::trace::FlightSample;
-use crate::units::STANDARD_GRAVITY_MM_PER_MS2;
+use crate::units::{rev_per_s_from_rad_per_ms, STANDARD_GRAVITY_MM_PER_MS2};
 use glam::DQuat;
 use glam::DVec3;
 
@@ -148,15 +148,14 @@ impl Flight {
         wing_rel: f64,
     ) -> FlightSample {
         let l = |x: f64, y: f64| x + (y - x) * u;
-        let to_rev_s = 1000.0 / std::f64::consts::TAU;
         let yaw_rate = l(a.yaw_rate, b.yaw_rate);
         FlightSample {
             t_ms,
             height_mm: l(a.height, b.height),
             climb_m_per_s: l(a.climb, b.climb),
             yaw_deg: l(a.yaw, b.yaw).to_degrees(),
-            yaw_rate_rev_s: yaw_rate * to_rev_s,
-            wing_air_rev_s: (wing_rel + yaw_rate) * to_rev_s,
+            yaw_rate_rev_s: rev_per_s_from_rad_per_ms(yaw_rate),
+            wing_air_rev_s: rev_per_s_from_rad_per_ms(wing_rel + yaw_rate),
             lift_mn: l(a.lift, b.lift),
             weight_mn: self.weight,
             ground_factor: l(a.ground, b.ground),
