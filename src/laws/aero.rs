@@ -2,6 +2,39 @@
 
 use crate::params::AeroParams;
 
+/// Eq. (2)'s coefficients as functions of the angle of attack: C_L = a·sin 2α,
+/// C_D = c − d·cos 2α (the free body's inflow changes α, [`super::flight`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// a, the amplitude of C_L.
+    pub cl_amplitude: f64,
+    /// c, the offset of C_D.
+    pub cd_offset: f64,
+    /// d, the amplitude of C_D.
+    pub cd_amplitude: f64,
+}
+
+impl Coefficients {
+    /// The coefficients of `[aero]`.
+    #[must_use]
+    pub fn of(p: &AeroParams) -> Self {
+        Self {
+            cl_amplitude: p.lift_coefficient_amplitude,
+            cd_offset: p.drag_coefficient_offset,
+            cd_amplitude: p.drag_coefficient_amplitude,
+        }
+    }
+
+    /// (C_L, C_D) at angle of attack `alpha`, rad.
+    #[must_use]
+    pub fn at(&self, alpha: f64) -> (f64, f64) {
+        (
+            self.cl_amplitude * (2.0 * alpha).sin(),
+            self.cd_offset - self.cd_amplitude * (2.0 * alpha).cos(),
+        )
+    }
+}
+
 /// Lift and drag of the wings as functions of the wing speed ω (rad/ms).
 ///
 /// All wings act at the centre of pressure p̂R with speed ω·p̂R, so
@@ -29,8 +62,7 @@ impl Aero {
     /// Builds the aero law from the robot file's `[aero]` table; C_D must be positive.
     pub fn new(p: &AeroParams) -> Result<Self, super::LawError> {
         let alpha = p.angle_of_attack_deg.to_radians();
-        let c_l = p.lift_coefficient_amplitude * (2.0 * alpha).sin();
-        let c_d = p.drag_coefficient_offset - p.drag_coefficient_amplitude * (2.0 * alpha).cos();
+        let (c_l, c_d) = Coefficients::of(p).at(alpha);
         if c_d.is_nan() || c_d <= 0.0 {
             return Err(super::LawError::DragCoefficient {
                 offset: p.drag_coefficient_offset,

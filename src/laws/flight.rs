@@ -24,6 +24,7 @@
 //! Applied as a factor on the lift at the wings' speed (Cheeseman–Bennett's ratio is at equal
 //! power; at a spin speed set by the drive it is the usual stand-in).
 
+use super::aero::Coefficients;
 use crate::params::AeroParams;
 use std::f64::consts::PI;
 
@@ -44,10 +45,8 @@ pub struct Inflow {
     pressure_radius: f64,
     /// Angle of attack α, rad.
     alpha: f64,
-    /// Eq. (2)'s C_L = a·sin 2α amplitude, and C_D = c − d·cos 2α.
-    cl_amplitude: f64,
-    cd_offset: f64,
-    cd_amplitude: f64,
+    /// Eq. (2)'s C_L(α) and C_D(α), the aero law's.
+    coefficients: Coefficients,
 }
 
 /// What the air does to a moving rotor against Eq. (1)–(4)'s clamped one.
@@ -75,9 +74,7 @@ impl Inflow {
             disk_area: PI * p.wing_length_mm * p.wing_length_mm,
             pressure_radius: p.center_of_pressure * p.wing_length_mm,
             alpha: p.angle_of_attack_deg.to_radians(),
-            cl_amplitude: p.lift_coefficient_amplitude,
-            cd_offset: p.drag_coefficient_offset,
-            cd_amplitude: p.drag_coefficient_amplitude,
+            coefficients: Coefficients::of(p),
         }
     }
 
@@ -137,10 +134,9 @@ impl Inflow {
         let (lift, drag) = if change == 0.0 {
             (1.0, 1.0)
         } else {
-            let a = self.alpha - change;
-            let cl = |x: f64| self.cl_amplitude * (2.0 * x).sin();
-            let cd = |x: f64| self.cd_offset - self.cd_amplitude * (2.0 * x).cos();
-            (cl(a) / cl(self.alpha), cd(a) / cd(self.alpha))
+            let (cl, cd) = self.coefficients.at(self.alpha - change);
+            let (cl0, cd0) = self.coefficients.at(self.alpha);
+            (cl / cl0, cd / cd0)
         };
         InflowFactors {
             lift: lift * ground,
