@@ -197,3 +197,136 @@ fn the_cli_writes_flight_csv_and_refuses_what_it_cannot_run() {
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
+
+/// `spinwing flight`: §V's robots at two voltages, clamped and free. The clamped lift does not
+/// depend on the body's mass (the flywheel is the same), so the margins differ by the mass
+/// changes exactly; the lighter body leaves the table sooner; the robot let go as built does
+/// not start its wings. Bad input exits 2 and writes nothing.
+#[test]
+fn the_flight_study_weighs_s5s_robots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("flight");
+    let o = spinwing()
+        .args(["flight", "--voltages", "2.75:3.0:2", "--duration", "0.5"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["flight.md", "flight.csv", "flight.png", "flight.svg"] {
+        assert!(out.join(f).is_file(), "{f} missing: {stdout}");
+    }
+    let csv = std::fs::read_to_string(out.join("flight.csv")).unwrap();
+    let mut lines = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    // Three held robots at two voltages, and the robot let go at the file's 2.75 V.
+    assert_eq!(rows.len(), 7, "{csv}");
+    let num = |r: &[String], c: &str| r[col(c)].parse::<f64>().ok();
+    let row = |robot: &str, v: f64| {
+        rows.iter()
+            .find(|r| r[col("robot")] == robot && num(r, "voltage_v") == Some(v))
+            .unwrap_or_else(|| panic!("no {robot} at {v} V: {csv}"))
+    };
+    for v in [2.75, 3.0] {
+        let (a, l, u) = (
+            row("as-built", v),
+            row("lighter-wing", v),
+            row("untethered", v),
+        );
+        for r in [a, l, u] {
+            assert_eq!(r[col("status")], "ok", "{r:?}");
+        }
+        let lift = |r: &[String]| num(r, "clamped_lift_mg").unwrap();
+        assert_eq!(lift(a), lift(l), "the clamped lift depends on the mass");
+        assert_eq!(lift(a), lift(u));
+        let margin = |r: &[String]| num(r, "margin_mg").unwrap();
+        assert_eq!(num(a, "weight_mg"), Some(133.0));
+        assert_eq!(num(l, "weight_mg"), Some(103.0));
+        assert_eq!(num(u, "weight_mg"), Some(131.0));
+        assert!((margin(l) - margin(a) - 30.0).abs() < 1e-9);
+        assert!((margin(l) - margin(u) - 28.0).abs() < 1e-9);
+        // All three carry their weight at these voltages and leave the table; the 30 mg lighter
+        // body sooner (its flywheel spins up the same, its lift passes its weight earlier).
+        assert!(margin(a) > 0.0 && margin(u) > 0.0, "{a:?} {u:?}");
+        let liftoff = |r: &[String]| num(r, "liftoff_s").expect("lifts off");
+        assert!(liftoff(l) < liftoff(a), "{l:?} against {a:?}");
+        assert!(liftoff(u) < liftoff(a), "{u:?} against {a:?}");
+        // The body turns against the wings' drag reaction.
+        assert!(num(a, "final_yaw_rate_rev_s").unwrap() < 0.0);
+    }
+    // More drive, more margin.
+    assert!(
+        num(row("as-built", 3.0), "margin_mg").unwrap()
+            > num(row("as-built", 2.75), "margin_mg").unwrap()
+    );
+    let let_go = rows.iter().find(|r| r[col("robot")] == "let-go").unwrap();
+    assert_eq!(let_go[col("held")], "false");
+    assert!(let_go[col("liftoff_s")].is_empty(), "{let_go:?}");
+    assert!(
+        num(let_go, "free_f_wing_rev_s").unwrap() < 1.0,
+        "{let_go:?}"
+    );
+    let md = std::fs::read_to_string(out.join("flight.md")).unwrap();
+    assert!(md.contains("## Let go as built"), "{md}");
+    assert!(md.contains("13.3 mg"), "§V's wing budget: {md}");
+
+    for (args, key) in [
+        (vec!["--voltages", "3:2:2"], "--voltages"),
+        (vec!["--duration", "-1"], "--duration"),
+        (vec!["--robot", "mechanism"], "flight.mode"),
+        (
+            vec!["--set", "flywheel.assembly_mass_mg=20"],
+            "flywheel.assembly_mass_mg",
+        ),
+    ] {
+        let out = dir.path().join("refused");
+        let o = spinwing()
+            .arg("flight")
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(key), "{args:?}: {stderr}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
+
+/// The step API reads the free body as it goes: on the table until the lift passes the weight,
+/// then rising, and the same body the trace records; a clamped run has none.
+#[test]
+fn the_step_api_reads_the_free_body() {
+    let robot = Robot::load(
+        "calibrated",
+        &[
+            "flight.mode=free".into(),
+            "flight.base_yaw_inertia_mg_mm2=1e7".into(),
+            "simulation.duration_s=0.3".into(),
+        ],
+    )
+    .unwrap();
+    let mut sim = spinwing::sim::Simulation::new(&robot, ModelKind::Rigid).unwrap();
+    let mut heights = Vec::new();
+    for k in 1..=30 {
+        sim.advance_to(0.01 * f64::from(k)).unwrap();
+        let f = sim.flight().expect("a free run has a body");
+        assert!(f.t_ms <= 10.0 * f64::from(k) + 1e-9 && f.t_ms > 10.0 * f64::from(k) - 0.02);
+        heights.push(f.height_mm);
+    }
+    assert!(heights[0].abs() < 1e-6 && heights[29] > 1.0, "{heights:?}");
+    let trace = sim.finish().unwrap();
+    let recorded = trace.flight.unwrap();
+    // The last step boundary is within one 11 µs step of the trace's last sample (climbing at
+    // < 1 m/s: < 0.011 mm apart).
+    assert!((recorded.last().unwrap().height_mm - heights[29]).abs() < 0.011);
+    let clamped = Robot::load("calibrated", &["simulation.duration_s=0.01".into()]).unwrap();
+    let sim = spinwing::sim::Simulation::new(&clamped, ModelKind::Rigid).unwrap();
+    assert!(sim.flight().is_none());
+}

@@ -260,6 +260,9 @@ class Simulation:
         """θ_coil (°), ω_coil (rad/s), θ_con (°), θ_wing (°), f_wing (rev/s), V_s (V)."""
     def sample(self) -> Dict[str, float]:
         """Every channel now, by its ``trace.csv`` name."""
+    def flight(self) -> Optional[Dict[str, float]]:
+        """The free body now (``flight.csv``'s channels by name) for a rigid run with
+        ``flight.mode = "free"``; ``None`` when clamped or with the reduced model."""
     @property
     def trace(self) -> Trace:
         """The run so far."""

@@ -197,6 +197,19 @@ impl PySimulation {
         Ok(d)
     }
 
+    /// The free body now (``flight.csv``'s channels by name, in their units) for a rigid run
+    /// with ``flight.mode = "free"``; ``None`` for a clamped robot or the reduced model.
+    fn flight<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(f) = self.sim.flight() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        for (name, v) in spinwing::trace::FLIGHT_COLUMNS.iter().zip(f.values()) {
+            d.set_item(*name, v)?;
+        }
+        Ok(Some(d))
+    }
+
     /// The run so far as a :class:`Trace` (every sample at or before ``time``).
     #[getter]
     fn trace(&self) -> PyTrace {

@@ -31,3 +31,27 @@ def test_the_reduced_model_refuses_a_free_body():
     r = spinwing.Robot("calibrated", set={"flight.mode": "free", "simulation.duration_s": 0.01})
     with pytest.raises(ValueError, match="flight.mode"):
         r.simulate()
+
+
+def test_the_step_api_reads_the_free_body():
+    r = spinwing.Robot(
+        "calibrated",
+        set={
+            "flight.mode": "free",
+            "flight.base_yaw_inertia_mg_mm2": 1e7,
+            "simulation.duration_s": 0.3,
+        },
+    )
+    sim = spinwing.Simulation(r, model="rigid")
+    heights = []
+    for k in range(1, 31):
+        sim.advance_to(0.01 * k)
+        f = sim.flight()
+        assert f is not None and set(f) >= {"height_mm", "yaw_rate_rev_s", "lift_mn"}
+        heights.append(f["height_mm"])
+    # On the table until the lift passes the weight (≈ 0.21 s), then rising.
+    assert abs(heights[0]) < 1e-6 and heights[-1] > 1.0
+    # The last step boundary is within one 11 µs step of the trace's last sample.
+    assert abs(sim.trace.flight["height_mm"][-1] - heights[-1]) < 0.01
+    clamped = spinwing.Simulation(spinwing.Robot("calibrated", set={"simulation.duration_s": 0.01}))
+    assert clamped.flight() is None

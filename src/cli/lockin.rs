@@ -28,7 +28,7 @@ pub struct LockinArgs {
 }
 
 /// Parses `LO:HI:N` into N voltages (one when N = 1: LO).
-fn voltages(text: &str) -> anyhow::Result<Vec<f64>> {
+pub(super) fn voltages(text: &str) -> anyhow::Result<Vec<f64>> {
     let bad = |why: &str| BadInput(format!("--voltages {text}: {why}"));
     let parts: Vec<&str> = text.split(':').collect();
     let [lo, hi, n] = parts[..] else {

@@ -9,6 +9,7 @@ mod compare;
 mod control;
 mod demo;
 mod export;
+mod flight;
 mod keys;
 mod lockin;
 mod plot;
@@ -62,6 +63,10 @@ pub enum Command {
     /// clutch, the toothed joint limit and the contact ratchet, beside the catch-lock speeds
     /// n·p·f_coil; writes DIR/lockin.md, DIR/lockin.csv and a figure (`--robot mechanism`).
     Lockin(lockin::LockinArgs),
+    /// §V's untethered robot: the robot let go, its lift margin and liftoff against the drive
+    /// voltage, and §V's lighter wing with the payload it frees; writes DIR/flight.md,
+    /// DIR/flight.csv and a figure.
+    Flight(flight::FlightArgs),
     /// Find the loaded coil resonance and the drive of peak f_wing by stepping the drive
     /// frequency, as §III did: writes DIR/resonance.csv and DIR/resonance.png/.svg.
     Resonance(resonance::ResonanceArgs),
@@ -108,6 +113,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Scale(a) => study::run_scale(&a)?,
         Command::Ratchet(a) => study::run_ratchet(&a)?,
         Command::Lockin(a) => lockin::run(&a)?,
+        Command::Flight(a) => flight::run(&a)?,
         Command::Resonance(a) => resonance::run(&a)?,
         Command::Render(a) => render::run_render(&a)?,
         Command::Snapshots(a) => drop(render::run_snapshots(&a)?),

@@ -5,7 +5,7 @@
 use super::{CommandError, Runner};
 use crate::output::{check_dir, FileSet};
 use crate::robot::Robot;
-use crate::study::{lockin, ratchet};
+use crate::study::{flight, lockin, ratchet};
 use crate::trace::{Metrics, ModelKind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -103,6 +103,50 @@ pub fn lockin_study(
             &markdown,
             &lockin::csv_text(&outcomes, &prov),
             &crate::plot::lockin::figure(&outcomes, &prov),
+        )?,
+        None => Vec::new(),
+    };
+    Ok(Study {
+        outcomes,
+        markdown,
+        written,
+    })
+}
+
+/// Runs the flight study (§V's untethered robot, [`flight`]) on `base`: each of its robots at
+/// each of `voltages` (checked by the caller, whose flag its messages name), clamped and free,
+/// and writes flight.md/.csv/.png/.svg into `out` when given.
+pub fn flight_study(
+    runner: &Runner<'_>,
+    base: &Robot,
+    voltages: &[f64],
+    out: Option<&Path>,
+) -> Result<Study<flight::Outcome>, CommandError> {
+    if let Some(dir) = out {
+        crate::output::check_dir(dir)?;
+    }
+    let cases = flight::StudyFile::embedded().map_err(CommandError::Input)?;
+    let variants = flight::variants(base, &cases);
+    flight::check_variants(base, &variants).map_err(CommandError::Input)?;
+    let base_v = base.file.drive.voltage_v;
+    let points = flight::points(&variants, voltages, base_v);
+    let outcomes = flight::run(
+        base,
+        &points,
+        &cases,
+        &ticker(runner, "flight points", points.len()),
+    )?;
+    runner.report().finished("flight points");
+    let budget = flight::WingBudget::of(base, cases.lighter_wing.mass_saved_mg);
+    let prov = base.provenance(ModelKind::Rigid).summary();
+    let markdown = flight::markdown(&outcomes, &cases, &budget, base_v, &prov);
+    let written = match out {
+        Some(dir) => write_study(
+            dir,
+            "flight",
+            &markdown,
+            &flight::csv_text(&outcomes, &prov),
+            &crate::plot::flight::figure(&outcomes, base_v, &prov),
         )?,
         None => Vec::new(),
     };

@@ -4,6 +4,7 @@
 mod compare;
 mod draw;
 mod drive;
+pub mod flight;
 pub mod lockin;
 mod paper_figures;
 pub mod ratchet;

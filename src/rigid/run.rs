@@ -33,6 +33,7 @@
 //! run in `record.rs`, the free base (`flight.mode = "free"`) in `flight.rs`.
 
 mod flight;
+pub(crate) use flight::check_free;
 mod ledger;
 mod record;
 mod torques;
@@ -476,5 +477,11 @@ impl Run {
     /// The sample of every channel at the last step's end.
     pub(crate) fn sample_now(&self) -> Sample {
         sample(&self.l, &self.izz, &self.s)
+    }
+
+    /// The free body at the last step's end, as flight.csv's row (None when clamped).
+    pub(crate) fn flight_now(&self) -> Option<crate::trace::FlightSample> {
+        let (fl, b) = (self.flight.as_ref()?, self.s.base?);
+        Some(fl.sample(&b, &b, self.s.t, 1.0, self.sample_now().omega_wing))
     }
 }

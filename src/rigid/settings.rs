@@ -154,6 +154,10 @@ pub fn check(
         .into_iter()
         .map(|(what, inertia, spring)| (what, spring.period(inertia)))
         .min_by(|a, b| a.1.total_cmp(&b.1));
+    crate::rigid::run::check_free(
+        f,
+        set.ratchet && f.ratchet.kind == crate::params::RatchetKind::Contact,
+    )?;
     if let Some((what, period)) = fastest {
         // A hair of tolerance: the "auto" step is exactly period / n_min.
         if set.dt_ms > period / n_min * (1.0 + 1e-12) {

@@ -43,6 +43,16 @@ impl Simulation {
         }
     }
 
+    /// The free body now (flight.csv's channels at the last step boundary) for a rigid run with
+    /// `flight.mode = "free"`; `None` for a clamped robot or the reduced model.
+    #[must_use]
+    pub fn flight(&self) -> Option<crate::trace::FlightSample> {
+        match &self.inner {
+            Inner::Rigid(run) => run.flight_now(),
+            _ => None,
+        }
+    }
+
     /// The largest |θ_coil| of the samples after `t_s` seconds up to the time reached, rad (0
     /// when there are none).
     #[must_use]

@@ -5,6 +5,7 @@
 pub mod calibrate;
 pub mod compare;
 pub mod contact_check;
+pub mod flight;
 pub mod lockin;
 pub mod ratchet;
 pub mod resonance;

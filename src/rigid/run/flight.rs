@@ -71,7 +71,6 @@ pub(crate) struct Flight {
     pub(crate) state: BaseState,
     pub(crate) samples: Vec<FlightSample>,
 }
-
 impl Flight {
     /// The free base of robot `f`: its yaw inertia `izz`, the robot's mass `mass`, the rotor at
     /// `wing_height` above the base's bottom face, the box's half side `half_side` (mm).
@@ -164,6 +163,22 @@ impl Flight {
     }
 }
 
+/// Refuses what the free base cannot run: the contact ratchet (`contact`: its beam bodies are
+/// built) on a free base.
+pub(crate) fn check_free(f: &RobotFile, contact: bool) -> Result<(), RigidError> {
+    if f.flight.mode == FlightMode::Free && contact {
+        return Err(RigidError::Invalid {
+            key: "flight.mode".into(),
+            value: "\"free\"".into(),
+            reason: "the free base runs with the ideal, toothed or compliant ratchet; the \
+                     contact ratchet on a free base is not built yet (use ratchet.kind = \
+                     \"compliant\", the same beams and teeth as a law)"
+                .into(),
+        });
+    }
+    Ok(())
+}
+
 impl Flight {
     /// The free base of robot `f` with geometry `g` and moving bodies `inertias` (`None`, `None`
     /// when clamped); the contact ratchet on a free base is refused with its key.
@@ -173,17 +188,8 @@ impl Flight {
         inertias: &BodyInertias,
         contact: bool,
     ) -> Result<(Option<FreeBase>, Option<Self>), RigidError> {
+        check_free(f, contact)?;
         let free = f.flight.mode == FlightMode::Free;
-        if free && contact {
-            return Err(RigidError::Invalid {
-                key: "flight.mode".into(),
-                value: "\"free\"".into(),
-                reason: "the free base runs with the ideal, toothed or compliant ratchet; the \
-                         contact ratchet on a free base is not built yet (use ratchet.kind = \
-                         \"compliant\", the same beams and teeth as a law)"
-                    .into(),
-            });
-        }
         let free_base = free.then(|| FreeBase {
             mass: crate::rigid::bodies::free_base(f, g),
             arena_mm: f.flight.arena_height_mm,
