@@ -3,11 +3,12 @@
 // ring's teeth), then lit by key, fill and rim lights plus a sky/ground ambient. The key light
 // casts shadows: `vs_shadow` draws the same deformed parts into a depth map seen from the key
 // light (orthographic), and `shade` filters it (percentage-closer: 2×2 taps of a bilinear
-// comparison) so shadow edges are soft. The coin uses the last part slot. The table is not
-// geometry: `fs_table` finds each pixel's point on the plane under the base in a single-sample
-// full-screen pass after the robot's multisampled one, shades it (its shadow included), fades it
-// into the background gradient and puts the resolved robot over it — a full-screen multisampled
-// plane would cost lavapipe as much as the robot again.
+// comparison) so shadow edges are soft. The coin uses the last part slot, the height scale the
+// one before; both ride on the world. The table is not geometry: `fs_table` finds each pixel's
+// point on the plane under the base in a single-sample full-screen pass after the robot's
+// multisampled one, shades it (its shadow included), fades it into the background gradient and
+// puts the resolved robot over it — a full-screen multisampled plane would cost lavapipe as much
+// as the robot again.
 
 struct Material {
     color: vec4<f32>,   // linear base colour
@@ -16,7 +17,7 @@ struct Material {
 
 struct Part {
     tint: vec4<f32>,    // rgb overlay colour, a = how much of it
-    info: vec4<f32>,    // x start body, y end body, z axial offset (mm, exploded view), w visible
+    info: vec4<f32>,    // x start body, y end body (4: the world), z axial offset (mm: exploded view, free body's height), w visible
 }
 
 struct Globals {
@@ -66,8 +67,13 @@ struct VertexOut {
 
 const TAU: f32 = 6.283185307179586;
 
+// Body `i`'s angle: 0–3 the robot's bodies, 4 the world (the coin and the height scale, which
+// stay on the table when the free body rises and turns).
 fn body_angle(i: f32) -> f32 {
     let k = i32(round(i));
+    if k > 3 {
+        return 0.0;
+    }
     return g.angles[clamp(k, 0, 3)];
 }
 

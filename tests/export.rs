@@ -30,7 +30,7 @@ const WINDOW: GltfWindow = GltfWindow {
 };
 
 /// The JSON and BIN chunks of a GLB file.
-fn chunks(glb: &[u8]) -> (serde_json::Value, &[u8]) {
+pub(crate) fn chunks(glb: &[u8]) -> (serde_json::Value, &[u8]) {
     assert_eq!(&glb[0..4], b"glTF");
     let u32_at = |i: usize| u32::from_le_bytes(glb[i..i + 4].try_into().unwrap()) as usize;
     assert_eq!(u32_at(4), 2, "glTF version");
@@ -46,7 +46,7 @@ fn chunks(glb: &[u8]) -> (serde_json::Value, &[u8]) {
 }
 
 /// The f32 values of accessor `i`.
-fn floats(json: &serde_json::Value, bin: &[u8], i: usize) -> Vec<f32> {
+pub(crate) fn floats(json: &serde_json::Value, bin: &[u8], i: usize) -> Vec<f32> {
     let a = &json["accessors"][i];
     let v = &json["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
     let start = v["byteOffset"].as_u64().unwrap_or(0) as usize
@@ -119,7 +119,7 @@ fn export_wing_keyframes_follow_the_trace() {
 }
 
 /// The Khronos validator's error count for `glb` (its messages on failure).
-fn validator_errors(glb: &[u8]) -> u64 {
+pub(crate) fn validator_errors(glb: &[u8]) -> u64 {
     let dir = tempfile::tempdir().expect("temp dir");
     let file = dir.path().join("robot.glb");
     std::fs::write(&file, glb).expect("writes");

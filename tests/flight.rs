@@ -317,7 +317,15 @@ fn the_step_api_reads_the_free_body() {
     for k in 1..=30 {
         sim.advance_to(0.01 * f64::from(k)).unwrap();
         let f = sim.flight().expect("a free run has a body");
-        assert!(f.t_ms <= 10.0 * f64::from(k) + 1e-9 && f.t_ms > 10.0 * f64::from(k) - 0.02);
+        // The body at the last step boundary, as `state()` reads the rest: the rigid model's
+        // fixed ≈ 11 µs step puts it within a step of the call's time.
+        assert!(
+            f.t_ms == sim.state().t && (f.t_ms - 10.0 * f64::from(k)).abs() < 0.02,
+            "the body read at {} ms after advancing to {} ms (state at {} ms)",
+            f.t_ms,
+            10 * k,
+            sim.state().t
+        );
         heights.push(f.height_mm);
     }
     assert!(heights[0].abs() < 1e-6 && heights[29] > 1.0, "{heights:?}");

@@ -58,6 +58,7 @@ fn frame(r: &Renderer, preset: CameraPreset, engaged: bool, overlay: Overlay) ->
         view: preset.view(r.geometry()),
         overlay,
         subframes: Vec::new(),
+        body: None,
     }
 }
 
@@ -301,6 +302,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             view: view(&narrow),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            body: None,
         })
         .expect("renders");
     let mut wide = renderer(128, 60);
@@ -311,6 +313,7 @@ fn render_readback_of_an_unaligned_width_is_not_skewed() {
             view: view(&wide),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            body: None,
         })
         .expect("renders");
     let crop = image::imageops::crop_imm(&b, 14, 0, 100, 60).to_image();
@@ -356,6 +359,7 @@ fn render_stream_delivers_every_frame_in_order() {
             view: v.clone(),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            body: None,
         })
         .collect();
     let singles: Vec<RgbaImage> = frames
@@ -497,6 +501,7 @@ fn render_large_unwrapped_angles_draw_like_their_remainder() {
             view: view.clone(),
             overlay: Overlay::default(),
             subframes: Vec::new(),
+            body: None,
         })
         .expect("renders")
     };

@@ -8,6 +8,7 @@ mod demo;
 mod drive;
 mod export;
 mod flight;
+mod flight_pictures;
 mod fuzz;
 mod laws;
 mod layers;

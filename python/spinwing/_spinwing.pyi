@@ -11,7 +11,7 @@ __version__: str
 SPINWING_VERSION: str
 
 Model = Literal["reduced", "rigid"]
-Camera = Literal["hero", "bottom", "ratchet", "steel-spring", "exploded", "side"]
+Camera = Literal["hero", "bottom", "ratchet", "steel-spring", "exploded", "side", "scale", "flight"]
 BackendName = Literal["auto", "vulkan", "gl", "metal", "dx12"]
 VideoFormat = Literal["auto", "mp4", "gif", "png"]
 Value = Union[float, int, str, bool]

@@ -55,3 +55,19 @@ def test_the_step_api_reads_the_free_body():
     assert abs(sim.trace.flight["height_mm"][-1] - heights[-1]) < 0.01
     clamped = spinwing.Simulation(spinwing.Robot("calibrated", set={"simulation.duration_s": 0.01}))
     assert clamped.flight() is None
+
+
+def test_the_flight_camera_and_the_gltf_reach_python(tmp_path):
+    r = spinwing.Robot(
+        "calibrated",
+        set={
+            "flight.mode": "free",
+            "flight.base_yaw_inertia_mg_mm2": 1e7,
+            "simulation.duration_s": 0.4,
+        },
+    )
+    t = r.simulate(model="rigid")
+    img = spinwing.render(r, trace=t, at=0.4, camera="flight", width=320, height=180)
+    assert img.shape == (180, 320, 4) and img[..., :3].std() > 5
+    glb = spinwing.export(r, tmp_path / "flight.glb", model="rigid", from_=0.3, to=0.4, slowmo=1)
+    assert b"free body" in glb.read_bytes()

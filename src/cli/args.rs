@@ -179,6 +179,9 @@ pub enum CameraArg {
     Side,
     /// The robot on a table beside a US quarter dollar, for scale (like the paper's Fig. 1).
     Scale,
+    /// The free body (flight.mode = "free") from the side, the camera rising with it: the table,
+    /// a height scale, the wake's arrow and the flight HUD.
+    Flight,
 }
 
 impl From<CameraArg> for CameraPreset {
@@ -191,6 +194,7 @@ impl From<CameraArg> for CameraPreset {
             CameraArg::Exploded => Self::Exploded,
             CameraArg::Side => Self::Side,
             CameraArg::Scale => Self::Scale,
+            CameraArg::Flight => Self::Flight,
         }
     }
 }

@@ -15,6 +15,10 @@
 //! simulated one with the contact ratchet, otherwise the renderer's rule for the joint-limit
 //! ratchets (pressed just clear of the teeth, [`PartGeometry::clear_deflection`]).
 //!
+//! A free body's run (`flight.mode = "free"`) puts those nodes under one more, `free body`,
+//! keyed with the base's height (translation) and yaw (rotation) at every sample: the robot rises
+//! off glTF's ground plane (y = 0, the table) and turns, its parts turning on it as clamped.
+//!
 //! Frames: spinwing's world (mm, +z down the spin axis) becomes glTF's (metres, +y up):
 //! (x, y, z) → (x, −z, y) · 0.001, so a turn by θ about +z is one by θ about −y.
 
@@ -25,7 +29,7 @@ use json::validation::Checked::Valid;
 use json::validation::USize64;
 
 use crate::geometry::{Body, Material, Part, PartGeometry, RobotMesh};
-use crate::trace::{Sample, Trace};
+use crate::trace::{FlightSample, Sample, Trace};
 
 pub use super::nodes::{beam_deflections, node_angle, node_meshes, NODES};
 
@@ -209,6 +213,11 @@ pub fn write_glb(
             })
         })
         .collect();
+    // The free body's place at each keyframe (a flight trace's; `None` clamped).
+    let flight: Option<Vec<FlightSample>> = trace
+        .flight
+        .as_ref()
+        .and_then(|_| samples.iter().map(|s| trace.flight_at(s.t)).collect());
     let mut nodes = Vec::new();
     for (j, (name, parts)) in NODES.iter().enumerate() {
         let first = node_angle(parts, samples[0]);
@@ -223,6 +232,19 @@ pub fn write_glb(
             }),
         );
     }
+    // A free body's nodes ride on one more node that rises and yaws with its base.
+    let body = flight.as_ref().map(|f| {
+        let node = bin.root.push(json::Node {
+            children: Some(nodes.clone()),
+            name: Some("free body (flight.mode = free)".to_string()),
+            translation: Some(body_translation(&f[0])),
+            rotation: Some(json::scene::UnitQuaternion(rotation(
+                f[0].yaw_deg.to_radians(),
+            ))),
+            ..Default::default()
+        });
+        (node, f.as_slice())
+    });
     let (channels, samplers) = push_animation(
         &mut bin,
         &samples,
@@ -230,7 +252,9 @@ pub fn write_glb(
         &nodes,
         &beam_nodes,
         &deflections,
+        body,
     );
+    let top = body.map_or(nodes, |(node, _)| vec![node]);
     let bytes = std::mem::take(&mut bin.bytes);
     root.push(json::Animation {
         extensions: Default::default(),
@@ -244,7 +268,7 @@ pub fn write_glb(
         )),
         samplers,
     });
-    push_scene(&mut root, nodes, window, span_m, bytes.len());
+    push_scene(&mut root, top, window, span_m, bytes.len());
     let text = serde_json::to_vec(&root)?;
     Ok(glb(text, bytes))
 }
@@ -384,8 +408,14 @@ fn push_meshes(
     meshes
 }
 
+/// Where the free body's node sits at a flight sample: the base raised by its height (glTF's +y).
+fn body_translation(f: &FlightSample) -> [f32; 3] {
+    to_gltf([0.0, 0.0, -f.height_mm as f32])
+}
+
 /// The animation's channels and samplers: one time input shared by every moving node, each
-/// node's rotation keyed at every sample (the beams' deflections too).
+/// node's rotation keyed at every sample (the beams' deflections too), and a free body's node
+/// (`body`, with its flight sample at each keyframe) its translation and rotation.
 fn push_animation(
     bin: &mut Bin<'_>,
     samples: &[&Sample],
@@ -393,6 +423,7 @@ fn push_animation(
     nodes: &[json::Index<json::Node>],
     beam_nodes: &[json::Index<json::Node>],
     deflections: &[Vec<f64>],
+    body: Option<(json::Index<json::Node>, &[FlightSample])>,
 ) -> (Vec<json::animation::Channel>, Vec<json::animation::Sampler>) {
     let times: Vec<f32> = samples
         .iter()
@@ -417,15 +448,37 @@ fn push_animation(
             (node, keys)
         }))
         .collect::<Vec<_>>();
-    for (node, rotations) in animated {
-        let output = bin.accessor(&rotations, json::accessor::Type::Vec4, 4, false, false);
+    let mut keyed: Vec<_> = animated
+        .into_iter()
+        .map(|(node, keys)| (node, keys, json::animation::Property::Rotation))
+        .collect();
+    if let Some((node, f)) = body {
+        keyed.push((
+            node,
+            f.iter().flat_map(body_translation).collect(),
+            json::animation::Property::Translation,
+        ));
+        keyed.push((
+            node,
+            f.iter()
+                .flat_map(|f| rotation(f.yaw_deg.to_radians()))
+                .collect(),
+            json::animation::Property::Rotation,
+        ));
+    }
+    for (node, keys, path) in keyed {
+        let (type_, width) = match path {
+            json::animation::Property::Translation => (json::accessor::Type::Vec3, 3),
+            _ => (json::accessor::Type::Vec4, 4),
+        };
+        let output = bin.accessor(&keys, type_, width, false, false);
         channels.push(json::animation::Channel {
             sampler: json::Index::new(samplers.len() as u32),
             target: json::animation::Target {
                 extensions: Default::default(),
                 extras: Default::default(),
                 node,
-                path: Valid(json::animation::Property::Rotation),
+                path: Valid(path),
             },
             extensions: Default::default(),
             extras: Default::default(),

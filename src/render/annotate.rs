@@ -1,5 +1,6 @@
 //! The 2-D annotations drawn into a frame after readback: background, part labels, the spin-sense
-//! arrow, HUD, caption and timeline (CPU only, on the post-processing thread).
+//! arrow, the height scale's labels and the wake's arrow, HUD, caption and timeline (CPU only, on
+//! the post-processing thread).
 
 use glam::Vec3;
 use image::RgbaImage;
@@ -48,12 +49,20 @@ impl BeamPlane {
 }
 
 impl Renderer {
+    /// The camera's projection of points given in the robot's frame (the free body's pose, then
+    /// the frame's camera): what every overlay on a part projects through.
+    fn clip_from_robot(&self, frame: &Frame) -> glam::Mat4 {
+        let t = &self.targets;
+        let aspect = t.width as f32 / t.height as f32;
+        frame.camera().clip_from_world(aspect) * frame.world_from_robot()
+    }
+
     /// The beams' tip plane in `frame`.
     fn beam_plane(&self, frame: &Frame) -> BeamPlane {
         let t = &self.targets;
         let (w, h) = (t.width as f32, t.height as f32);
         BeamPlane {
-            clip_from_world: frame.view.camera.clip_from_world(w / h),
+            clip_from_world: self.clip_from_robot(frame),
             w,
             h,
             z: -(self.geometry.beams.center as f32),
@@ -87,14 +96,24 @@ impl Renderer {
             self.draw_tip_forces(img, frame, px);
             self.draw_event_marks(img, frame, px);
         }
-        if frame.overlay.hud {
-            canvas::text_panel(
-                img,
-                px * 0.5,
-                px * 0.5,
-                px,
-                &canvas::hud_lines(&frame.sample),
-            );
+        if frame.view.height_scale {
+            self.draw_scale_labels(img, frame, px);
+        }
+        if frame.view.wake {
+            self.draw_wake(img, frame, px);
+        }
+        // The HUD: the overlay's, with the free body's lines under it; a view that follows the
+        // body shows those (and the time) without the overlay.
+        let flight = frame.body.map(|b| canvas::flight_hud_lines(&b.flight));
+        let lines = match (frame.overlay.hud, flight) {
+            (true, f) => Some([canvas::hud_lines(&frame.sample), f.unwrap_or_default()].concat()),
+            (false, Some(f)) if frame.view.follow => {
+                Some([vec![format!("t = {:.1} ms", frame.sample.t)], f].concat())
+            }
+            _ => None,
+        };
+        if let Some(lines) = lines {
+            canvas::text_panel(img, px * 0.5, px * 0.5, px, &lines);
         }
         if let Some(c) = &frame.overlay.caption {
             let cw = canvas::text_width(c, px) + px;
@@ -296,7 +315,7 @@ impl Renderer {
     fn draw_spin_arrow(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
         let t = &self.targets;
         let (w, h) = (t.width as f32, t.height as f32);
-        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let clip_from_world = self.clip_from_robot(frame);
         let wing_center = self.geometry.wings.center as f32;
         let r = self.geometry.wings.tip_radius as f32 * 0.6;
         let a0 = super::uniforms::body_angles(&frame.sample)[3] + 0.35;
@@ -356,11 +375,79 @@ impl Renderer {
         canvas::draw_text(img, lx - px, ly - px * 0.5, px, color, "ω_wing");
     }
 
+    /// The height scale's labels: each labelled tick in frame gets its height above the table,
+    /// beside it.
+    fn draw_scale_labels(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
+        use super::stage::{scale_label_anchor, SCALE_HEIGHT_MM, SCALE_LABEL_EVERY, SCALE_TICK_MM};
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let clip_from_world = frame.camera().clip_from_world(w / h);
+        let step = SCALE_TICK_MM * SCALE_LABEL_EVERY as f32;
+        let size = px * 0.75;
+        let color = [235, 235, 235, 255];
+        let n = (SCALE_HEIGHT_MM / step).round() as u32;
+        for k in 0..=n {
+            let height = k as f32 * step;
+            let p = scale_label_anchor(&self.geometry, height);
+            let Some((x, y)) = project_to_pixel(&clip_from_world, p, w, h) else {
+                continue;
+            };
+            if x < 0.0 || x >= w - size || y < size || y >= h {
+                continue;
+            }
+            canvas::draw_text(
+                img,
+                x,
+                y - 0.5 * size,
+                size,
+                color,
+                &format!("{height:.0} mm"),
+            );
+        }
+    }
+
+    /// An arrow along the wake: from the wings' disc down (away from the lift), a wing's length,
+    /// beside the hub so the robot does not hide it; labelled "wake".
+    fn draw_wake(&self, img: &mut RgbaImage, frame: &Frame, px: f32) {
+        let t = &self.targets;
+        let (w, h) = (t.width as f32, t.height as f32);
+        let m = self.clip_from_robot(frame);
+        let wing_center = self.geometry.wings.center as f32;
+        let r = self.geometry.wings.tip_radius as f32;
+        // Through the disc, halfway out, on the side away from the height scale; down is +z.
+        let start = Vec3::new(-0.55 * r, 0.0, -wing_center);
+        let end = start + Vec3::new(0.0, 0.0, 0.9 * r);
+        let (Some(a), Some(b)) = (
+            project_to_pixel(&m, start, w, h),
+            project_to_pixel(&m, end, w, h),
+        ) else {
+            return;
+        };
+        let color = [120, 200, 255, 255];
+        for d in [-1.0, 0.0, 1.0] {
+            canvas::draw_line(img, (a.0 + d, a.1), (b.0 + d, b.1), color);
+        }
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len = (dx * dx + dy * dy).sqrt().max(1e-3);
+        let (ux, uy) = (dx / len, dy / len);
+        let s = px * 0.9;
+        for side in [-1.0f32, 1.0] {
+            let tip = (
+                b.0 - s * ux + side * 0.6 * s * uy,
+                b.1 - s * uy - side * 0.6 * s * ux,
+            );
+            for d in [-1.0, 0.0, 1.0] {
+                canvas::draw_line(img, (b.0 + d, b.1), (tip.0 + d, tip.1), color);
+            }
+        }
+        canvas::draw_text(img, b.0 - 2.6 * px, b.1 - 0.2 * px, px * 0.8, color, "wake");
+    }
+
     /// For each visible part with a label, the rightmost on-screen point of the part, in pixels.
     fn label_anchors(&self, frame: &Frame) -> Vec<(String, (f32, f32))> {
         let t = &self.targets;
         let (w, h) = (t.width as f32, t.height as f32);
-        let clip_from_world = frame.view.camera.clip_from_world(w / h);
+        let clip_from_world = self.clip_from_robot(frame);
         let angles = super::uniforms::body_angles(&frame.sample);
         let mut out = Vec::new();
         let mut seen = std::collections::HashSet::new();

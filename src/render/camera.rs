@@ -1,4 +1,5 @@
-//! Cameras and the named views of the robot (hero, bottom, close-ups, exploded, side, scale).
+//! Cameras and the named views of the robot (hero, bottom, close-ups, exploded, side, scale,
+//! flight).
 
 use glam::{Mat4, Vec3};
 
@@ -80,11 +81,15 @@ pub enum CameraPreset {
     Side,
     /// The robot on a table beside a US quarter dollar, lit like a product photo (Fig. 1).
     Scale,
+    /// The free body from the side, the camera rising with it (`flight.mode = "free"`): the
+    /// table, a height scale standing on it, and an arrow along the wake (down through the
+    /// wings' disc).
+    Flight,
 }
 
 impl CameraPreset {
     /// Every preset.
-    pub const ALL: [CameraPreset; 7] = [
+    pub const ALL: [CameraPreset; 8] = [
         CameraPreset::Hero,
         CameraPreset::Bottom,
         CameraPreset::Ratchet,
@@ -92,6 +97,7 @@ impl CameraPreset {
         CameraPreset::Exploded,
         CameraPreset::Side,
         CameraPreset::Scale,
+        CameraPreset::Flight,
     ];
 
     /// The preset's name on the command line.
@@ -105,6 +111,7 @@ impl CameraPreset {
             Self::Exploded => "exploded",
             Self::Side => "side",
             Self::Scale => "scale",
+            Self::Flight => "flight",
         }
     }
 
@@ -183,6 +190,19 @@ impl CameraPreset {
                 up: Vec3::NEG_Z,
                 fov_y_deg: 30.0,
             },
+            Self::Flight => {
+                // From the side and a little above, far enough back that 64 mm of the height
+                // scale and the whole wing disc are in frame, aimed between the robot and its
+                // scale; the frame rises with the body ([`View::follow`]).
+                let foot = super::stage::scale_foot(g);
+                let target = Vec3::new(0.3 * foot.x, 0.0, z(0.6 * l.wing_center));
+                Camera {
+                    eye: target + dir(-90.0, 10.0) * span * 6.0,
+                    target,
+                    up: Vec3::NEG_Z,
+                    fov_y_deg: 30.0,
+                }
+            }
             Self::Scale => {
                 // Between the robot and the coin, on the table.
                 let coin = super::stage::coin_center(g);
@@ -195,7 +215,8 @@ impl CameraPreset {
                 }
             }
         };
-        let table = matches!(self, Self::Hero | Self::Side | Self::Scale);
+        let table = matches!(self, Self::Hero | Self::Side | Self::Scale | Self::Flight);
+        let flight = self == Self::Flight;
         View {
             camera,
             hidden,
@@ -204,6 +225,9 @@ impl CameraPreset {
             spin_arrow: self == Self::Bottom,
             table,
             coin: self == Self::Scale,
+            follow: flight,
+            height_scale: flight,
+            wake: flight,
         }
     }
 }
@@ -363,6 +387,13 @@ pub struct View {
     pub table: bool,
     /// Lay a US quarter dollar on the table beside the robot, for scale (the paper's Fig. 1).
     pub coin: bool,
+    /// Raise the camera with the free body (eye and target go up by its height; the clamped
+    /// robot never rises).
+    pub follow: bool,
+    /// Stand a height scale on the table beside the robot, labelled every 10 mm.
+    pub height_scale: bool,
+    /// Draw an arrow along the wake: down through the wings' disc, away from the lift.
+    pub wake: bool,
 }
 
 /// How far a part is lifted along the spin axis in the exploded view, mm (upwards).

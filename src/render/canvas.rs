@@ -150,6 +150,31 @@ pub fn hud_lines(s: &Sample) -> Vec<String> {
     ]
 }
 
+/// The free body's HUD lines (the `flight` view and any view of a free run): height, climb,
+/// the base's yaw rate and the lift over the weight.
+#[must_use]
+pub fn flight_hud_lines(f: &crate::trace::FlightSample) -> Vec<String> {
+    let ratio = if f.weight_mn > 0.0 {
+        f.lift_mn / f.weight_mn
+    } else {
+        0.0
+    };
+    // On the table the base sits within nanometres of its top, either side: no "-0.0".
+    let shown = |v: f64, digits: i32| {
+        if v.abs() < 0.5 * 10f64.powi(-digits) {
+            0.0
+        } else {
+            v
+        }
+    };
+    vec![
+        format!("height = {:.1} mm", shown(f.height_mm, 1)),
+        format!("climb = {:+.3} m/s", shown(f.climb_m_per_s, 3)),
+        format!("yaw rate = {:+.2} rev/s", shown(f.yaw_rate_rev_s, 2)),
+        format!("lift/weight = {ratio:.3}"),
+    ]
+}
+
 /// A strip along the bottom of the image: the ratchet's engaged channel over a time window, the
 /// coil angle over it, and a cursor at the frame's time.
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -82,6 +82,7 @@ impl Shutter {
                 Pose {
                     sample: trace.at(t),
                     beams: trace.beams_at(t),
+                    body: trace.flight_at(t).map(|f| super::frame::BodyPose::of(&f)),
                 }
             })
             .collect()
@@ -124,6 +125,7 @@ impl Renderer {
             let sub = Frame {
                 sample: pose.sample,
                 beams: pose.beams.clone().or_else(|| frame.beams.clone()),
+                body: pose.body.or(frame.body),
                 subframes: Vec::new(),
                 ..frame.clone()
             };

@@ -5,6 +5,7 @@ use super::adapter::Backend;
 use super::camera::View;
 use super::canvas::Timeline;
 use crate::trace::{BeamSample, Sample, Trace};
+use glam::{Mat4, Vec3};
 
 /// What the renderer is asked for once.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,7 +88,7 @@ impl Overlay {
 /// One frame to draw: the robot's state, the view and the overlays.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
-    /// The state (angles and channels) to draw.
+    /// The state (angles and channels) to draw: angles relative to the base.
     pub sample: Sample,
     /// Each Kapton beam's simulated state (the contact ratchet's): its deflection (rad, the
     /// pseudo-rigid-body link turned about its pivot, positive in +θ) poses it, and the tip's
@@ -104,6 +105,41 @@ pub struct Frame {
     /// [`crate::render::Shutter::poses`] picks them from a trace). Empty: an instant,
     /// `sample` alone.
     pub subframes: Vec<Pose>,
+    /// Where the free body is (`flight.mode = "free"`): the whole robot raised off the table and
+    /// turned in yaw; its parts keep their angles relative to the base. `None`: on the table,
+    /// unturned (the clamped robot).
+    pub body: Option<BodyPose>,
+}
+
+/// The free body's place (a flight trace's): height of the base above the table and its yaw.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyPose {
+    /// Height of the base's bottom face above the table, mm.
+    pub height_mm: f64,
+    /// The base's yaw, rad (positive with the wings' spin, +θ about the spin axis).
+    pub yaw: f64,
+    /// The channels shown beside it (the HUD's height, climb, yaw rate and lift/weight).
+    pub flight: crate::trace::FlightSample,
+}
+
+impl BodyPose {
+    /// The pose of a flight sample.
+    #[must_use]
+    pub fn of(f: &crate::trace::FlightSample) -> Self {
+        Self {
+            height_mm: f.height_mm,
+            yaw: f.yaw_deg.to_radians(),
+            flight: *f,
+        }
+    }
+
+    /// The robot's frame in the world's (z down, the house convention): turned by the yaw
+    /// about the axis, then raised by the height.
+    #[must_use]
+    pub fn world_from_robot(&self) -> Mat4 {
+        Mat4::from_translation(Vec3::new(0.0, 0.0, -self.height_mm as f32))
+            * Mat4::from_rotation_z(self.yaw as f32)
+    }
 }
 
 /// One pose a shutter sees: the sample, and the contact ratchet's beams at that instant
@@ -114,6 +150,8 @@ pub struct Pose {
     pub sample: Sample,
     /// The beams at that instant.
     pub beams: Option<Vec<BeamSample>>,
+    /// The free body's place at that instant (`None`: the frame's own `body`).
+    pub body: Option<BodyPose>,
 }
 
 impl Frame {
@@ -127,7 +165,27 @@ impl Frame {
             view,
             overlay,
             subframes: Vec::new(),
+            body: None,
         }
+    }
+
+    /// The camera this frame is seen through: the view's, raised with the free body when the
+    /// view follows it ([`View::follow`]).
+    #[must_use]
+    pub fn camera(&self) -> super::camera::Camera {
+        let mut c = self.view.camera;
+        if let (true, Some(b)) = (self.view.follow, self.body) {
+            let lift = Vec3::new(0.0, 0.0, -b.height_mm as f32);
+            c.eye += lift;
+            c.target += lift;
+        }
+        c
+    }
+
+    /// The robot's frame in the world's: the free body's pose, or the identity.
+    #[must_use]
+    pub fn world_from_robot(&self) -> Mat4 {
+        self.body.map_or(Mat4::IDENTITY, |b| b.world_from_robot())
     }
 
     /// The frame of `trace` at `t` ms: its sample and, with the contact ratchet, its beams; an
@@ -136,6 +194,7 @@ impl Frame {
     pub fn of_trace(trace: &Trace, t: f64, view: View, overlay: Overlay) -> Self {
         Self {
             beams: trace.beams_at(t),
+            body: trace.flight_at(t).map(|f| BodyPose::of(&f)),
             ..Self::instant(trace.at(t), view, overlay)
         }
     }

@@ -39,7 +39,11 @@ pub use self::error::RenderError;
 pub use self::exposure::{
     exposure_ms_from_us, Shutter, MAX_EXPOSURE_US, MAX_SUBFRAMES, SUBFRAME_ARC_MM,
 };
-pub use self::frame::{Frame, Overlay, Pose, RenderOptions, ENGAGED_TINT, FREE_TINT, STOP_TINT};
+pub use self::frame::{
+    BodyPose, Frame, Overlay, Pose, RenderOptions, ENGAGED_TINT, FREE_TINT, STOP_TINT,
+};
 pub use self::renderer::Renderer;
-pub use self::stage::{coin_center, QUARTER_DIAMETER_MM, QUARTER_THICKNESS_MM};
+pub use self::stage::{
+    coin_center, scale_foot, QUARTER_DIAMETER_MM, QUARTER_THICKNESS_MM, SCALE_HEIGHT_MM,
+};
 pub use self::uniforms::material_pbr;

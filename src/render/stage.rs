@@ -1,8 +1,9 @@
 //! The stage the robot stands on in some views: a table plane (it receives the key light's
 //! shadow and fades into the background; drawn by the shader's full-screen table pass, not as
 //! geometry) and a US quarter dollar beside the robot for scale (the paper's Fig. 1); and the
-//! index marks on the ring and the shaft that show their relative turn. Drawn only: nothing here
-//! is simulated or collides.
+//! index marks on the ring and the shaft that show their relative turn; and, in the `flight` view,
+//! a height scale standing on the table beside the free body. Drawn only: nothing here is
+//! simulated or collides.
 
 use glam::{Mat4, Vec2, Vec3};
 
@@ -10,6 +11,20 @@ use crate::geometry::{Material, PartGeometry, Shape, Vertex};
 
 /// The part slot of the coin (the robot uses slots 0–17).
 pub(super) const COIN_PART: u32 = 23;
+/// The part slot of the height scale (the `flight` view's ruler standing on the table).
+pub(super) const SCALE_PART: u32 = 22;
+/// The height scale: how tall, mm, the spacing of its ticks, mm, and which ticks are longer and
+/// labelled (chosen: 2 m holds 2 s of the held robot's climb, ≈ 1.7 m; a 5 mm tick is a few
+/// pixels in the `flight` view, 64 mm tall at the robot).
+pub const SCALE_HEIGHT_MM: f32 = 2000.0;
+/// Spacing of the height scale's ticks, mm.
+pub const SCALE_TICK_MM: f32 = 5.0;
+/// Every this many ticks is labelled (10 mm).
+pub const SCALE_LABEL_EVERY: u32 = 2;
+/// The scale's square section, mm, and how far it stands outside the wing tips, mm (chosen:
+/// clear of the wings' disc, near enough to read the robot's height against it).
+const SCALE_SECTION_MM: f32 = 0.8;
+const SCALE_GAP_MM: f32 = 6.0;
 /// The part slot of the ring's index mark (rides on the coil rotor with the ring).
 pub(super) const RING_MARK_PART: u32 = 20;
 /// The part slot of the shaft's index mark (rides on the shaft).
@@ -96,7 +111,63 @@ pub(super) fn build(g: &PartGeometry) -> Vec<Vertex> {
     );
     let coin = quarter().transformed(Mat4::from_translation(coin_center(g)));
     push(&mut out, &coin, COIN_PART, COIN_MATERIAL);
+    let (pole, ticks) = height_scale(g);
+    push(&mut out, &pole, SCALE_PART, Material::Aluminium as u32);
+    push(&mut out, &ticks, SCALE_PART, Material::CarbonFibre as u32);
     out
+}
+
+/// Where the height scale stands: the centre of its foot on the table, mm (beside the wing tips,
+/// along +x).
+#[must_use]
+pub fn scale_foot(g: &PartGeometry) -> Vec3 {
+    Vec3::new(
+        g.wings.tip_radius as f32 + SCALE_GAP_MM + 0.5 * SCALE_SECTION_MM,
+        0.0,
+        TABLE_Z_MM,
+    )
+}
+
+/// The point beside the height scale's tick at `height_mm` above the table where its label
+/// starts (outside the longest tick), mm.
+#[must_use]
+pub fn scale_label_anchor(g: &PartGeometry, height_mm: f32) -> Vec3 {
+    scale_foot(g) + Vec3::new(0.5 * SCALE_SECTION_MM + 4.5, 0.0, -height_mm)
+}
+
+/// The height scale: a pale square pole standing on the table, and dark ticks along its outer
+/// face every [`SCALE_TICK_MM`] (longer at each label, longer still every 50 mm).
+fn height_scale(g: &PartGeometry) -> (Shape, Shape) {
+    let c = scale_foot(g);
+    let h = 0.5 * SCALE_SECTION_MM;
+    let pole = Shape::bar(
+        [c.x - h, c.x + h],
+        [c.y - h, c.y + h],
+        [TABLE_Z_MM - SCALE_HEIGHT_MM, TABLE_Z_MM],
+        1,
+    );
+    let mut ticks = Shape::default();
+    let n = (SCALE_HEIGHT_MM / SCALE_TICK_MM).round() as u32;
+    for k in 1..=n {
+        let z = TABLE_Z_MM - k as f32 * SCALE_TICK_MM;
+        let length = if k % (10 * SCALE_LABEL_EVERY) == 0 {
+            4.0
+        } else if k % SCALE_LABEL_EVERY == 0 {
+            2.5
+        } else {
+            1.2
+        };
+        append(
+            &mut ticks,
+            Shape::bar(
+                [c.x + h - 0.05, c.x + h + length],
+                [c.y - h - 0.05, c.y + h + 0.05],
+                [z - 0.15, z + 0.15],
+                1,
+            ),
+        );
+    }
+    (pole, ticks)
 }
 
 /// A quarter dollar lying flat, centred at the origin: reeded edge, raised rims, a recessed

@@ -120,7 +120,7 @@ pub(super) struct Scene<'a> {
 impl Scene<'_> {
     /// The uniforms of `frame`.
     pub(super) fn globals_for(&self, frame: &Frame) -> Globals {
-        let cam = &frame.view.camera;
+        let cam = &frame.camera();
         let aspect = self.width as f32 / self.height as f32;
         let (right, up, back) = cam.basis();
         let light = |d: Vec3, w: f32| d.normalize().extend(w).to_array();
@@ -129,6 +129,8 @@ impl Scene<'_> {
         let mut parts = [[0.0; 4]; 2 * MAX_PARTS];
         let s = &frame.sample;
         let engaged = s.engaged > 0.5;
+        // The free body raises every robot part off the table (up is −z).
+        let lift = frame.body.map_or(0.0, |b| -b.height_mm as f32);
         for part in Part::ALL {
             let (b0, b1) = part.bodies();
             let mut tint = [0.0; 4];
@@ -151,11 +153,12 @@ impl Scene<'_> {
                 let c = canvas::deflection_color(share);
                 tint = [c[0], c[1], c[2], 0.9];
             }
-            let offset = if frame.view.explode {
-                -explode_offset(part)
-            } else {
-                0.0
-            };
+            let offset = lift
+                + if frame.view.explode {
+                    -explode_offset(part)
+                } else {
+                    0.0
+                };
             let visible = if frame.view.hidden.contains(&part) {
                 0.0
             } else {
@@ -165,9 +168,15 @@ impl Scene<'_> {
             parts[2 * part as usize + 1] = [body_index(b0), body_index(b1), offset, visible];
         }
         let view = &frame.view;
-        let base = body_index(Body::Base);
+        // The coin and the height scale stay on the table: they ride on the world.
         parts[2 * stage::COIN_PART as usize + 1] =
-            [base, base, 0.0, f32::from(u8::from(view.coin))];
+            [WORLD_BODY, WORLD_BODY, 0.0, f32::from(u8::from(view.coin))];
+        parts[2 * stage::SCALE_PART as usize + 1] = [
+            WORLD_BODY,
+            WORLD_BODY,
+            0.0,
+            f32::from(u8::from(view.height_scale)),
+        ];
         // The index marks go where (and when) the part they mark goes.
         for (slot, marked) in [
             (stage::RING_MARK_PART, Part::Ring),
@@ -177,11 +186,11 @@ impl Scene<'_> {
         }
         let key = (-0.55 * right + 0.75 * up + 0.6 * back).normalize();
         let clip_from_world = cam.clip_from_world(aspect);
-        let (light_from_world, texel) = self.light_from_world(view, key);
+        let (light_from_world, texel) = self.light_from_world(view, key, lift);
         Globals {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             eye: cam.eye.extend(1.0).to_array(),
-            angles: body_angles(s),
+            angles: world_angles(s, frame.body.map_or(0.0, |b| b.yaw)),
             ratchet: [
                 p.r_hill as f32,
                 p.r_valley as f32,
@@ -238,8 +247,8 @@ impl Scene<'_> {
 
     /// The key light's clip-from-world: an orthographic box along the light that holds every
     /// shadow caster of `view` (its bounding sphere), and the size of one shadow-map texel, mm.
-    fn light_from_world(&self, view: &super::camera::View, key: Vec3) -> (Mat4, f32) {
-        let (center, radius) = self.caster_sphere(view);
+    fn light_from_world(&self, view: &super::camera::View, key: Vec3, lift: f32) -> (Mat4, f32) {
+        let (center, radius) = self.caster_sphere(view, lift);
         let up = if key.cross(Vec3::Z).length() < 1e-3 {
             Vec3::X
         } else {
@@ -263,8 +272,10 @@ impl Scene<'_> {
 
     /// The sphere (centre, radius, mm) around every visible part that casts a shadow in `view`:
     /// the robot's parts (each spans every angle about the axis, so their rest extent holds at any
-    /// pose), lifted as the exploded view lifts them, and the coin.
-    fn caster_sphere(&self, view: &super::camera::View) -> (Vec3, f32) {
+    /// pose), lifted as the exploded view lifts them and by `lift` (the free body's height, as a
+    /// z offset), and the coin. The height scale is left out (a metre tall, it would spread the
+    /// shadow map's texels over it; outside the map everything is lit).
+    fn caster_sphere(&self, view: &super::camera::View, lift: f32) -> (Vec3, f32) {
         let mut z = (f32::INFINITY, f32::NEG_INFINITY);
         let mut r_max = 0f32;
         for part in Part::ALL {
@@ -272,11 +283,12 @@ impl Scene<'_> {
                 continue;
             }
             let b = self.part_bounds[part as usize];
-            let lift = if view.explode {
-                -explode_offset(part)
-            } else {
-                0.0
-            };
+            let lift = lift
+                + if view.explode {
+                    -explode_offset(part)
+                } else {
+                    0.0
+                };
             z = (z.0.min(b.z.0 + lift), z.1.max(b.z.1 + lift));
             r_max = r_max.max(b.radius);
         }
@@ -286,6 +298,8 @@ impl Scene<'_> {
         let center = Vec3::new(0.0, 0.0, 0.5 * (z.0 + z.1));
         let mut radius = (r_max * r_max + 0.25 * (z.1 - z.0).powi(2)).sqrt();
         if view.coin {
+            // The coin lies on the table, below a raised robot: the sphere reaches down to it.
+            z = (z.0, z.1.max(stage::TABLE_Z_MM));
             let c = stage::coin_center(self.geometry);
             let reach = Vec3::new(c.x, c.y, 0.0).length() + 0.5 * stage::QUARTER_DIAMETER_MM;
             radius = radius.max((reach * reach + 0.25 * (z.1 - z.0).powi(2)).sqrt());
@@ -324,6 +338,21 @@ impl PartBounds {
 
 fn body_index(b: Body) -> f32 {
     b as u32 as f32
+}
+
+/// The body index of the world (the shader's `body_angle` gives it no turn): what stays on the
+/// table when the free body rises and yaws.
+const WORLD_BODY: f32 = 4.0;
+
+/// The four bodies' angles in the world for the shader: [`body_angles`] (relative to the base)
+/// turned by the free body's `yaw` (rad; 0 for the clamped robot, which leaves them unchanged).
+fn world_angles(s: &Sample, yaw: f64) -> [f32; 4] {
+    let a = body_angles(s);
+    if yaw == 0.0 {
+        return a;
+    }
+    let base = yaw.rem_euclid(std::f64::consts::TAU) as f32;
+    [base, base + a[1], base + a[2], base + a[3]]
 }
 
 #[cfg(test)]
@@ -419,5 +448,29 @@ mod tests {
             assert_eq!(len.map(|n| n as usize), r_len, "length of {name}");
         }
         assert_eq!(span as usize, size_of::<Globals>(), "size of Globals");
+    }
+
+    #[test]
+    fn a_free_body_yaw_turns_every_body_and_keeps_their_offsets() {
+        // The base turns by the yaw, every other body by the yaw on top of its angle relative to
+        // the base (the titanium spring blends base and coil: both must move together, with no
+        // wrap between them); yaw 0 is the clamped robot's angles exactly.
+        let s = Sample {
+            theta_coil: -0.4,
+            theta_shaft: 7.0,
+            theta_wing: 6.5,
+            ..Sample::default()
+        };
+        assert_eq!(world_angles(&s, 0.0), body_angles(&s));
+        let yaw = 2.0 * std::f64::consts::TAU + 6.2;
+        let a = world_angles(&s, yaw);
+        let rel = body_angles(&s);
+        assert!((f64::from(a[0]) - 6.2).abs() < 1e-5);
+        for k in 1..4 {
+            assert!(
+                (a[k] - a[0] - rel[k]).abs() < 1e-5,
+                "body {k}: {a:?} {rel:?}"
+            );
+        }
     }
 }

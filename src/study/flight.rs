@@ -16,6 +16,9 @@
 //! as built at the file's voltage, shows. The margin is exact arithmetic on the clamped lift, so
 //! the lighter robots' margins differ from the as-built one's by their mass changes alone (the
 //! flywheel is the same); their liftoffs differ also by the body's lighter climb.
+//!
+//! Long file: the study's cases, its runs, its budget arithmetic and its two reports (CSV and
+//! Markdown) read as one piece; the report's sentences quote the cases' fields by name.
 
 use crate::robot::{Robot, SimError};
 use crate::trace::{FlightSample, Metrics, ModelKind};

@@ -30,6 +30,25 @@ pub struct FlightSample {
 }
 
 impl FlightSample {
+    /// The sample a share `u` of the way from `a` to `b`, at time `t` ms: every channel
+    /// linear, `on_table` from `a`.
+    #[must_use]
+    pub fn lerp(a: &Self, b: &Self, u: f64, t: f64) -> Self {
+        let l = |x: f64, y: f64| x + (y - x) * u;
+        Self {
+            t_ms: t,
+            height_mm: l(a.height_mm, b.height_mm),
+            climb_m_per_s: l(a.climb_m_per_s, b.climb_m_per_s),
+            yaw_deg: l(a.yaw_deg, b.yaw_deg),
+            yaw_rate_rev_s: l(a.yaw_rate_rev_s, b.yaw_rate_rev_s),
+            wing_air_rev_s: l(a.wing_air_rev_s, b.wing_air_rev_s),
+            lift_mn: l(a.lift_mn, b.lift_mn),
+            weight_mn: l(a.weight_mn, b.weight_mn),
+            ground_factor: l(a.ground_factor, b.ground_factor),
+            on_table: a.on_table,
+        }
+    }
+
     /// The values in [`FLIGHT_COLUMNS`]' order.
     #[must_use]
     pub fn values(&self) -> [f64; 10] {

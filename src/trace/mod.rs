@@ -112,6 +112,27 @@ impl Trace {
         Some(c.beams_between(i, u))
     }
 
+    /// The free body's channels at time `t` (ms), interpolated linearly between the two
+    /// neighbouring samples (`on_table` from the earlier one); `None` for a clamped trace. `t` is
+    /// clamped to the trace.
+    #[must_use]
+    pub fn flight_at(&self, t: f64) -> Option<FlightSample> {
+        let f = self.flight.as_ref()?;
+        let s = &self.samples;
+        if s.is_empty() || f.len() != s.len() {
+            return None;
+        }
+        if t <= s[0].t {
+            return Some(f[0]);
+        }
+        if t >= s[s.len() - 1].t {
+            return Some(f[s.len() - 1]);
+        }
+        let i = s.partition_point(|x| x.t <= t) - 1;
+        let u = (t - s[i].t) / (s[i + 1].t - s[i].t);
+        Some(FlightSample::lerp(&f[i], &f[i + 1], u, t))
+    }
+
     /// Samples the trace at time `t` (ms), interpolating continuous channels linearly between the
     /// two neighbouring samples; the ratchet state is taken from the earlier one, so a pose is
     /// never blended across an engage or release. `t` is clamped to the trace.
