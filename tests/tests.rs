@@ -10,6 +10,7 @@ mod export;
 mod flight;
 mod flight_pictures;
 mod fuzz;
+mod hover;
 mod laws;
 mod layers;
 mod params;

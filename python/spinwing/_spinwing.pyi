@@ -166,6 +166,11 @@ def control(robot: Robot, model: Model = "reduced", duration: Optional[float] = 
     """The PI loop of ``spinwing control`` (gains: the ``control.*`` keys): control.csv's columns
     as arrays, its ``summary`` and the run's ``trace``."""
 
+def hover(robot: Robot, duration: Optional[float] = None) -> Dict[str, Any]:
+    """The height hold of ``spinwing hover`` (the rigid model, ``flight.mode = "free"``; gains:
+    the ``hover.*`` keys): hover.csv's columns as arrays, its ``summary`` and the run's
+    ``trace``."""
+
 def keys(robot: Robot, word: Optional[str] = None) -> List[Dict[str, Any]]:
     """Every robot-file key as ``spinwing keys`` lists it: ``key``, ``unit``, ``value``, ``range``,
     ``source``, ``aliases``; ``word`` filters them."""

@@ -1,6 +1,6 @@
-//! `spinwing.resonance`, `spinwing.control` and `spinwing.keys`: the resonance search, the
-//! closed loop and the robot file's keys, as `spinwing resonance`, `spinwing control` and
-//! `spinwing keys` give them.
+//! `spinwing.resonance`, `spinwing.control`, `spinwing.hover` and `spinwing.keys`: the
+//! resonance search, the closed loops and the robot file's keys, as `spinwing resonance`,
+//! `spinwing control`, `spinwing hover` and `spinwing keys` give them.
 
 use crate::robot::{model_of, PyRobot};
 use crate::trace::PyTrace;
@@ -145,6 +145,81 @@ pub fn control<'py>(
     d.set_item("overshoot_rev_s", s.overshoot_rev_s)?;
     d.set_item("final_f_wing_rev_s", s.final_f_wing_rev_s)?;
     d.set_item("final_voltage_v", s.final_voltage_v)?;
+    d.set_item("saturated_fraction", s.saturated_fraction)?;
+    out.set_item("summary", d)?;
+    out.set_item("trace", Py::new(py, PyTrace::new(r, run.trace))?)?;
+    Ok(out)
+}
+
+/// Holds the free robot at ``[hover]``'s target height with the cascade of ``spinwing hover``
+/// (height → wing speed → drive voltage, gravity fed forward; the rigid model, with
+/// ``flight.mode`` set to ``"free"``; gains the ``hover.*`` keys); returns a dict of hover.csv's
+/// columns (float64 arrays: ``t_s``, ``height_mm``, ``target_mm``, ``reference_mm``,
+/// ``climb_m_per_s``,
+/// ``accel_cmd_m_per_s2``, ``f_cmd_rev_s``, ``f_wing_rev_s``, ``voltage_v``,
+/// ``yaw_rate_rev_s``, ``lift_to_weight``, ``on_table``), ``summary`` (the CLI's numbers by
+/// name) and ``trace`` (the run's :class:`Trace`, whose ``flight()`` is flight.csv).
+#[pyfunction]
+#[pyo3(signature = (robot, duration = None))]
+pub fn hover<'py>(
+    py: Python<'py>,
+    robot: &PyRobot,
+    duration: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut extra = Vec::new();
+    if let Some(d) = duration {
+        extra.push(crate::robot::duration_override(
+            "duration (simulation.duration_s)",
+            d,
+            true,
+        )?);
+    }
+    extra.push("flight.mode=free".to_string());
+    let r = robot.with_extra(&extra)?;
+    let model = spinwing::trace::ModelKind::Rigid;
+    r.check(model).map_err(|e| errors::sim(&e))?;
+    let rr = r.clone();
+    let run = interrupt::run_here(py, move |poll| {
+        spinwing::sim::hover::hold_height(&rr, &mut |_| poll())
+    })?
+    .map_err(|e| {
+        use spinwing::InputError;
+        match &e {
+            spinwing::sim::StepError::Sim(s) => errors::sim(s),
+            _ if e.is_input_error() => errors::bad(errors::error_text(&e)),
+            _ => pyo3::exceptions::PyRuntimeError::new_err(errors::error_text(&e)),
+        }
+    })?;
+    let out = PyDict::new(py);
+    let col = |f: &dyn Fn(&spinwing::sim::hover::HoverRow) -> f64| {
+        PyArray1::from_vec(py, run.rows.iter().map(f).collect())
+    };
+    out.set_item("t_s", col(&|x| x.t_s))?;
+    out.set_item("height_mm", col(&|x| x.height_mm))?;
+    out.set_item("target_mm", col(&|x| x.target_mm))?;
+    out.set_item("reference_mm", col(&|x| x.reference_mm))?;
+    out.set_item("climb_m_per_s", col(&|x| x.climb_m_per_s))?;
+    out.set_item("accel_cmd_m_per_s2", col(&|x| x.accel_cmd_m_per_s2))?;
+    out.set_item("f_cmd_rev_s", col(&|x| x.f_cmd_rev_s))?;
+    out.set_item("f_wing_rev_s", col(&|x| x.f_wing_rev_s))?;
+    out.set_item("voltage_v", col(&|x| x.voltage_v))?;
+    out.set_item("yaw_rate_rev_s", col(&|x| x.yaw_rate_rev_s))?;
+    out.set_item("lift_to_weight", col(&|x| x.lift_to_weight))?;
+    out.set_item("on_table", col(&|x| x.on_table))?;
+    let s = &run.summary;
+    let d = PyDict::new(py);
+    d.set_item("target_height_mm", s.target_height_mm)?;
+    d.set_item("hover_f_wing_rev_s", s.hover_f_wing_rev_s)?;
+    d.set_item("rotor_time_constant_s", s.rotor_time_constant_s)?;
+    d.set_item("omega_n_tau", s.omega_n_tau)?;
+    d.set_item("liftoff_s", s.liftoff_s)?;
+    d.set_item("settle_s", s.settle_s)?;
+    d.set_item("overshoot_mm", s.overshoot_mm)?;
+    d.set_item("final_height_mm", s.final_height_mm)?;
+    d.set_item("final_error_rms_mm", s.final_error_rms_mm)?;
+    d.set_item("final_f_wing_rev_s", s.final_f_wing_rev_s)?;
+    d.set_item("final_voltage_v", s.final_voltage_v)?;
+    d.set_item("final_yaw_rate_rev_s", s.final_yaw_rate_rev_s)?;
     d.set_item("saturated_fraction", s.saturated_fraction)?;
     out.set_item("summary", d)?;
     out.set_item("trace", Py::new(py, PyTrace::new(r, run.trace))?)?;

@@ -47,6 +47,7 @@ fn _spinwing(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(drive::resonance_search, m)?)?;
     m.add_function(wrap_pyfunction!(drive::control, m)?)?;
+    m.add_function(wrap_pyfunction!(drive::hover, m)?)?;
     m.add_function(wrap_pyfunction!(drive::keys, m)?)?;
     m.add_function(wrap_pyfunction!(drive::scale, m)?)?;
     m.add_function(wrap_pyfunction!(mechanism::ratchet_study, m)?)?;

@@ -71,3 +71,15 @@ def test_the_flight_camera_and_the_gltf_reach_python(tmp_path):
     assert img.shape == (180, 320, 4) and img[..., :3].std() > 5
     glb = spinwing.export(r, tmp_path / "flight.glb", model="rigid", from_=0.3, to=0.4, slowmo=1)
     assert b"free body" in glb.read_bytes()
+
+
+def test_hover_holds_the_held_robot_as_the_cli_does():
+    r = spinwing.Robot("calibrated", set={"flight.base_yaw_inertia_mg_mm2": 1e7})
+    h = spinwing.hover(r, duration=4.0)
+    s = h["summary"]
+    assert s["liftoff_s"] is not None and s["settle_s"] is not None
+    assert abs(s["final_height_mm"] - s["target_height_mm"]) < 1.0
+    assert len(h["t_s"]) == len(h["height_mm"]) > 100
+    assert h["trace"].flight is not None  # the free body's flight.csv, set by hover itself
+    with pytest.raises(ValueError, match="hover.natural_frequency_hz"):
+        spinwing.Robot("calibrated", set={"hover.natural_frequency_hz": float("nan")})

@@ -41,3 +41,18 @@ def test_readme_closed_loop_example_runs(tmp_path, monkeypatch, capsys):
     assert 1.5 < float(held.group(2)) < 2.75  # less than the open-loop 2.75 V's 47.6 rev/s
     # The printed claim of the README is what the example prints.
     assert f"It prints `{out.splitlines()[0]}`" in readme
+
+
+def test_readme_free_body_example_runs(tmp_path, monkeypatch, capsys):
+    """The README's step-by-step free body prints the height it reached and its yaw rate."""
+    readme = (REPO / "README.md").read_text()
+    section = readme.split("### Step by step with a free body", 1)[1]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    script = tmp_path / "free_body.py"
+    script.write_text(code)
+    monkeypatch.chdir(tmp_path)
+    runpy.run_path(str(script), run_name="__main__")
+    height, yaw_rate = (float(x) for x in capsys.readouterr().out.split())
+    # 0.3 s after release the held robot is off the table (liftoff ≈ 0.21 s, README "Let go")
+    # and yawing against the wings' drag.
+    assert 0.5 < height < 100.0 and yaw_rate < 0.0

@@ -10,6 +10,7 @@ mod control;
 mod demo;
 mod export;
 mod flight;
+mod hover;
 mod keys;
 mod lockin;
 mod plot;
@@ -45,6 +46,10 @@ pub enum Command {
     /// Hold f_wing at control.target_f_wing_rev_s with a PI loop on the drive voltage (the
     /// step-by-step API): writes DIR/control.csv, DIR/control.png/.svg, the trace and metrics.
     Control(control::ControlArgs),
+    /// Hold the free robot at hover.target_height_mm by its drive voltage (height → wing speed
+    /// → voltage, gravity fed forward; rigid model): writes DIR/hover.csv, DIR/hover.png/.svg,
+    /// the trace, flight.csv and metrics.
+    Hover(hover::HoverArgs),
     /// Plot the paper's Fig. 5 (dynamics) and Fig. 3 (back-emf, current) as PNG and SVG.
     Plot(plot::PlotArgs),
     /// Print every number in the paper's text beside what spinwing computes.
@@ -104,6 +109,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
         Command::Simulate(a) => simulate::run(&a)?,
         Command::Compare(a) => compare::run(&a)?,
         Command::Control(a) => control::run(&a)?,
+        Command::Hover(a) => hover::run(&a)?,
         Command::Plot(a) => drop(plot::run_plot(&a)?),
         Command::Paper(a) => drop(plot::run_paper(&a)?),
         Command::Demo(a) => demo::run(&a)?,

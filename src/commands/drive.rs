@@ -158,3 +158,114 @@ pub fn control(
         written,
     })
 }
+
+/// What `spinwing hover` computed and wrote.
+#[derive(Debug, Clone)]
+pub struct HoverOutcome {
+    /// Every update, the summary and the trace.
+    pub run: crate::sim::hover::HoverRun,
+    /// The trace's metrics (with their `flight` block).
+    pub metrics: Metrics,
+    /// What the command line prints: the loops' gains and what they achieved.
+    pub text: String,
+    /// hover.csv, hover.png/.svg, trace.csv, flight.csv and metrics.json, when an output folder
+    /// was given.
+    pub written: Vec<PathBuf>,
+}
+
+/// Holds the free robot (`robot` with `flight.mode = "free"`, rigid model) at
+/// `hover.target_height_mm` with the cascade of [`crate::sim::hover`] and, when `out` is given,
+/// writes hover.csv, its figure, trace.csv, flight.csv and metrics.json there.
+pub fn hover(
+    runner: &Runner<'_>,
+    robot: &Robot,
+    out: Option<&Path>,
+) -> Result<HoverOutcome, CommandError> {
+    let model = ModelKind::Rigid;
+    super::check_run(robot, model, out)?;
+    let report = runner.report();
+    let what = "rigid, free body, height hold".to_string();
+    let run = crate::sim::hover::hold_height(robot, &mut |f| {
+        report.progress(&what, (f * 1000.0) as u64, 1000);
+    })?;
+    report.finished(&what);
+    let metrics = robot.metrics(&run.trace)?;
+    runner.warn_all(&metrics.warnings);
+    let mut written = Vec::new();
+    if let Some(dir) = out {
+        let mut set = FileSet::begin(dir)?;
+        set.write("hover.csv", |w| run.write_csv(w))?;
+        crate::plot::hover_figure(&run).write_into(&mut set, "hover")?;
+        write_run(&mut set, "", &run.trace, &metrics)?;
+        written = set.commit()?;
+    }
+    let s = &run.summary;
+    let k = &robot.file.hover;
+    let opt = |t: Option<f64>, none: &str| t.map_or(none.to_string(), |t| format!("{t:.3} s"));
+    let text = format!(
+        "height hold (one rotor, the drive voltage its only input): target {} mm, \
+         climb {} mm/s, ω_n 2π·{} Hz, ζ {}, integral {}; wing loop kp {} V/(rev/s), ki {} V/rev; every {} coil \
+         cycle(s); V in [{}, {}] V\n  feed-forward  f_h {:.2} rev/s (lift = weight in free \
+         air)\n  rotor lag     τ {:.3} s near hover (ω_n·τ = {:.2})\n  liftoff       {}\n  \
+         held          {}\n  final         {:.2} mm (rms error {:.2} mm) at {:.2} rev/s, {:.3} V \
+         (mean of the last tenth)\n  overshoot     {:.2} mm; {:.0} % of updates at a voltage \
+         limit\n  yaw           {:.3} rev/s at the end (one rotor cannot hold it)\n",
+        k.target_height_mm,
+        k.climb_rate_mm_per_s,
+        k.natural_frequency_hz,
+        k.damping_ratio,
+        if k.integral_time_s > 0.0 {
+            format!("T_i {} s", k.integral_time_s)
+        } else {
+            "off".to_string()
+        },
+        k.kp_v_per_rev_s,
+        k.ki_v_per_rev,
+        k.period_cycles,
+        k.voltage_min_v,
+        k.voltage_max_v,
+        s.hover_f_wing_rev_s,
+        s.rotor_time_constant_s,
+        s.omega_n_tau,
+        opt(s.liftoff_s, "never"),
+        s.settle_s.map_or(
+            format!("never within {} mm", k.band_mm),
+            |t| format!("within {} mm from {t:.3} s", k.band_mm)
+        ),
+        s.final_height_mm,
+        s.final_error_rms_mm,
+        s.final_f_wing_rev_s,
+        s.final_voltage_v,
+        s.overshoot_mm,
+        100.0 * s.saturated_fraction,
+        s.final_yaw_rate_rev_s,
+    );
+    let text = crate::units::tidy_negative_zeros(&text);
+    if s.liftoff_s.is_none() {
+        report.warn(&format!(
+            "the body never left the table: at hover.voltage_max_v = {} V the wings reached \
+             {:.2} rev/s of the {:.2} they must turn to carry its weight (a base that turns with \
+             the coil's reaction starves the wings: flight.base_yaw_inertia_mg_mm2)",
+            k.voltage_max_v, s.final_f_wing_rev_s, s.hover_f_wing_rev_s
+        ));
+    } else if s.settle_s.is_none() {
+        report.warn(&format!(
+            "the height was never held within hover.band_mm = {} mm of {} mm (final {:.2} mm, \
+             {:.0} % of updates at a voltage limit): ω_n·τ = {:.2} — above ≈ 3 the loop asks the \
+             wings to slow faster than their drag can (the ratchet only pushes: lower \
+             hover.natural_frequency_hz); below ≈ 0.5 small lift errors move the height far \
+             (raise it, or set hover.integral_time_s); or the run is too short",
+            k.band_mm,
+            k.target_height_mm,
+            s.final_height_mm,
+            100.0 * s.saturated_fraction,
+            s.omega_n_tau
+        ));
+    }
+    Ok(HoverOutcome {
+        run,
+        metrics,
+        text,
+        written,
+    })
+}

@@ -73,6 +73,7 @@ fn unit_of(key: &str) -> &'static str {
         ("_us", "µs"),
         ("_unm", "µN·m"),
         ("_per_ms", "1/ms"),
+        ("_mm_per_s", "mm/s"),
         ("_v", "V"),
         ("_s", "s"),
         ("_t", "T"),

@@ -282,6 +282,10 @@ fn fill_optional_tables(value: &mut toml::Value) {
             "flight",
             toml::Value::try_from(super::file::FlightParams::default()),
         ),
+        (
+            "hover",
+            toml::Value::try_from(super::file::HoverParams::default()),
+        ),
     ] {
         if let (false, Ok(d)) = (root.contains_key(name), default) {
             root.insert(name.to_string(), d);

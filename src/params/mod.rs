@@ -24,8 +24,9 @@ pub use self::checker::{
 pub use self::file::{
     AeroParams, AutoKeyword, BScale, CoilParams, ContactParams, ControlParams, DriveParams,
     FieldFitParams, FitKeyword, FlightMode, FlightParams, FlywheelParams, GeometryParams,
-    LossParams, MagnetParams, RatchetKind, RatchetParams, RigidParams, RigidStep, RobotFile,
-    SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams, WaveformKind,
+    HoverParams, LossParams, MagnetParams, RatchetKind, RatchetParams, RigidParams, RigidStep,
+    RobotFile, SimulationParams, SteelSpringParams, StructureParams, TitaniumSpringParams,
+    WaveformKind,
 };
 pub use self::keys::{key_table, leaf_keys, resolve_alias, KeyInfo, ALIASES};
 pub use self::load::{

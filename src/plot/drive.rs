@@ -202,3 +202,90 @@ pub fn resonance_figure(r: &crate::study::resonance::Resonance, caption: &str) -
         height: 800,
     }
 }
+
+/// Builds the height hold's figure: height against its target, the wing speed against the one
+/// the height loop asked for, the voltage, and the body's yaw rate with lift/weight, each
+/// against time (one point per update of the loops).
+#[must_use]
+pub fn hover_figure(run: &crate::sim::hover::HoverRun) -> Figure {
+    use crate::sim::hover::HoverRow;
+    let r = &run.rows;
+    let pts = |f: &dyn Fn(&HoverRow) -> f64| -> Vec<(f64, f64)> {
+        r.iter().map(|x| (x.t_s, f(x))).collect()
+    };
+    let line = |label: &str, color, points| Series {
+        label: label.into(),
+        color,
+        points,
+        markers: false,
+    };
+    let panel = |title: &str, y: &str, series| Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y.into(),
+        series,
+        ..Panel::default()
+    };
+    let s = &run.summary;
+    let held = s.settle_s.map_or("never held in its band".into(), |t| {
+        format!("held from {t:.2} s")
+    });
+    let liftoff = s.liftoff_s.map_or("never leaves the table".into(), |t| {
+        format!("liftoff {t:.3} s")
+    });
+    Figure {
+        title: format!(
+            "Holding the free robot at {} mm: height → wing speed → drive voltage ({})",
+            crate::params::fmt_value(s.target_height_mm),
+            run.trace.provenance.robot_name
+        ),
+        caption: format!(
+            "{liftoff}; {held}; final {:.2} mm (rms {:.2} mm) at {:.3} V; f_h {:.2} rev/s, \
+             rotor lag τ {:.3} s, ω_n·τ {:.2}; yaw {:.3} rev/s (one rotor cannot hold it). {}",
+            s.final_height_mm,
+            s.final_error_rms_mm,
+            s.final_voltage_v,
+            s.hover_f_wing_rev_s,
+            s.rotor_time_constant_s,
+            s.omega_n_tau,
+            s.final_yaw_rate_rev_s,
+            run.trace.provenance.summary()
+        ),
+        rows: 2,
+        cols: 2,
+        panels: vec![
+            panel(
+                "height above the table, the reference climbing to the target",
+                "height (mm)",
+                vec![
+                    line("height", colors::RED, pts(&|x| x.height_mm)),
+                    line("target", colors::GREEN, pts(&|x| x.target_mm)),
+                    line("reference", colors::BLUE, pts(&|x| x.reference_mm)),
+                ],
+            ),
+            panel(
+                "f_wing (mean over each period) and the f* the height loop asked",
+                "f_wing (rev/s)",
+                vec![
+                    line("f_wing", colors::RED, pts(&|x| x.f_wing_rev_s)),
+                    line("f*", colors::GREEN, pts(&|x| x.f_cmd_rev_s)),
+                ],
+            ),
+            panel(
+                "drive voltage V_max the loop set",
+                "V (V)",
+                vec![line("", colors::BLUE, pts(&|x| x.voltage_v))],
+            ),
+            panel(
+                "lift / weight, and the body's yaw rate (rev/s)",
+                "",
+                vec![
+                    line("lift/weight", colors::RED, pts(&|x| x.lift_to_weight)),
+                    line("yaw rate (rev/s)", colors::BLUE, pts(&|x| x.yaw_rate_rev_s)),
+                ],
+            ),
+        ],
+        width: 1400,
+        height: 900,
+    }
+}

@@ -11,7 +11,7 @@ pub mod ratchet;
 pub mod sweep;
 
 pub use self::compare::{compare_overlay_png, engaged_share_per_cycle, OverlayStyle};
-pub use self::drive::{control_figure, drive_figure, resonance_figure};
+pub use self::drive::{control_figure, drive_figure, hover_figure, resonance_figure};
 pub use self::paper_figures::{fig3_back_emf, fig5_dynamics};
 
 use plotters::prelude::*;

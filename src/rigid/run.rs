@@ -479,6 +479,11 @@ impl Run {
         sample(&self.l, &self.izz, &self.s)
     }
 
+    /// The free body's recorded flight.csv rows so far (empty when clamped).
+    pub(crate) fn flight_samples(&self) -> &[crate::trace::FlightSample] {
+        self.flight.as_ref().map_or(&[], |f| &f.samples[..])
+    }
+
     /// The free body at the last step's end, as flight.csv's row (None when clamped).
     pub(crate) fn flight_now(&self) -> Option<crate::trace::FlightSample> {
         let (fl, b) = (self.flight.as_ref()?, self.s.base?);

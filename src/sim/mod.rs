@@ -28,6 +28,7 @@
 
 pub mod control;
 mod error;
+pub mod hover;
 mod read;
 
 pub use self::error::StepError;

@@ -53,6 +53,21 @@ impl Simulation {
         }
     }
 
+    /// The free body's flight.csv rows after `t_s` seconds up to the time reached (at the
+    /// robot file's output rate; empty for a clamped robot or the reduced model): the mean lift
+    /// over a controller's period, say, where one row would read the ratchet's ripple.
+    #[must_use]
+    pub fn flight_since(&self, t_s: f64) -> &[crate::trace::FlightSample] {
+        let rows = match &self.inner {
+            Inner::Rigid(run) => run.flight_samples(),
+            _ => return &[],
+        };
+        let from = t_s * 1000.0;
+        let first = rows.partition_point(|s| s.t_ms <= from);
+        let last = rows.partition_point(|s| s.t_ms <= self.now + 1e-9);
+        &rows[first..last.max(first)]
+    }
+
     /// The largest |θ_coil| of the samples after `t_s` seconds up to the time reached, rad (0
     /// when there are none).
     #[must_use]

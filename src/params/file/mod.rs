@@ -9,9 +9,11 @@
 //! models' settings (simulation, rigid, contact, geometry) in `mechanism`.
 
 mod flight;
+mod hover;
 mod mechanism;
 
 pub use self::flight::{FlightMode, FlightParams};
+pub use self::hover::HoverParams;
 pub use self::mechanism::*;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +51,9 @@ pub struct RobotFile {
     /// Clamped to the stand or a free body on a table; absent means clamped.
     #[serde(default)]
     pub flight: FlightParams,
+    /// The height-hold loop of `spinwing hover`; absent means the defaults.
+    #[serde(default)]
+    pub hover: HoverParams,
 }
 
 /// `spinwing control`: a PI loop on the drive voltage that holds f_wing at a target (none of

@@ -10,7 +10,7 @@ mod sections;
 
 pub use self::sections::MAX_DRIVE_TABLE_ROWS;
 use self::sections::{
-    check_contact, check_geometry, check_ratchet, check_simulation, control, drive, flight,
+    check_contact, check_geometry, check_ratchet, check_simulation, control, drive, flight, hover,
 };
 use super::checker::{fmt_sig, fmt_value, not_at_least, Checker};
 use super::file::{BScale, RobotFile};
@@ -155,6 +155,7 @@ fn drive_and_control(c: &mut Checker, f: &RobotFile) {
     drive(c, &f.drive);
     control(c, &f.control);
     flight(c, &f.flight);
+    hover(c, &f.hover, f.flight.arena_height_mm);
 }
 
 /// The B(y) fit and its table.
