@@ -106,7 +106,7 @@ fn a_robot_that_cannot_hover_says_why() {
     }
     let csv = std::fs::read_to_string(out.join("hover.csv")).unwrap();
     assert!(
-        csv.contains("t_s,height_mm,target_mm,climb_m_per_s"),
+        csv.contains("t_s,height_mm,target_mm,reference_mm,climb_m_per_s"),
         "{csv:.400}"
     );
 }

@@ -253,8 +253,8 @@ pub fn hover(
             "the height was never held within hover.band_mm = {} mm of {} mm (final {:.2} mm, \
              {:.0} % of updates at a voltage limit): ω_n·τ = {:.2} — above ≈ 3 the loop asks the \
              wings to slow faster than their drag can (the ratchet only pushes: lower \
-             hover.natural_frequency_hz); below ≈ 0.5 small lift errors move the height far \
-             (raise it, or set hover.integral_time_s); or the run is too short",
+             hover.natural_frequency_hz); a low ω_n lets a small lift error move the height \
+             far (raise it, or set hover.integral_time_s); or the run is too short",
             k.band_mm,
             k.target_height_mm,
             s.final_height_mm,

@@ -17,10 +17,10 @@ pub struct HoverParams {
     /// in ≈ 1 s; the held robot climbs freely at up to 720 mm/s at 2.75 V, so lift is in hand).
     pub climb_rate_mm_per_s: f64,
     /// The height loop's natural frequency, Hz (chosen: 1, ω_n = 6.3 rad/s, ω_n·τ = 0.54 against
-    /// the wings' 0.086 s drag time constant near hover; measured on the held robot: 0.25 Hz
-    /// leaves a 0.2 % lift error 8 mm off the target (the loop's stiffness ω_n² is tiny against
-    /// g), 1–4 Hz hold within 0.1 mm, from 8 Hz (ω_n·τ ≈ 4) the loop asks the wings to slow faster
-    /// than their drag can — the ratchet only pushes — and the voltage beats between its limits).
+    /// the wings' 0.086 s drag time constant near hover; measured on the held robot, 5 s from
+    /// rest: 0.25 Hz holds within 1 mm from 4.3 s, 1–4 Hz within 0.15 mm from the climb's end
+    /// at 1.6 s; from 8 Hz (ω_n·τ ≈ 4) the loop asks the wings to slow faster than their drag
+    /// can — the ratchet only pushes — and the voltage beats between its limits).
     pub natural_frequency_hz: f64,
     /// The height loop's damping ratio (chosen: 0.9, nearly critically damped: an overshoot
     /// would carry the body up on a lift the wings can shed only by their drag).
