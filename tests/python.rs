@@ -105,8 +105,8 @@ fn python_package_installs_and_equals_the_cli() {
         .and_then(|(n, _)| n.parse().ok())
         .unwrap_or(0);
     assert!(
-        passed >= 66,
-        "fewer Python tests ran than python/tests holds (66):\n{out}"
+        passed >= 70,
+        "fewer Python tests ran than python/tests holds (70):\n{out}"
     );
     println!("{out}");
 }

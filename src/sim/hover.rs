@@ -165,7 +165,16 @@ pub fn hold_height(robot: &Robot, progress: &mut dyn FnMut(f64)) -> Result<Hover
     sim.set_voltage(volts)?;
     while sim.time_s() < end {
         n += 1;
-        sim.advance_to((n as f64 * period).min(end))?;
+        let until = (n as f64 * period).min(end);
+        sim.advance_to(until)?;
+        let dt_s = sim.time_s() - t_prev;
+        if dt_s <= 0.0 {
+            // A period shorter than the rigid step: wait for the next step boundary.
+            if until >= end {
+                break;
+            }
+            continue;
+        }
         let s = sim.state();
         let fl = sim.flight().ok_or_else(|| {
             StepError::Unsupported("hover needs the rigid model's free body".into())
@@ -178,10 +187,6 @@ pub fn hold_height(robot: &Robot, progress: &mut dyn FnMut(f64)) -> Result<Hover
         } else {
             since.iter().map(|r| r.lift_mn / r.weight_mn).sum::<f64>() / since.len() as f64
         };
-        let dt_s = sim.time_s() - t_prev;
-        if dt_s <= 0.0 {
-            break;
-        }
         // The wings' speed in the air: the shaft's mean over the period relative to the base
         // (an encoder) plus the body's yaw rate (a gyro). Lift follows it, not the relative
         // speed: one rotor's body turns against the wings' drag ever faster, and a loop on
@@ -283,7 +288,7 @@ pub fn hold_height(robot: &Robot, progress: &mut dyn FnMut(f64)) -> Result<Hover
 pub fn climb_profile(z0: f64, z1: f64, v_max: f64, t: f64) -> (f64, f64, f64) {
     let d = z1 - z0;
     let span = std::f64::consts::PI * d.abs() / (2.0 * v_max);
-    if d == 0.0 || t >= span || !(span > 0.0) {
+    if d == 0.0 || t >= span || span.is_nan() || span <= 0.0 {
         return (z1, 0.0, 0.0);
     }
     let w = std::f64::consts::PI / span;

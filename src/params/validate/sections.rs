@@ -442,7 +442,7 @@ pub(super) fn flight(c: &mut Checker, k: &crate::params::file::FlightParams) {
 pub(super) fn hover(c: &mut Checker, k: &crate::params::file::HoverParams, arena_mm: f64) {
     c.positive("hover.target_height_mm", k.target_height_mm);
     c.require(
-        !(k.target_height_mm >= arena_mm),
+        k.target_height_mm < arena_mm || k.target_height_mm.is_nan(),
         "hover.target_height_mm",
         || fmt_value(k.target_height_mm),
         &format!(
