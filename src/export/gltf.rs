@@ -1,5 +1,10 @@
 //! Binary glTF 2.0 (`.glb`) of the robot and its motion, written through `gltf-json`.
 //!
+//! Long file: one document built in one place — the binary buffer, the meshes, the animation
+//! (with the free body's channels) and the scene share the index bookkeeping of one
+//! `json::Root`; the window's sampling and the node naming already live in `window.rs` and
+//! `nodes.rs`.
+//!
 //! One node per moving body, named: `base` (static), `titanium spring`, `coil rotor + ring`,
 //! `shaft` (with its Kapton beams), `steel spring` and `wings`, each a mesh of the part geometry's
 //! parts with one primitive per material (the renderer's colours, metallic and roughness,

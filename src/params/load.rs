@@ -265,27 +265,13 @@ fn fill_optional_tables(value: &mut toml::Value) {
     let Some(root) = value.as_table_mut() else {
         return;
     };
+    use super::file::{ControlParams, FlightParams, GeometryParams, HoverParams, RigidParams};
     for (name, default) in [
-        (
-            "rigid",
-            toml::Value::try_from(super::file::RigidParams::default()),
-        ),
-        (
-            "geometry",
-            toml::Value::try_from(super::file::GeometryParams::default()),
-        ),
-        (
-            "control",
-            toml::Value::try_from(super::file::ControlParams::default()),
-        ),
-        (
-            "flight",
-            toml::Value::try_from(super::file::FlightParams::default()),
-        ),
-        (
-            "hover",
-            toml::Value::try_from(super::file::HoverParams::default()),
-        ),
+        ("rigid", toml::Value::try_from(RigidParams::default())),
+        ("geometry", toml::Value::try_from(GeometryParams::default())),
+        ("control", toml::Value::try_from(ControlParams::default())),
+        ("flight", toml::Value::try_from(FlightParams::default())),
+        ("hover", toml::Value::try_from(HoverParams::default())),
     ] {
         if let (false, Ok(d)) = (root.contains_key(name), default) {
             root.insert(name.to_string(), d);

@@ -4,13 +4,15 @@
 //! [`rules`] can list each key's accepted range (`spinwing keys`) from the one set of checks.
 //!
 //! Every rule of the robot file goes through one checker, so `spinwing keys` lists each key's
-//! range from the one set of checks; the larger sections' rules are in `sections`.
+//! range from the one set of checks; the larger sections' rules are in `sections`, the free body's in `free_body`.
 
+mod free_body;
 mod sections;
 
+use self::free_body::{flight, hover};
 pub use self::sections::MAX_DRIVE_TABLE_ROWS;
 use self::sections::{
-    check_contact, check_geometry, check_ratchet, check_simulation, control, drive, flight, hover,
+    check_contact, check_geometry, check_ratchet, check_simulation, control, drive,
 };
 use super::checker::{fmt_sig, fmt_value, not_at_least, Checker};
 use super::file::{BScale, RobotFile};
