@@ -121,14 +121,7 @@ pub fn control<'py>(
     let run = interrupt::run_here(py, move |poll| {
         spinwing::sim::control::hold_f_wing(&rr, model, &mut |_| poll())
     })?
-    .map_err(|e| {
-        use spinwing::InputError;
-        match &e {
-            spinwing::sim::StepError::Sim(s) => errors::sim(s),
-            _ if e.is_input_error() => errors::bad(errors::error_text(&e)),
-            _ => pyo3::exceptions::PyRuntimeError::new_err(errors::error_text(&e)),
-        }
-    })?;
+    .map_err(|e| step_error(&e))?;
     let out = PyDict::new(py);
     let col = |f: &dyn Fn(&spinwing::sim::control::ControlRow) -> f64| {
         PyArray1::from_vec(py, run.rows.iter().map(f).collect())
@@ -182,14 +175,7 @@ pub fn hover<'py>(
     let run = interrupt::run_here(py, move |poll| {
         spinwing::sim::hover::hold_height(&rr, &mut |_| poll())
     })?
-    .map_err(|e| {
-        use spinwing::InputError;
-        match &e {
-            spinwing::sim::StepError::Sim(s) => errors::sim(s),
-            _ if e.is_input_error() => errors::bad(errors::error_text(&e)),
-            _ => pyo3::exceptions::PyRuntimeError::new_err(errors::error_text(&e)),
-        }
-    })?;
+    .map_err(|e| step_error(&e))?;
     let out = PyDict::new(py);
     let col = |f: &dyn Fn(&spinwing::sim::hover::HoverRow) -> f64| {
         PyArray1::from_vec(py, run.rows.iter().map(f).collect())
@@ -329,4 +315,15 @@ pub fn scale<'py>(
     out.set_item("original", json(&mb)?)?;
     out.set_item("scaled", json(&ms)?)?;
     Ok(out)
+}
+
+/// A closed loop's failure as Python sees it: the model's error as `spinwing.simulate` raises
+/// it, bad input as `ValueError`, anything else as `RuntimeError`.
+fn step_error(e: &spinwing::sim::StepError) -> PyErr {
+    use spinwing::InputError;
+    match e {
+        spinwing::sim::StepError::Sim(s) => errors::sim(s),
+        _ if e.is_input_error() => errors::bad(errors::error_text(e)),
+        _ => pyo3::exceptions::PyRuntimeError::new_err(errors::error_text(e)),
+    }
 }

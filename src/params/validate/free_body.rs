@@ -1,7 +1,6 @@
 //! The free body's sections: `[flight]` (the table and the arena) and `[hover]` (the height
 //! loop of `spinwing hover`).
 
-use super::MAX_VOLTAGE_V;
 use crate::params::checker::{fmt_value, Checker};
 
 /// `[flight]`: a friction coefficient and an arena the free body can use.
@@ -62,21 +61,5 @@ pub(super) fn hover(c: &mut Checker, k: &crate::params::file::HoverParams, arena
     c.at_most("hover.period_cycles", k.period_cycles, 10_000.0, " cycles");
     c.positive("hover.band_mm", k.band_mm);
     c.at_most("hover.band_mm", k.band_mm, 1.0e6, " mm");
-    c.require(
-        k.voltage_min_v.is_finite() && k.voltage_min_v.abs() <= MAX_VOLTAGE_V,
-        "hover.voltage_min_v",
-        || fmt_value(k.voltage_min_v),
-        "a finite voltage within ±1000 V",
-    );
-    c.require(
-        k.voltage_max_v.is_finite()
-            && k.voltage_max_v <= MAX_VOLTAGE_V
-            && k.voltage_max_v > k.voltage_min_v,
-        "hover.voltage_max_v",
-        || fmt_value(k.voltage_max_v),
-        &format!(
-            "a finite voltage ≤ 1000 V above hover.voltage_min_v, here {}",
-            fmt_value(k.voltage_min_v)
-        ),
-    );
+    super::sections::voltage_range(c, "hover", k.voltage_min_v, k.voltage_max_v);
 }

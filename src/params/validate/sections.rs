@@ -404,21 +404,25 @@ pub(super) fn control(c: &mut Checker, k: &crate::params::file::ControlParams) {
         10_000.0,
         " cycles",
     );
+    voltage_range(c, "control", k.voltage_min_v, k.voltage_max_v);
+}
+
+/// A loop's `SECTION.voltage_min_v` and `SECTION.voltage_max_v`: finite, within ±1000 V, the
+/// highest above the lowest.
+pub(super) fn voltage_range(c: &mut Checker, section: &str, lo: f64, hi: f64) {
     c.require(
-        k.voltage_min_v.is_finite() && k.voltage_min_v.abs() <= MAX_VOLTAGE_V,
-        "control.voltage_min_v",
-        || fmt_value(k.voltage_min_v),
+        lo.is_finite() && lo.abs() <= MAX_VOLTAGE_V,
+        &format!("{section}.voltage_min_v"),
+        || fmt_value(lo),
         "a finite voltage within ±1000 V",
     );
     c.require(
-        k.voltage_max_v.is_finite()
-            && k.voltage_max_v <= MAX_VOLTAGE_V
-            && k.voltage_max_v > k.voltage_min_v,
-        "control.voltage_max_v",
-        || fmt_value(k.voltage_max_v),
+        hi.is_finite() && hi <= MAX_VOLTAGE_V && hi > lo,
+        &format!("{section}.voltage_max_v"),
+        || fmt_value(hi),
         &format!(
-            "a finite voltage ≤ 1000 V above control.voltage_min_v, here {}",
-            fmt_value(k.voltage_min_v)
+            "a finite voltage ≤ 1000 V above {section}.voltage_min_v, here {}",
+            fmt_value(lo)
         ),
     );
 }
