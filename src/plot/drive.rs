@@ -73,19 +73,6 @@ pub fn control_figure(run: &crate::sim::control::ControlRun) -> Figure {
     let pts = |f: &dyn Fn(&crate::sim::control::ControlRow) -> f64| -> Vec<(f64, f64)> {
         r.iter().map(|x| (x.t_s, f(x))).collect()
     };
-    let line = |label: &str, color, points| Series {
-        label: label.into(),
-        color,
-        points,
-        markers: false,
-    };
-    let panel = |title: &str, y: &str, series| Panel {
-        title: title.into(),
-        x_label: "t (s)".into(),
-        y_label: y.into(),
-        series,
-        ..Panel::default()
-    };
     let s = &run.summary;
     let settle = s.settle_s.map_or("never within 2 %".into(), |t| {
         format!("within 2 % from {t:.3} s")
@@ -213,19 +200,6 @@ pub fn hover_figure(run: &crate::sim::hover::HoverRun) -> Figure {
     let pts = |f: &dyn Fn(&HoverRow) -> f64| -> Vec<(f64, f64)> {
         r.iter().map(|x| (x.t_s, f(x))).collect()
     };
-    let line = |label: &str, color, points| Series {
-        label: label.into(),
-        color,
-        points,
-        markers: false,
-    };
-    let panel = |title: &str, y: &str, series| Panel {
-        title: title.into(),
-        x_label: "t (s)".into(),
-        y_label: y.into(),
-        series,
-        ..Panel::default()
-    };
     let s = &run.summary;
     let held = s.settle_s.map_or("never held in its band".into(), |t| {
         format!("held from {t:.2} s")
@@ -287,5 +261,26 @@ pub fn hover_figure(run: &crate::sim::hover::HoverRun) -> Figure {
         ],
         width: 1400,
         height: 900,
+    }
+}
+
+/// A line of a loop's figure (no markers: one point per update).
+fn line(label: &str, color: plotters::style::RGBColor, points: Vec<(f64, f64)>) -> Series {
+    Series {
+        label: label.into(),
+        color,
+        points,
+        markers: false,
+    }
+}
+
+/// A panel of a loop's figure, against time in seconds.
+fn panel(title: &str, y: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "t (s)".into(),
+        y_label: y.into(),
+        series,
+        ..Panel::default()
     }
 }
